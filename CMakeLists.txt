@@ -1,0 +1,52 @@
+cmake_minimum_required(VERSION 3.16)
+# C is required: Debian's VTK::mpi (pulled in by PCL) needs MPI_C.
+project(topopose VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(TOPOPOSE_BUILD_TESTS "Build the unit and end-to-end tests" ON)
+option(TOPOPOSE_BUILD_BENCH "Build the benchmarks" ON)
+option(TOPOPOSE_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
+option(TOPOPOSE_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
+
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+include(TopoposeHelpers)
+
+find_package(Eigen3 REQUIRED NO_MODULE)
+find_package(Threads REQUIRED)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs calib3d videoio video)
+find_package(nlohmann_json REQUIRED)
+find_package(CLI11 REQUIRED)
+# PCL: only the components the core needs; io for PCD/PLY files.
+find_package(PCL REQUIRED COMPONENTS common io filters features registration)
+
+# Where the shipped model files live, for the tool and the tests.
+set(TOPOPOSE_DATA_DIR ${CMAKE_CURRENT_SOURCE_DIR}/data)
+# Real captures used by some tests (present in CI, absent on users' machines).
+set(TOPOPOSE_SHARED_DATA_DIR ${CMAKE_CURRENT_SOURCE_DIR}/../shared/data
+    CACHE PATH "Folder of real captures for the tests that use them")
+
+# Modules in dependency order: each only uses those listed before it.
+foreach(m common io synth hull thinning graph matching render)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/modules/${m}/CMakeLists.txt)
+    add_subdirectory(modules/${m})
+  endif()
+endforeach()
+add_subdirectory(apps/topopose)
+
+if(TOPOPOSE_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(TOPOPOSE_BUILD_BENCH AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/CMakeLists.txt)
+  add_subdirectory(bench)
+endif()
+if(TOPOPOSE_FUZZ AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/CMakeLists.txt)
+  add_subdirectory(fuzz)
+endif()

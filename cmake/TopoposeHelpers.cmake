@@ -1,0 +1,47 @@
+# Helper functions shared by every module, test and app of topopose.
+
+# Warnings as errors for our own targets only (never for PCL/VTK headers,
+# which are included as SYSTEM by their imported targets).
+function(topopose_set_warnings target)
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Werror
+    -Wno-deprecated-declarations)
+  if(TOPOPOSE_SANITIZE)
+    target_compile_options(${target} PRIVATE -fsanitize=address,undefined -fno-omit-frame-pointer
+      -fno-sanitize-recover=undefined)
+    target_link_options(${target} PRIVATE -fsanitize=address,undefined)
+  endif()
+endfunction()
+
+# topopose_add_module(<name> SOURCES <src...> DEPS <targets...> [PRIVATE_DEPS <targets...>])
+# Creates the library target topopose_<name> (alias topopose::<name>) whose
+# public headers are modules/<name>/include/topopose/<name>/*.h.
+function(topopose_add_module name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS;PRIVATE_DEPS" ${ARGN})
+  set(target topopose_${name})
+  add_library(${target} STATIC ${ARG_SOURCES})
+  add_library(topopose::${name} ALIAS ${target})
+  target_include_directories(${target} PUBLIC
+    $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+  target_link_libraries(${target} PUBLIC ${ARG_DEPS} PRIVATE ${ARG_PRIVATE_DEPS})
+  set_target_properties(${target} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  topopose_set_warnings(${target})
+endfunction()
+
+# topopose_add_test(<name> SOURCES <src...> DEPS <targets...> [LABELS <labels...>])
+# A gtest executable registered with ctest through gtest_discover_tests.
+function(topopose_add_test name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS;LABELS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_DEPS} GTest::gtest GTest::gtest_main Threads::Threads)
+  target_compile_definitions(${name} PRIVATE
+    TOPOPOSE_DATA_DIR="${TOPOPOSE_DATA_DIR}"
+    TOPOPOSE_SHARED_DATA_DIR="${TOPOPOSE_SHARED_DATA_DIR}"
+    TOPOPOSE_BINARY="$<TARGET_FILE:topopose>")
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
+  topopose_set_warnings(${name})
+  set(labels unit)
+  if(ARG_LABELS)
+    set(labels ${ARG_LABELS})
+  endif()
+  gtest_discover_tests(${name} PROPERTIES LABELS "${labels}" DISCOVERY_TIMEOUT 60)
+endfunction()

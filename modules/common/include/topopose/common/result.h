@@ -1,0 +1,73 @@
+/** \file result.h
+ * \brief The result of one frame (FORMATS.md section 3): status and reason,
+ * the labelled parts, the data tree, the grid and the timings. Produced by
+ * the matching stage and the pipeline, written and read by io.
+ */
+#pragma once
+
+#include "topopose/common/tree.h"
+
+#include <Eigen/Core>
+
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace topopose {
+
+/** \brief Why a frame was not matched (FORMATS.md section 3). */
+enum class AbortReason {
+  None,
+  InputError,
+  EmptyHull,
+  HullTouchesBorder,
+  SkeletonHasCycle,
+  TreeTooLarge,
+  DistanceAboveThreshold,
+  ConstraintsUnsatisfiable
+};
+
+/** \brief "input_error", "empty_hull", ... ("" for None). */
+const char* toString(AbortReason reason);
+std::optional<AbortReason> abortReasonFromString(const std::string& name);
+
+/** \brief A labelled model part. */
+struct LabelledPart {
+  std::string name;
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();           ///< limb tip or junction
+  Eigen::Vector3d skeleton_position = Eigen::Vector3d::Zero();  ///< the matched tree vertex
+  int vertex = -1;                                              ///< id of the matched tree vertex
+};
+
+/** \brief The grid a frame was computed on. */
+struct GridInfo {
+  Eigen::Vector3i dims = Eigen::Vector3i::Zero();
+  double voxel_size = 0.0;
+  Eigen::Vector3d origin = Eigen::Vector3d::Zero();  ///< centre of voxel (0,0,0)
+};
+
+struct FrameResult {
+  int frame = 0;
+  bool matched = false;  ///< status "matched" / "aborted"
+  AbortReason reason = AbortReason::None;
+  std::string message;   ///< the reason, for a person
+  std::optional<double> distance;
+  double threshold = 0.0;
+  std::string model;
+  std::optional<GridInfo> grid;
+  std::map<std::string, double> timings_ms;  ///< hull, thinning, graph, matching, total
+  std::vector<LabelledPart> parts;
+  std::optional<SkeletonTree> tree;
+  int cycles_broken = 0;
+
+  /** \brief Marks the frame aborted with a reason and a message; clears parts. */
+  void abort(AbortReason r, const std::string& why) {
+    matched = false;
+    reason = r;
+    message = why;
+    parts.clear();
+  }
+};
+
+}  // namespace topopose

@@ -1,0 +1,62 @@
+/** \file tree.h
+ * \brief The data tree extracted from a skeleton (ALGORITHMS.md section 3),
+ * shared by the graph stage that builds it, the matching stage that aligns
+ * it and the io module that reads and writes it (the "tree" object of
+ * FORMATS.md section 3).
+ */
+#pragma once
+
+#include <Eigen/Core>
+
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace topopose {
+
+/** \brief What a tree vertex stands for. */
+enum class VertexKind {
+  Ending,    ///< a skeleton ending point (an extremity, or an anchor on the border)
+  Junction,  ///< a 26-connected cluster of intersection points (position: its mean)
+  Isolated,  ///< the single voxel of a one-vertex tree
+  Linking    ///< a point on a run of linking points (only where a cycle was cut)
+};
+
+/** \brief "ending", "junction", "isolated", "linking". */
+const char* toString(VertexKind kind);
+/** \brief Inverse of toString; nothing for an unknown name. */
+std::optional<VertexKind> vertexKindFromString(const std::string& name);
+
+struct TreeVertex {
+  int id = 0;
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();  ///< world position of the skeleton vertex
+  VertexKind kind = VertexKind::Ending;
+  bool anchor = false;  ///< a border anchor (incomplete models): its edge is infinite
+  /** \brief Limb tip on the hull for an ending vertex (where the extremity
+   * really is, about a limb radius beyond the skeleton end). */
+  std::optional<Eigen::Vector3d> tip;
+};
+
+struct TreeEdge {
+  int a = 0;
+  int b = 0;
+  double weight = 0.0;    ///< length in world units (see the graph module for the rule)
+  bool infinite = false;  ///< an edge to a border anchor
+};
+
+/** \brief An edge-weighted free tree with 3D positions on its vertices.
+ * Vertex ids are 0..n-1 and equal to their index in `vertices`. */
+struct SkeletonTree {
+  std::vector<TreeVertex> vertices;
+  std::vector<TreeEdge> edges;
+  int cycles_broken = 0;                     ///< cycles cut to get a tree
+  std::vector<Eigen::Vector3d> cycle_cuts;   ///< where each cycle was cut
+  bool has_cycle = false;                    ///< the skeleton had a cycle left uncut
+
+  /** \brief Neighbour lists (vertex index -> incident edge indices). */
+  std::vector<std::vector<int>> incidentEdges() const;
+  /** \brief True when the edges connect all vertices without a cycle. */
+  bool isTree() const;
+};
+
+}  // namespace topopose

@@ -1,0 +1,27 @@
+/** \file result_io.h
+ * \brief Frame results as JSON, exactly FORMATS.md section 3, written
+ * atomically; and the reader the evaluation and the renderer use.
+ */
+#pragma once
+
+#include "topopose/common/result.h"
+
+#include <nlohmann/json.hpp>
+
+#include <string>
+
+namespace topopose::io {
+
+nlohmann::json resultToJson(const FrameResult& result);
+FrameResult resultFromJson(const nlohmann::json& j, const std::string& source);
+
+FrameResult readResult(const std::string& path);
+/** \brief Writes the result file whole or not at all (temporary name, rename). */
+void writeResult(const FrameResult& result, const std::string& path);
+
+/** \brief Reads a JSON file; InputError naming it when unreadable or not JSON. */
+nlohmann::json readJsonFile(const std::string& path);
+/** \brief Writes JSON (indented) atomically. */
+void writeJsonFile(const nlohmann::json& j, const std::string& path);
+
+}  // namespace topopose::io

@@ -1,0 +1,48 @@
+/** \file yaml_util.h
+ * \brief Helpers for the cv::FileStorage YAML readers (rig.yaml,
+ * depth_rig.yaml): typed reads of keys that throw InputError naming the
+ * file, the section and the key, and writers of vectors and matrices.
+ */
+#pragma once
+
+#include "topopose/common/error.h"
+
+#include <Eigen/Core>
+#include <opencv2/core.hpp>
+
+#include <string>
+
+namespace topopose::io {
+
+/** \brief Where a key is read from, for error messages. */
+struct YamlContext {
+  std::string file;
+  std::string section;  ///< e.g. "camera cam03" ("" at the top level)
+
+  YamlContext child(const std::string& s) const {
+    return {file, section.empty() ? s : section + ", " + s};
+  }
+  /** \brief "<file>: <section>: key "<key>": <what>" as an InputError. */
+  InputError error(const std::string& key, const std::string& what) const;
+};
+
+/** \brief Opens a YAML file (InputError naming it when missing or unparsable). */
+cv::FileStorage openYaml(const std::string& path);
+
+double readNumber(const YamlContext& ctx, const cv::FileNode& parent, const std::string& key);
+std::string readString(const YamlContext& ctx, const cv::FileNode& parent, const std::string& key,
+                       const std::string& fallback);
+/** \brief A sequence of exactly n numbers (or an n-element opencv-matrix). */
+Eigen::VectorXd readVector(const YamlContext& ctx, const cv::FileNode& parent,
+                           const std::string& key, int n);
+/** \brief An opencv-matrix of exactly rows x cols. */
+Eigen::MatrixXd readMatrix(const YamlContext& ctx, const cv::FileNode& parent,
+                           const std::string& key, int rows, int cols);
+/** \brief An opencv-matrix (or a plain sequence, as a column) of any size. */
+Eigen::MatrixXd readMatrixAny(const YamlContext& ctx, const cv::FileNode& parent,
+                              const std::string& key);
+
+void writeVector(cv::FileStorage& fs, const std::string& key, const Eigen::VectorXd& v);
+void writeMatrix(cv::FileStorage& fs, const std::string& key, const Eigen::MatrixXd& m);
+
+}  // namespace topopose::io
