@@ -38,6 +38,10 @@ function(topopose_add_test name)
     TOPOPOSE_SHARED_DATA_DIR="${TOPOPOSE_SHARED_DATA_DIR}"
     TOPOPOSE_BINARY="$<TARGET_FILE:topopose>")
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
+  if(TOPOPOSE_SANITIZE)
+    # Sanitized runs are 3-10x slower: tests may use smaller inputs under it.
+    target_compile_definitions(${name} PRIVATE TOPOPOSE_SANITIZED=1)
+  endif()
   topopose_set_warnings(${name})
   set(labels unit)
   if(ARG_LABELS)
