@@ -12,16 +12,16 @@
 
 namespace topopose::io {
 
-nlohmann::json resultToJson(const FrameResult& result);
-FrameResult resultFromJson(const nlohmann::json& j, const std::string& source);
+nlohmann::ordered_json resultToJson(const FrameResult& result);
+FrameResult resultFromJson(const nlohmann::ordered_json& j, const std::string& source);
 
 FrameResult readResult(const std::string& path);
 /** \brief Writes the result file whole or not at all (temporary name, rename). */
 void writeResult(const FrameResult& result, const std::string& path);
 
 /** \brief Reads a JSON file; InputError naming it when unreadable or not JSON. */
-nlohmann::json readJsonFile(const std::string& path);
+nlohmann::ordered_json readJsonFile(const std::string& path);
 /** \brief Writes JSON (indented) atomically. */
-void writeJsonFile(const nlohmann::json& j, const std::string& path);
+void writeJsonFile(const nlohmann::ordered_json& j, const std::string& path);
 
 }  // namespace topopose::io

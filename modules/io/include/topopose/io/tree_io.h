@@ -14,9 +14,9 @@
 
 namespace topopose::io {
 
-nlohmann::json treeToJson(const SkeletonTree& tree);
+nlohmann::ordered_json treeToJson(const SkeletonTree& tree);
 /** \brief Throws InputError naming `source` and the key at fault. */
-SkeletonTree treeFromJson(const nlohmann::json& j, const std::string& source);
+SkeletonTree treeFromJson(const nlohmann::ordered_json& j, const std::string& source);
 
 /** \brief Reads a tree file: a bare tree object or a result with a "tree" key. */
 SkeletonTree readTree(const std::string& path);

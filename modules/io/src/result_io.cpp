@@ -1,0 +1,122 @@
+#include "topopose/io/result_io.h"
+
+#include "json_util.h"
+#include "topopose/io/files.h"
+#include "topopose/io/tree_io.h"
+
+namespace topopose::io {
+
+using detail::jsonError;
+using detail::need;
+using json = nlohmann::ordered_json;
+
+json resultToJson(const FrameResult& r) {
+  json j;
+  j["frame"] = r.frame;
+  j["status"] = r.matched ? "matched" : "aborted";
+  j["reason"] = r.matched || r.reason == AbortReason::None ? json(nullptr) : json(toString(r.reason));
+  j["message"] = r.message;
+  j["distance"] = r.distance ? json(*r.distance) : json(nullptr);
+  j["threshold"] = r.threshold;
+  j["model"] = r.model;
+  if (r.grid) {
+    j["grid"] = {{"dims", {r.grid->dims.x(), r.grid->dims.y(), r.grid->dims.z()}},
+                 {"voxel_size", r.grid->voxel_size},
+                 {"origin", detail::toJson(r.grid->origin)}};
+  } else {
+    j["grid"] = nullptr;
+  }
+  json t = json::object();
+  for (const auto& [k, v] : r.timings_ms) t[k] = v;
+  j["timings_ms"] = t;
+  json parts = json::array();
+  for (const LabelledPart& p : r.parts) {
+    json jp = {{"name", p.name},
+               {"position", detail::toJson(p.position)},
+               {"skeleton_position", detail::toJson(p.skeleton_position)}};
+    if (p.vertex >= 0) jp["vertex"] = p.vertex;
+    parts.push_back(jp);
+  }
+  j["parts"] = parts;
+  j["cycles_broken"] = r.cycles_broken;
+  j["tree"] = r.tree ? treeToJson(*r.tree) : json(nullptr);
+  return j;
+}
+
+FrameResult resultFromJson(const json& j, const std::string& source) {
+  FrameResult r;
+  const json& frame = need(j, "frame", source, "");
+  if (!frame.is_number_integer()) throw jsonError(source, "frame", "expected an integer");
+  r.frame = frame.get<int>();
+  const json& status = need(j, "status", source, "");
+  if (status != "matched" && status != "aborted")
+    throw jsonError(source, "status", "expected \"matched\" or \"aborted\", got " + status.dump());
+  r.matched = status == "matched";
+  if (j.contains("reason") && !j["reason"].is_null()) {
+    const json& reason = j["reason"];
+    const auto rr = reason.is_string() ? abortReasonFromString(reason.get<std::string>())
+                                       : std::nullopt;
+    if (!rr) throw jsonError(source, "reason", "unknown reason " + reason.dump());
+    r.reason = *rr;
+  }
+  if (j.contains("message") && j["message"].is_string()) r.message = j["message"];
+  if (j.contains("distance") && !j["distance"].is_null())
+    r.distance = detail::number(j["distance"], source, "distance");
+  if (j.contains("threshold")) r.threshold = detail::number(j["threshold"], source, "threshold");
+  if (j.contains("model") && j["model"].is_string()) r.model = j["model"];
+  if (j.contains("grid") && !j["grid"].is_null()) {
+    const json& g = j["grid"];
+    GridInfo gi;
+    const json& dims = need(g, "dims", source, "grid");
+    if (!dims.is_array() || dims.size() != 3) throw jsonError(source, "grid.dims", "expected [nx, ny, nz]");
+    for (int i = 0; i < 3; ++i) gi.dims[i] = static_cast<int>(detail::number(dims[static_cast<std::size_t>(i)], source, "grid.dims"));
+    gi.voxel_size = detail::number(need(g, "voxel_size", source, "grid"), source, "grid.voxel_size");
+    gi.origin = detail::vec3(need(g, "origin", source, "grid"), source, "grid.origin");
+    r.grid = gi;
+  }
+  if (j.contains("timings_ms") && j["timings_ms"].is_object())
+    for (const auto& [k, v] : j["timings_ms"].items())
+      if (v.is_number()) r.timings_ms[k] = v.get<double>();
+  const json& parts = need(j, "parts", source, "");
+  if (!parts.is_array()) throw jsonError(source, "parts", "expected an array");
+  for (std::size_t i = 0; i < parts.size(); ++i) {
+    const std::string where = "parts[" + std::to_string(i) + "]";
+    LabelledPart p;
+    const json& name = need(parts[i], "name", source, where);
+    if (!name.is_string()) throw jsonError(source, where + ".name", "expected a string");
+    p.name = name;
+    p.position = detail::vec3(need(parts[i], "position", source, where), source, where + ".position");
+    p.skeleton_position = parts[i].contains("skeleton_position")
+                              ? detail::vec3(parts[i]["skeleton_position"], source,
+                                             where + ".skeleton_position")
+                              : p.position;
+    if (parts[i].contains("vertex") && parts[i]["vertex"].is_number_integer())
+      p.vertex = parts[i]["vertex"];
+    r.parts.push_back(p);
+  }
+  if (j.contains("cycles_broken") && j["cycles_broken"].is_number_integer())
+    r.cycles_broken = j["cycles_broken"];
+  if (j.contains("tree") && !j["tree"].is_null()) r.tree = treeFromJson(j["tree"], source);
+  return r;
+}
+
+json readJsonFile(const std::string& path) {
+  const std::string text = readTextFile(path);
+  try {
+    return json::parse(text);
+  } catch (const json::parse_error& e) {
+    throw InputError(path + ": not valid JSON (" + e.what() + ")");
+  }
+}
+
+void writeJsonFile(const json& j, const std::string& path) {
+  writeFileAtomic(path, j.dump(2) + "\n");
+}
+
+FrameResult readResult(const std::string& path) { return resultFromJson(readJsonFile(path), path); }
+
+void writeResult(const FrameResult& result, const std::string& path) {
+  writeJsonFile(resultToJson(result), path);
+}
+
+}  // namespace topopose::io
