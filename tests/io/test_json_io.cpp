@@ -1,0 +1,134 @@
+#include "topopose/common/error.h"
+#include "topopose/common/voxel_grid.h"
+#include "topopose/io/files.h"
+#include "topopose/io/result_io.h"
+#include "topopose/io/tree_io.h"
+#include "topopose/io/volume_io.h"
+
+#include "test_support.h"
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+using topopose::InputError;
+namespace io = topopose::io;
+
+namespace {
+topopose::SkeletonTree sampleTree() {
+  topopose::SkeletonTree t;
+  t.vertices = {{0, {0, 0, 1.7}, topopose::VertexKind::Ending, false, Eigen::Vector3d(0, 0, 1.8)},
+                {1, {0, 0, 1.4}, topopose::VertexKind::Junction, false, std::nullopt},
+                {2, {0.5, 0, 1.4}, topopose::VertexKind::Ending, true, std::nullopt}};
+  t.edges = {{0, 1, 0.31, false}, {1, 2, 0.0, true}};
+  t.cycles_broken = 1;
+  t.cycle_cuts = {Eigen::Vector3d(0.2, 0.1, 1.0)};
+  return t;
+}
+}  // namespace
+
+TEST(TreeIo, RoundTrip) {
+  const std::string dir = topopose::test::scratchDir("tree");
+  io::writeTree(sampleTree(), dir + "/tree.json");
+  const topopose::SkeletonTree t = io::readTree(dir + "/tree.json");
+  ASSERT_EQ(t.vertices.size(), 3u);
+  ASSERT_EQ(t.edges.size(), 2u);
+  EXPECT_TRUE(t.isTree());
+  EXPECT_EQ(t.vertices[1].kind, topopose::VertexKind::Junction);
+  EXPECT_TRUE(t.vertices[2].anchor);
+  ASSERT_TRUE(t.vertices[0].tip.has_value());
+  EXPECT_TRUE(t.vertices[0].tip->isApprox(Eigen::Vector3d(0, 0, 1.8)));
+  EXPECT_DOUBLE_EQ(t.edges[0].weight, 0.31);
+  EXPECT_TRUE(t.edges[1].infinite);
+  EXPECT_EQ(t.cycles_broken, 1);
+}
+
+TEST(TreeIo, RefusesBadTreesNamingTheKey) {
+  const std::string dir = topopose::test::scratchDir("badtree");
+  auto refused = [&](const std::string& text, const std::string& needle) {
+    std::ofstream(dir + "/t.json") << text;
+    try {
+      io::readTree(dir + "/t.json");
+      ADD_FAILURE() << "accepted " << text;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("t.json"), std::string::npos) << e.what();
+    }
+  };
+  refused("{", "JSON");
+  refused(R"({"edges": []})", "vertices");
+  refused(R"({"vertices": [{"id": 0}], "edges": []})", "vertices[0].position");
+  refused(R"({"vertices": [{"id": 1, "position": [0,0,0]}], "edges": []})", "vertices[0].id");
+  refused(R"({"vertices": [{"id": 0, "position": [0,0,0], "kind": "leaf"}], "edges": []})", "kind");
+  refused(R"({"vertices": [{"id": 0, "position": [0,0,0]}], "edges": [{"a": 0, "b": 3, "weight": 1}]})",
+          "edges[0].b");
+  refused(R"({"vertices": [{"id": 0, "position": [0,0,0]}, {"id": 1, "position": [0,0,1]}],
+              "edges": [{"a": 0, "b": 1, "weight": -1}]})", "edges[0].weight");
+}
+
+TEST(ResultIo, RoundTripOfAMatchedAndAnAbortedFrame) {
+  const std::string dir = topopose::test::scratchDir("result");
+  topopose::FrameResult r;
+  r.frame = 12;
+  r.matched = true;
+  r.distance = 0.183;
+  r.threshold = 2.0;
+  r.model = "human";
+  r.grid = topopose::GridInfo{{100, 100, 92}, 0.024, {-1.188, -1.188, 0.012}};
+  r.timings_ms = {{"hull", 4.1}, {"total", 15.0}};
+  r.parts = {{"head", {0.01, 0.03, 1.71}, {0.0, 0.0, 1.6}, 0}};
+  r.tree = sampleTree();
+  r.cycles_broken = 1;
+  io::writeResult(r, dir + "/12.json");
+  const auto j = io::readJsonFile(dir + "/12.json");
+  EXPECT_EQ(j["status"], "matched");
+  EXPECT_TRUE(j["reason"].is_null());
+  EXPECT_EQ(j["parts"][0]["name"], "head");
+  EXPECT_EQ(j["grid"]["dims"][2], 92);
+  const topopose::FrameResult back = io::readResult(dir + "/12.json");
+  EXPECT_EQ(back.frame, 12);
+  EXPECT_TRUE(back.matched);
+  EXPECT_DOUBLE_EQ(*back.distance, 0.183);
+  ASSERT_EQ(back.parts.size(), 1u);
+  EXPECT_TRUE(back.parts[0].skeleton_position.isApprox(Eigen::Vector3d(0, 0, 1.6)));
+  ASSERT_TRUE(back.tree.has_value());
+  EXPECT_EQ(back.tree->vertices.size(), 3u);
+  // A result file is also a tree file.
+  EXPECT_EQ(io::readTree(dir + "/12.json").edges.size(), 2u);
+
+  topopose::FrameResult a;
+  a.frame = 3;
+  a.parts = r.parts;
+  a.abort(topopose::AbortReason::SkeletonHasCycle, "the skeleton has a cycle");
+  io::writeResult(a, dir + "/3.json");
+  const auto ja = io::readJsonFile(dir + "/3.json");
+  EXPECT_EQ(ja["status"], "aborted");
+  EXPECT_EQ(ja["reason"], "skeleton_has_cycle");
+  EXPECT_TRUE(ja["parts"].empty());
+  EXPECT_EQ(io::readResult(dir + "/3.json").reason, topopose::AbortReason::SkeletonHasCycle);
+  // No temporary file is left behind.
+  int files = 0;
+  for (const auto& e : std::filesystem::directory_iterator(dir)) files += e.is_regular_file();
+  EXPECT_EQ(files, 2);
+}
+
+TEST(VolumeIo, RoundTripSnapsToTheLatticeAndRefusesCorruptFiles) {
+  const std::string dir = topopose::test::scratchDir("volume");
+  topopose::VoxelGrid g({10, 8, 6}, {0.5, -0.25, 1.0}, 0.05);
+  g.set(1, 2, 3, 1);
+  g.set(9, 7, 5, 1);
+  g.set(4, 4, 4, 1);
+  io::writeVolume(g, dir + "/hull.pcd");
+  const topopose::VoxelGrid back = io::readVolume(dir + "/hull.pcd", 0.05, g.origin());
+  EXPECT_EQ(back.count(), 3u);
+  for (const Eigen::Vector3i& v : {Eigen::Vector3i(1, 2, 3), Eigen::Vector3i(9, 7, 5)}) {
+    const Eigen::Vector3i w = back.toVoxel(g.toWorld(v));
+    ASSERT_TRUE(back.contains(w));
+    EXPECT_TRUE(back.at(w));
+  }
+  io::writeVolume(g, dir + "/hull_ascii.pcd", true);
+  EXPECT_EQ(io::readVolume(dir + "/hull_ascii.pcd", 0.05).count(), 3u);
+  std::ofstream(dir + "/corrupt.pcd") << "# .PCD v0.7\nFIELDS x y z\nSIZE 4 4\nnonsense\n";
+  EXPECT_THROW(io::readVolume(dir + "/corrupt.pcd", 0.05), InputError);
+  EXPECT_THROW(io::readVolume(dir + "/absent.pcd", 0.05), InputError);
+}
