@@ -1,0 +1,216 @@
+// The look-up tables against a direct, independently written computation:
+// breadth-first search on the 3x3x3 cube, on random and structured
+// configurations; and the cache file (round trip, corruption refused).
+#include "topopose/thinning/topology_tables.h"
+
+#include "test_support.h"
+
+#include <array>
+#include <cstdint>
+#include <filesystem>
+#include <fstream>
+#include <random>
+
+namespace {
+
+using topopose::thinning::TopologyTables;
+
+struct Cube {
+  std::array<bool, 27> v{};  // (x, y, z) in {0,1,2}^3 at x + 3y + 9z; centre 13
+  static Cube fromMask(std::uint32_t mask) {
+    Cube c;
+    int bit = 0;
+    for (int k = 0; k < 27; ++k) {
+      if (k == 13) continue;
+      c.v[k] = (mask >> bit) & 1u;
+      ++bit;
+    }
+    return c;
+  }
+};
+
+int cx(int k) { return k % 3; }
+int cy(int k) { return (k / 3) % 3; }
+int cz(int k) { return k / 9; }
+int nonCentral(int k) { return (cx(k) != 1) + (cy(k) != 1) + (cz(k) != 1); }
+
+// Components of the points `in` of the cube (centre excluded by the caller)
+// under 26- (adj26) or 6-adjacency; returns a label per point (-1: not in).
+std::array<int, 27> label(const std::array<bool, 27>& in, bool adj26, int& count) {
+  std::array<int, 27> lab;
+  lab.fill(-1);
+  count = 0;
+  for (int s = 0; s < 27; ++s) {
+    if (!in[s] || lab[s] >= 0) continue;
+    std::array<int, 27> queue{};
+    int head = 0, tail = 0;
+    queue[tail++] = s;
+    lab[s] = count;
+    while (head < tail) {
+      const int p = queue[head++];
+      for (int q = 0; q < 27; ++q) {
+        if (!in[q] || lab[q] >= 0) continue;
+        const int dx = std::abs(cx(p) - cx(q)), dy = std::abs(cy(p) - cy(q)),
+                  dz = std::abs(cz(p) - cz(q));
+        const bool adjacent = adj26 ? std::max({dx, dy, dz}) == 1 : dx + dy + dz == 1;
+        if (adjacent) {
+          lab[q] = count;
+          queue[tail++] = q;
+        }
+      }
+    }
+    ++count;
+  }
+  return lab;
+}
+
+int bfsT26(std::uint32_t mask) {
+  Cube c = Cube::fromMask(mask);
+  int n = 0;
+  label(c.v, true, n);
+  return n;
+}
+
+int bfsT6b(std::uint32_t mask) {
+  Cube c = Cube::fromMask(mask);
+  std::array<bool, 27> bg{};
+  for (int k = 0; k < 27; ++k) bg[k] = k != 13 && nonCentral(k) <= 2 && !c.v[k];
+  int n = 0;
+  const auto lab = label(bg, false, n);
+  std::array<bool, 27> seen{};
+  int touching = 0;
+  for (int k = 0; k < 27; ++k) {
+    if (nonCentral(k) == 1 && lab[k] >= 0 && !seen[lab[k]]) {
+      seen[lab[k]] = true;
+      ++touching;
+    }
+  }
+  return touching;
+}
+
+void checkOne(const TopologyTables& t, std::uint32_t m) {
+  const int a = bfsT26(m), b = bfsT6b(m);
+  ASSERT_EQ(topopose::thinning::t26(m), a) << "mask " << m;
+  ASSERT_EQ(topopose::thinning::t6b(m), b) << "mask " << m;
+  ASSERT_EQ(t.simple(m), a == 1 && b == 1) << "mask " << m;
+  ASSERT_EQ(t.curveIsthmus(m), a >= 2) << "mask " << m;
+}
+
+std::uint32_t maskOf(std::initializer_list<std::array<int, 3>> offsets) {
+  std::uint32_t m = 0;
+  for (const auto& o : offsets) m |= 1u << topopose::thinning::neighbourBit(o[0], o[1], o[2]);
+  return m;
+}
+
+TEST(TopologyTables, KnownConfigurations) {
+  const auto& t = TopologyTables::instance();
+  const std::uint32_t all = topopose::thinning::kConfigurations - 1;
+  EXPECT_FALSE(t.simple(0));  // isolated point
+  EXPECT_FALSE(t.curveIsthmus(0));
+  EXPECT_FALSE(t.simple(all));  // interior point
+  EXPECT_FALSE(t.curveIsthmus(all));
+  EXPECT_TRUE(t.simple(maskOf({{1, 0, 0}})));   // end of a curve
+  EXPECT_TRUE(t.simple(maskOf({{1, 1, 1}})));   // end of a diagonal curve
+  EXPECT_TRUE(t.curveIsthmus(maskOf({{1, 0, 0}, {-1, 0, 0}})));  // inside a curve
+  EXPECT_TRUE(t.curveIsthmus(maskOf({{1, 1, 0}, {-1, 0, 1}})));
+  EXPECT_TRUE(t.simple(maskOf({{1, 0, 0}, {0, 1, 0}})));  // corner of an L
+  // A plane through x: one 26-component, two background sides: not simple.
+  std::uint32_t plane = 0;
+  for (int dy = -1; dy <= 1; ++dy)
+    for (int dx = -1; dx <= 1; ++dx)
+      if (dx || dy) plane |= 1u << topopose::thinning::neighbourBit(dx, dy, 0);
+  EXPECT_EQ(topopose::thinning::t26(plane), 1);
+  EXPECT_EQ(topopose::thinning::t6b(plane), 2);
+  EXPECT_FALSE(t.simple(plane));
+  EXPECT_FALSE(t.curveIsthmus(plane));
+  // A ring of the 8 in-plane neighbours minus the 4 faces: isolated corners.
+  EXPECT_EQ(topopose::thinning::t26(maskOf({{1, 1, 0}, {-1, 1, 0}, {1, -1, 0}, {-1, -1, 0}})), 4);
+}
+
+TEST(TopologyTables, StructuredConfigurationsMatchBfs) {
+  const auto& t = TopologyTables::instance();
+  const std::uint32_t all = topopose::thinning::kConfigurations - 1;
+  for (int i = 0; i < 26; ++i) {
+    for (int j = i; j < 26; ++j) {
+      const std::uint32_t m = (1u << i) | (1u << j);
+      checkOne(t, m);
+      checkOne(t, all & ~m);
+      for (int k = j; k < 26; k += 5) {
+        checkOne(t, m | (1u << k));
+        checkOne(t, all & ~(m | (1u << k)));
+      }
+    }
+  }
+}
+
+TEST(TopologyTables, RandomConfigurationsMatchBfs) {
+  const auto& t = TopologyTables::instance();
+  std::mt19937 rng(20240517);
+#if defined(TOPOPOSE_SANITIZED)
+  const int n = 40000;
+#else
+  const int n = 200000;
+#endif
+  // Densities from sparse to dense, so every kind of configuration occurs
+  // (uniform bits alone are almost always simple-or-not by T6b).
+  for (int i = 0; i < n; ++i) {
+    const double p = 0.05 + 0.9 * ((i % 19) / 18.0);
+    std::bernoulli_distribution bit(p);
+    std::uint32_t m = 0;
+    for (int b = 0; b < 26; ++b)
+      if (bit(rng)) m |= 1u << b;
+    checkOne(t, m);
+    if (HasFatalFailure()) return;
+  }
+}
+
+TEST(TopologyTables, CountsOfEachKindAreStable) {
+  // Both tables are non-trivial and disjoint (a simple point has T26 = 1).
+  const auto& t = TopologyTables::instance();
+  std::size_t simple = 0, isthmus = 0;
+  for (std::uint32_t m = 0; m < topopose::thinning::kConfigurations; m += 97) {
+    simple += t.simple(m);
+    isthmus += t.curveIsthmus(m);
+    ASSERT_FALSE(t.simple(m) && t.curveIsthmus(m)) << m;
+  }
+  EXPECT_GT(simple, 1000u);
+  EXPECT_GT(isthmus, 1000u);
+}
+
+TEST(TopologyTables, CacheRoundTripAndCorruptionRefused) {
+  const auto& t = TopologyTables::instance();
+  const std::string dir = topopose::test::scratchDir("cache");
+  const std::string path = dir + "/lut.bin";
+  ASSERT_TRUE(t.save(path));
+  TopologyTables u;
+  ASSERT_TRUE(u.load(path));
+  EXPECT_EQ(u.checksum(), t.checksum());
+  for (std::uint32_t m = 0; m < topopose::thinning::kConfigurations; m += 4099) {
+    ASSERT_EQ(u.simple(m), t.simple(m));
+    ASSERT_EQ(u.curveIsthmus(m), t.curveIsthmus(m));
+  }
+  {  // flip one bit in the middle of the simple table
+    std::fstream f(path, std::ios::in | std::ios::out | std::ios::binary);
+    f.seekg(1000000);
+    char c = 0;
+    f.read(&c, 1);
+    c ^= 0x10;
+    f.seekp(1000000);
+    f.write(&c, 1);
+  }
+  TopologyTables v;
+  EXPECT_FALSE(v.load(path));
+  std::filesystem::resize_file(path, 1000);
+  EXPECT_FALSE(v.load(path));
+  EXPECT_FALSE(v.load(dir + "/missing.bin"));
+}
+
+TEST(TopologyTables, UnwritableCacheFolderFallsBackToComputing) {
+  // instance() must not need a cache: a path that cannot be created is
+  // simply not used (save returns false, nothing throws).
+  const auto& t = TopologyTables::instance();
+  EXPECT_FALSE(t.save("/proc/topopose-cannot-write-here/lut.bin"));
+  EXPECT_FALSE(t.source().empty());
+}
+
+}  // namespace
