@@ -3,8 +3,15 @@
 # Warnings as errors for our own targets only (never for PCL/VTK headers,
 # which are included as SYSTEM by their imported targets).
 function(topopose_set_warnings target)
-  target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Werror
-    -Wno-deprecated-declarations)
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wno-deprecated-declarations)
+  if(NOT TOPOPOSE_FUZZ)
+    # The fuzz build uses clang, whose extra warnings must not stop it.
+    target_compile_options(${target} PRIVATE -Werror)
+  endif()
+  if(TOPOPOSE_FUZZ)
+    # Coverage for the fuzzer in our own libraries.
+    target_compile_options(${target} PRIVATE -fsanitize=fuzzer-no-link,address,undefined)
+  endif()
   if(TOPOPOSE_SANITIZE)
     target_compile_options(${target} PRIVATE -fsanitize=address,undefined -fno-omit-frame-pointer
       -fno-sanitize-recover=undefined)

@@ -1,0 +1,58 @@
+/** \file batch.h
+ * \brief Running a per-frame job over many frames: a thread pool, resumable
+ * (frames whose result exists are skipped unless forced), shardable (every
+ * N-th frame), with progress on stderr, atomic result files, a summary, and
+ * a clean stop on Ctrl-C (running frames finish, nothing is half-written).
+ */
+#pragma once
+
+#include "topopose/common/result.h"
+
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace topopose::app {
+
+struct BatchOptions {
+  std::string out_dir;  ///< results go to out_dir/frames/<frame>.json
+  int threads = 0;      ///< 0: all cores
+  bool force = false;   ///< recompute frames whose result already exists
+  int shard_index = 0;  ///< this shard, 0-based: takes frames at positions k, k+N, ...
+  int shard_count = 1;
+  bool quiet = false;
+};
+
+/** \brief "K/N" (1-based K, as in Slurm arrays: 1/4 .. 4/4) into a 0-based
+ * index and a count; throws InputError when malformed. */
+std::pair<int, int> parseShard(const std::string& text);
+
+/** \brief The frames of this shard, in order. */
+std::vector<int> shardFrames(const std::vector<int>& frames, int shard_index, int shard_count);
+
+/** \brief Path of the result file of a frame. */
+std::string resultPath(const std::string& out_dir, int frame);
+
+struct BatchReport {
+  int done = 0;       ///< computed in this run
+  int skipped = 0;    ///< already had a result
+  int matched = 0;    ///< among those computed
+  bool interrupted = false;
+};
+
+/** \brief Calls `process(frame)` for every frame (in parallel), writes each
+ * result atomically as soon as it is known, then writes out_dir/summary.json
+ * over every result file of out_dir/frames (this run's and earlier ones').
+ * `process` must not throw for a bad frame: it returns an aborted result. */
+BatchReport runBatch(const std::vector<int>& frames,
+                     const std::function<FrameResult(int frame)>& process,
+                     const BatchOptions& options);
+
+/** \brief Every result of a run (the JSON files in out_dir/frames), sorted by frame;
+ * InputError when there is none. */
+std::vector<FrameResult> readResults(const std::string& out_dir);
+
+/** \brief Writes out_dir/summary.json from the result files in out_dir/frames. */
+void writeSummary(const std::string& out_dir);
+
+}  // namespace topopose::app

@@ -1,0 +1,27 @@
+/** \file model_spec.h
+ * \brief Loading a model by built-in name or path for the CLI, and what the
+ * evaluation needs to know of it.
+ */
+#pragma once
+
+#include "evaluation.h"
+
+#include "topopose/common/model.h"
+
+#include <string>
+#include <vector>
+
+namespace topopose::app {
+
+/** \brief Folders where built-in models are looked for (the source tree's
+ * data/models, an installed share/topopose/models, $TOPOPOSE_MODELS_DIR). */
+std::vector<std::string> modelDirs();
+
+/** \brief A model by built-in name ("human") or path. */
+ModelTree loadModel(const std::string& name_or_path);
+
+/** \brief The extremities (leaves but the end of an infinite limb) and the
+ * symmetric groups of a model, by part name. */
+ScoringSpec scoringSpec(const ModelTree& model);
+
+}  // namespace topopose::app
