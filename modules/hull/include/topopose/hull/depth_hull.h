@@ -1,0 +1,94 @@
+/** \file depth_hull.h
+ * \brief DepthHullSource: the depth analogue of the visual hull
+ * (ALGORITHMS.md section 1). A voxel is occupied iff, for every depth
+ * camera, its centre projects onto a foreground pixel (a valid depth inside
+ * `depth_range`) and lies behind the measured surface by at most the
+ * thickness: d - s/2 <= z <= d + thickness, z the voxel's depth along the
+ * optical axis, d the measured depth, s the voxel size (a voxel the surface
+ * passes through counts as inside even when its centre is just in front).
+ *
+ * The volume is the rig's box, or `{auto: nearest, size: S}`: per frame a
+ * cube of side S centred on the nearest compact foreground blob (see
+ * autoVolume). An organized point cloud becomes a depth camera and a depth
+ * map with depthFromOrganizedCloud, and is carved the same way.
+ */
+#pragma once
+
+#include "topopose/common/voxel_grid.h"
+#include "topopose/io/depth_rig_io.h"
+
+#include <opencv2/core.hpp>
+#include <pcl/point_cloud.h>
+#include <pcl/point_types.h>
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace topopose::hull {
+
+class DepthHullSource {
+ public:
+  using Ptr = std::shared_ptr<DepthHullSource>;
+  using ConstPtr = std::shared_ptr<const DepthHullSource>;
+
+  /** \brief The depth cameras and the volume (fixed or auto). */
+  void setDepthRig(const DepthRig& rig);
+  const DepthRig& getDepthRig() const { return rig_; }
+  /** \brief N, voxels along the longest side of the volume (default 100). */
+  void setGridSize(int n);
+  /** \brief Thickness for the cameras whose rig entry gives none (default
+   * 0.3, a body; ~0.03-0.05 for a hand). World units. */
+  void setThickness(double t);
+  /** \brief Worker threads (default 1; 0 = one per hardware thread). */
+  void setThreads(int n) { threads_ = n; }
+
+  /** \brief Raw 16-bit depth frames (CV_16U), one per camera, in rig order;
+   * InputError when the count or a size disagrees with the rig. */
+  void setDepthImages(const std::vector<cv::Mat>& raw);
+  /** \brief Depth maps in world units along the optical axis (CV_32F; 0 or
+   * NaN = no return), one per camera. */
+  void setDepthMaps(const std::vector<cv::Mat>& depth);
+  /** \brief Loads the depth frames of a frame through io. */
+  void setFrame(int frame);
+
+  /** \brief The box of the current frame (the rig's box, or the auto cube
+   * of the current depth maps). InputError when auto finds no foreground. */
+  std::pair<Eigen::Vector3d, Eigen::Vector3d> volume() const;
+  /** \brief The empty grid of the current frame's volume. */
+  VoxelGrid emptyGrid() const;
+  void compute(VoxelGrid& output);
+  void compute(pcl::PointCloud<pcl::PointXYZ>& output);
+
+  const std::string& getClassName() const { return class_name_; }
+
+ private:
+  DepthRig rig_;
+  bool has_rig_ = false;
+  int grid_size_ = 100;
+  double thickness_ = 0.3;
+  int threads_ = 1;
+  std::vector<cv::Mat> depth_;  ///< CV_32F, world units, 0 = invalid (range applied)
+  mutable std::optional<std::pair<Eigen::Vector3d, Eigen::Vector3d>> volume_cache_;
+  std::string class_name_ = "DepthHullSource";
+};
+
+/** \brief `{auto: nearest, size}`: the cube of side `size` (world, axis
+ * aligned) centred on the nearest compact foreground blob of the depth maps:
+ * the foreground is split into depth-continuous blobs (neighbour depths
+ * within 2 cm or 3%), blobs under 0.1% of the image are ignored, and from
+ * the blob nearest the sensor (its 2nd-percentile depth) the centre is found
+ * by box mean-shift from its nearest points. Nothing when no blob is found. */
+std::optional<std::pair<Eigen::Vector3d, Eigen::Vector3d>> autoVolume(
+    const DepthRig& rig, const std::vector<cv::Mat>& depth, double size);
+
+/** \brief An organized cloud (width x height > 1, NaNs for no return, sensor
+ * pose from its sensor_origin_ / sensor_orientation_) as a pinhole depth
+ * camera (intrinsics fitted to the points) and a CV_32F depth map. Returns
+ * false when the cloud is not organized or does not fit a pinhole (then it
+ * should be voxelised as an unorganized cloud). */
+bool depthFromOrganizedCloud(const pcl::PointCloud<pcl::PointXYZ>& cloud, DepthCamera& camera,
+                             cv::Mat& depth);
+
+}  // namespace topopose::hull

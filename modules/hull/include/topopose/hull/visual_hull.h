@@ -1,0 +1,104 @@
+/** \file visual_hull.h
+ * \brief VisualHullSource: the visual hull of one frame's silhouettes in a
+ * grid of N voxels along the longest side of the rig's volume
+ * (ALGORITHMS.md section 1): a voxel is occupied iff its centre projects
+ * inside the silhouette of every camera.
+ *
+ * Fast, because it runs on every frame: per-camera projection tables built
+ * once (setRig / setGridSize), summed-area tables of the silhouettes, an
+ * octree descent that rejects or accepts whole blocks per camera from the
+ * bounding rectangle of their projection, the per-voxel test only on the
+ * blocks that straddle a silhouette edge (first rejecting camera exits), and
+ * threads over blocks. The blocks are conservative, so the grid is exactly
+ * the per-voxel definition, whatever the thread count.
+ *
+ * \code
+ * topopose::hull::VisualHullSource src;
+ * src.setRig(topopose::io::readRig("rig.yaml"));
+ * src.setGridSize(100);
+ * src.setFrame(0);            // silhouettes (or raw footage) through io
+ * topopose::VoxelGrid hull;
+ * src.compute(hull);
+ * auto report = topopose::hull::postprocessHull(hull);
+ * \endcode
+ */
+#pragma once
+
+#include "topopose/common/camera.h"
+#include "topopose/common/voxel_grid.h"
+#include "topopose/hull/background.h"
+
+#include <opencv2/core.hpp>
+#include <pcl/point_cloud.h>
+#include <pcl/point_types.h>
+
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace topopose::hull {
+
+class VisualHullSource {
+ public:
+  using Ptr = std::shared_ptr<VisualHullSource>;
+  using ConstPtr = std::shared_ptr<const VisualHullSource>;
+
+  VisualHullSource();
+  ~VisualHullSource();
+  VisualHullSource(const VisualHullSource&) = delete;
+  VisualHullSource& operator=(const VisualHullSource&) = delete;
+
+  /** \brief The cameras and the volume (at most 64 cameras). Throws
+   * InputError at the next compute when a camera sees none of the volume. */
+  void setRig(const Rig& rig);
+  const Rig& getRig() const { return rig_; }
+  /** \brief N, voxels along the longest side of the volume (default 100). */
+  void setGridSize(int n);
+  int getGridSize() const { return grid_size_; }
+  /** \brief Worker threads (default 1; 0 = one per hardware thread). */
+  void setThreads(int n) { threads_ = n; }
+  /** \brief Foreground = gray > threshold; default: the rig's silhouette_threshold. */
+  void setThreshold(int t) { threshold_override_ = t; }
+  /** \brief false: test every voxel against every camera (the slow reference). */
+  void setAccelerated(bool on) { accelerated_ = on; }
+  /** \brief Options of the background segmentation of raw footage. */
+  void setSegmentationOptions(const SegmentationOptions& o) { seg_options_ = o; }
+
+  /** \brief One 8-bit gray (or colour: converted) image per camera, in rig
+   * order. InputError when the count or a size disagrees with the rig. */
+  void setSilhouettes(const std::vector<cv::Mat>& images);
+  /** \brief Loads the silhouettes of a frame through io; a camera with raw
+   * `images:` and `background:` is segmented against its background. */
+  void setFrame(int frame);
+  /** \brief The silhouettes in use (8-bit gray), for inspection. */
+  const std::vector<cv::Mat>& getSilhouettes() const { return silhouettes_; }
+
+  /** \brief The empty grid of the volume (dims, origin, voxel size). */
+  VoxelGrid emptyGrid() const;
+  /** \brief The visual hull (no post-processing: see postprocess.h). */
+  void compute(VoxelGrid& output);
+  /** \brief The visual hull as voxel centres. */
+  void compute(pcl::PointCloud<pcl::PointXYZ>& output);
+
+  const std::string& getClassName() const { return class_name_; }
+
+ private:
+  struct Tables;
+  void prepare();
+
+  Rig rig_;
+  bool has_rig_ = false;
+  int grid_size_ = 100;
+  int threads_ = 1;
+  int threshold_override_ = -1;
+  bool accelerated_ = true;
+  SegmentationOptions seg_options_;
+  std::vector<cv::Mat> silhouettes_;
+  std::vector<int> thresholds_;  ///< per camera (segmented cameras use a 0/255 mask)
+  std::vector<std::unique_ptr<BackgroundSegmenter>> segmenters_;  ///< raw-footage cameras
+  std::unique_ptr<Tables> tables_;
+  bool dirty_ = true;
+  std::string class_name_ = "VisualHullSource";
+};
+
+}  // namespace topopose::hull

@@ -1,0 +1,165 @@
+#include "topopose/hull/cloud_voxelizer.h"
+
+#include "topopose/common/error.h"
+#include "topopose/common/voxel_grid_pcl.h"
+#include "topopose/hull/depth_hull.h"
+#include "topopose/hull/postprocess.h"
+
+#include <pcl/kdtree/kdtree_flann.h>
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+namespace topopose::hull {
+
+namespace {
+bool finite(const pcl::PointXYZ& p) {
+  return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z);
+}
+}  // namespace
+
+void CloudVoxelizer::setGridSize(int n) {
+  if (n < 1 || n > 2048)
+    throw InputError("grid size " + std::to_string(n) + ": expected 1..2048 voxels");
+  grid_size_ = n;
+}
+
+void CloudVoxelizer::setCropBox(const Eigen::Vector3d& min, const Eigen::Vector3d& max) {
+  if (!((max - min).minCoeff() > 0)) {
+    std::ostringstream m;
+    m << "crop box [" << min.transpose() << "] .. [" << max.transpose()
+      << "]: max must be greater than min on every axis";
+    throw InputError(m.str());
+  }
+  crop_ = std::make_pair(min, max);
+}
+
+double medianSpacing(const pcl::PointCloud<pcl::PointXYZ>& cloud, std::size_t samples) {
+  auto pts = std::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
+  for (const auto& p : cloud.points)
+    if (finite(p)) pts->push_back(p);
+  if (pts->size() < 2) return 0.0;
+  pcl::KdTreeFLANN<pcl::PointXYZ> tree;
+  tree.setInputCloud(pts);
+  const std::size_t n = pts->size();
+  const std::size_t m = std::min(n, std::max<std::size_t>(1, samples));
+  std::vector<double> d;
+  std::vector<int> idx(2);
+  std::vector<float> sq(2);
+  for (std::size_t i = 0; i < m; ++i) {
+    const std::size_t j = i * n / m;
+    if (tree.nearestKSearch((*pts)[j], 2, idx, sq) == 2) d.push_back(std::sqrt(sq[1]));
+  }
+  if (d.empty()) return 0.0;
+  std::nth_element(d.begin(), d.begin() + static_cast<std::ptrdiff_t>(d.size() / 2), d.end());
+  return d[d.size() / 2];
+}
+
+void CloudVoxelizer::compute(VoxelGrid& output) {
+  if (!input_) throw std::logic_error("CloudVoxelizer: setInputCloud before compute");
+  used_depth_ = false;
+  used_closing_ = 0;
+  auto inCrop = [&](const pcl::PointXYZ& p) {
+    if (!crop_) return true;
+    const Eigen::Vector3d q(p.x, p.y, p.z);
+    return (q.array() >= crop_->first.array()).all() && (q.array() <= crop_->second.array()).all();
+  };
+
+  if (organized_as_depth_ && input_->height > 1) {
+    DepthCamera cam;
+    cv::Mat depth;
+    if (depthFromOrganizedCloud(*input_, cam, depth)) {
+      Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e300), hi = -lo;
+      const Eigen::Vector3d o = cam.camera.center();
+      std::size_t n = 0;
+      for (int v = 0; v < depth.rows; ++v)
+        for (int u = 0; u < depth.cols; ++u) {
+          const auto& p = input_->at(static_cast<std::size_t>(u), static_cast<std::size_t>(v));
+          if (!(depth.at<float>(v, u) > 0) || !inCrop(p)) {
+            depth.at<float>(v, u) = 0;
+            continue;
+          }
+          const Eigen::Vector3d q(p.x, p.y, p.z);
+          const Eigen::Vector3d back = q + thickness_ * (q - o).normalized();
+          lo = lo.cwiseMin(q).cwiseMin(back);
+          hi = hi.cwiseMax(q).cwiseMax(back);
+          ++n;
+        }
+      if (n == 0) throw InputError("point cloud: no finite point" +
+                                   std::string(crop_ ? " inside the crop box" : ""));
+      DepthRig rig;
+      rig.cameras.push_back(cam);
+      if (crop_) {
+        lo = crop_->first;
+        hi = crop_->second;
+      } else {
+        const double pad = 1e-3 * (hi - lo).maxCoeff() + 1e-9;
+        lo -= Eigen::Vector3d::Constant(pad);
+        hi += Eigen::Vector3d::Constant(pad);
+      }
+      rig.volume_min = lo;
+      rig.volume_max = hi;
+      DepthHullSource src;
+      src.setDepthRig(rig);
+      src.setGridSize(grid_size_);
+      src.setThickness(thickness_);
+      src.setDepthMaps({depth});
+      src.compute(output);
+      used_depth_ = true;
+      return;
+    }
+  }
+
+  pcl::PointCloud<pcl::PointXYZ> pts;
+  Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e300), hi = -lo;
+  for (const auto& p : input_->points)
+    if (finite(p) && inCrop(p)) {
+      pts.push_back(p);
+      lo = lo.cwiseMin(Eigen::Vector3d(p.x, p.y, p.z));
+      hi = hi.cwiseMax(Eigen::Vector3d(p.x, p.y, p.z));
+    }
+  if (pts.empty())
+    throw InputError("point cloud: no finite point" +
+                     std::string(crop_ ? " inside the crop box" : ""));
+  if (crop_) {
+    lo = crop_->first;
+    hi = crop_->second;
+  }
+  double longest = (hi - lo).maxCoeff();
+  if (!(longest > 0)) longest = 1.0;  // a single point
+  const double s = longest / grid_size_;
+  int k = closing_;
+  if (k < 0) {
+    // Bridge the gaps between neighbouring samples: a closing of radius k
+    // fills gaps of up to 2k voxels.
+    const double spacing = medianSpacing(pts);
+    k = std::max(1, static_cast<int>(std::ceil(spacing / s)));
+    k = std::min(k, std::max(1, grid_size_ / 10));
+  }
+  used_closing_ = k;
+  if (crop_) {
+    output = VoxelGrid::fromBox(lo, hi, grid_size_);
+  } else {
+    // Margin so that the closing and the fill see free space all round.
+    const int m = k + 1;
+    const Eigen::Vector3d ext = (hi - lo).cwiseMax(Eigen::Vector3d::Constant(s));
+    const Eigen::Vector3d c = 0.5 * (lo + hi);
+    const Eigen::Vector3d half = 0.5 * ext + Eigen::Vector3d::Constant(m * s);
+    output = VoxelGrid::fromBox(c - half, c + half, grid_size_ + 2 * m);
+  }
+  for (const auto& p : pts) {
+    const Eigen::Vector3i v = output.toVoxel(Eigen::Vector3d(p.x, p.y, p.z));
+    if (output.contains(v)) output.set(v, 1);
+  }
+  if (k > 0) closeHull(output, k);
+  if (fill_) fillCavities(output);
+}
+
+void CloudVoxelizer::compute(Cloud& output) {
+  VoxelGrid grid;
+  compute(grid);
+  toPointCloud(grid, output);
+}
+
+}  // namespace topopose::hull

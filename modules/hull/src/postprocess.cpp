@@ -1,0 +1,256 @@
+#include "topopose/hull/postprocess.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace topopose::hull {
+
+namespace {
+
+// 1D max (dilate) or min (erode) filter of radius k along one axis, outside
+// the grid counting as empty. Separable: a cube is the product of 1D segments.
+void filterAxis(VoxelGrid& grid, int axis, int k, bool dilation) {
+  const Eigen::Vector3i d = grid.dims();
+  const int n = d[axis];
+  const std::size_t stride =
+      axis == 0 ? 1 : axis == 1 ? static_cast<std::size_t>(d.x())
+                                : static_cast<std::size_t>(d.x()) * static_cast<std::size_t>(d.y());
+  const int a1 = axis == 0 ? 1 : 0, a2 = axis == 2 ? 1 : 2;
+  std::vector<std::uint8_t> line(static_cast<std::size_t>(n));
+  std::vector<int> prefix(static_cast<std::size_t>(n) + 1);
+  auto& data = grid.data();
+  for (int j = 0; j < d[a2]; ++j)
+    for (int i = 0; i < d[a1]; ++i) {
+      Eigen::Vector3i start(0, 0, 0);
+      start[a1] = i;
+      start[a2] = j;
+      const std::size_t base = grid.index(start);
+      prefix[0] = 0;
+      for (int t = 0; t < n; ++t) {
+        line[static_cast<std::size_t>(t)] = data[base + stride * static_cast<std::size_t>(t)] ? 1 : 0;
+        prefix[static_cast<std::size_t>(t) + 1] = prefix[static_cast<std::size_t>(t)] + line[static_cast<std::size_t>(t)];
+      }
+      for (int t = 0; t < n; ++t) {
+        const int lo = std::max(0, t - k), hi = std::min(n - 1, t + k);
+        const int ones = prefix[static_cast<std::size_t>(hi) + 1] - prefix[static_cast<std::size_t>(lo)];
+        bool v;
+        if (dilation)
+          v = ones > 0;
+        else
+          v = ones == 2 * k + 1;  // a window reaching outside the grid has fewer
+        data[base + stride * static_cast<std::size_t>(t)] = v ? 1 : 0;
+      }
+    }
+}
+
+
+}  // namespace
+
+void dilate(VoxelGrid& grid, int k) {
+  if (k <= 0) return;
+  for (int a = 0; a < 3; ++a) filterAxis(grid, a, k, true);
+}
+
+void erode(VoxelGrid& grid, int k) {
+  if (k <= 0) return;
+  for (int a = 0; a < 3; ++a) filterAxis(grid, a, k, false);
+}
+
+std::size_t closeHull(VoxelGrid& grid, int k) {
+  if (k <= 0 || grid.size() == 0) return 0;
+  const std::size_t before = grid.count();
+  VoxelGrid work = grid.padded(k);
+  dilate(work, k);
+  erode(work, k);
+  for (int z = 0; z < grid.nz(); ++z)
+    for (int y = 0; y < grid.ny(); ++y)
+      for (int x = 0; x < grid.nx(); ++x) grid.set(x, y, z, work.at(x + k, y + k, z + k) ? 1 : 0);
+  return grid.count() - before;
+}
+
+int label26(const VoxelGrid& grid, std::vector<int>& labels, std::vector<std::size_t>& sizes) {
+  labels.assign(grid.size(), 0);
+  sizes.assign(1, 0);
+  int n = 0;
+  std::vector<std::size_t> stack;
+  const int nx = grid.nx(), ny = grid.ny(), nz = grid.nz();
+  for (std::size_t seed = 0; seed < grid.size(); ++seed) {
+    if (!grid[seed] || labels[seed]) continue;
+    ++n;
+    std::size_t count = 0;
+    labels[seed] = n;
+    stack.push_back(seed);
+    while (!stack.empty()) {
+      const std::size_t i = stack.back();
+      stack.pop_back();
+      ++count;
+      const Eigen::Vector3i c = grid.coords(i);
+      for (int dz = -1; dz <= 1; ++dz) {
+        const int z = c.z() + dz;
+        if (z < 0 || z >= nz) continue;
+        for (int dy = -1; dy <= 1; ++dy) {
+          const int y = c.y() + dy;
+          if (y < 0 || y >= ny) continue;
+          for (int dx = -1; dx <= 1; ++dx) {
+            const int x = c.x() + dx;
+            if (x < 0 || x >= nx) continue;
+            const std::size_t j = grid.index(x, y, z);
+            if (grid[j] && !labels[j]) {
+              labels[j] = n;
+              stack.push_back(j);
+            }
+          }
+        }
+      }
+    }
+    sizes.push_back(count);
+  }
+  return n;
+}
+
+std::pair<std::size_t, std::size_t> keepLargestComponent(VoxelGrid& grid) {
+  std::vector<int> labels;
+  std::vector<std::size_t> sizes;
+  const int n = label26(grid, labels, sizes);
+  if (n <= 1) return {0, 0};
+  int best = 1;
+  for (int l = 2; l <= n; ++l)
+    if (sizes[static_cast<std::size_t>(l)] > sizes[static_cast<std::size_t>(best)]) best = l;
+  std::size_t dropped = 0;
+  for (std::size_t i = 0; i < grid.size(); ++i)
+    if (labels[i] && labels[i] != best) {
+      grid[i] = 0;
+      ++dropped;
+    }
+  return {static_cast<std::size_t>(n - 1), dropped};
+}
+
+std::pair<std::size_t, std::size_t> fillCavities(VoxelGrid& grid) {
+  // 0 = background not yet reached, 1 = object, 2 = background reached from outside.
+  const int nx = grid.nx(), ny = grid.ny(), nz = grid.nz();
+  std::vector<std::uint8_t> state(grid.size());
+  for (std::size_t i = 0; i < grid.size(); ++i) state[i] = grid[i] ? 1 : 0;
+  std::vector<std::size_t> stack;
+  auto push = [&](int x, int y, int z) {
+    const std::size_t j = grid.index(x, y, z);
+    if (state[j] == 0) {
+      state[j] = 2;
+      stack.push_back(j);
+    }
+  };
+  auto flood = [&](std::uint8_t mark) {
+    while (!stack.empty()) {
+      const std::size_t i = stack.back();
+      stack.pop_back();
+      const Eigen::Vector3i c = grid.coords(i);
+      const int nb[6][3] = {{-1, 0, 0}, {1, 0, 0}, {0, -1, 0}, {0, 1, 0}, {0, 0, -1}, {0, 0, 1}};
+      for (const auto& o : nb) {
+        const int x = c.x() + o[0], y = c.y() + o[1], z = c.z() + o[2];
+        if (x < 0 || y < 0 || z < 0 || x >= nx || y >= ny || z >= nz) continue;
+        const std::size_t j = grid.index(x, y, z);
+        if (state[j] == 0) {
+          state[j] = mark;
+          stack.push_back(j);
+        }
+      }
+    }
+  };
+  for (int z = 0; z < nz; ++z)
+    for (int y = 0; y < ny; ++y)
+      for (int x = 0; x < nx; ++x)
+        if (x == 0 || y == 0 || z == 0 || x == nx - 1 || y == ny - 1 || z == nz - 1) push(x, y, z);
+  flood(2);
+  std::size_t pockets = 0, voxels = 0;
+  for (std::size_t i = 0; i < grid.size(); ++i) {
+    if (state[i] != 0) continue;
+    ++pockets;
+    state[i] = 3;
+    stack.push_back(i);
+    flood(3);
+  }
+  for (std::size_t i = 0; i < grid.size(); ++i)
+    if (state[i] == 3) {
+      grid[i] = 1;
+      ++voxels;
+    }
+  return {pockets, voxels};
+}
+
+std::vector<Eigen::Vector3i> borderAnchors(const VoxelGrid& grid) {
+  const int nx = grid.nx(), ny = grid.ny(), nz = grid.nz();
+  auto onBorder = [&](int x, int y, int z) {
+    return x == 0 || y == 0 || z == 0 || x == nx - 1 || y == ny - 1 || z == nz - 1;
+  };
+  std::vector<std::uint8_t> seen(grid.size(), 0);
+  std::vector<Eigen::Vector3i> anchors;
+  std::vector<std::size_t> stack, members;
+  for (std::size_t seed = 0; seed < grid.size(); ++seed) {
+    if (!grid[seed] || seen[seed]) continue;
+    const Eigen::Vector3i s = grid.coords(seed);
+    if (!onBorder(s.x(), s.y(), s.z())) continue;
+    members.clear();
+    seen[seed] = 1;
+    stack.push_back(seed);
+    while (!stack.empty()) {
+      const std::size_t i = stack.back();
+      stack.pop_back();
+      members.push_back(i);
+      const Eigen::Vector3i c = grid.coords(i);
+      for (int dz = -1; dz <= 1; ++dz)
+        for (int dy = -1; dy <= 1; ++dy)
+          for (int dx = -1; dx <= 1; ++dx) {
+            const int x = c.x() + dx, y = c.y() + dy, z = c.z() + dz;
+            if (!grid.contains(x, y, z) || !onBorder(x, y, z)) continue;
+            const std::size_t j = grid.index(x, y, z);
+            if (grid[j] && !seen[j]) {
+              seen[j] = 1;
+              stack.push_back(j);
+            }
+          }
+    }
+    Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+    for (std::size_t i : members) centroid += grid.coords(i).cast<double>();
+    centroid /= static_cast<double>(members.size());
+    std::sort(members.begin(), members.end());
+    std::size_t best = members.front();
+    double best_d = std::numeric_limits<double>::infinity();
+    for (std::size_t i : members) {
+      const double dd = (grid.coords(i).cast<double>() - centroid).squaredNorm();
+      if (dd < best_d) {
+        best_d = dd;
+        best = i;
+      }
+    }
+    anchors.push_back(grid.coords(best));
+  }
+  std::sort(anchors.begin(), anchors.end(), [&](const Eigen::Vector3i& a, const Eigen::Vector3i& b) {
+    return grid.index(a) < grid.index(b);
+  });
+  return anchors;
+}
+
+HullReport postprocessHull(VoxelGrid& grid, const PostprocessOptions& options) {
+  HullReport report;
+  if (options.closing > 0) report.closing_voxels = closeHull(grid, options.closing);
+  if (options.keep_largest) {
+    const auto [components, voxels] = keepLargestComponent(grid);
+    report.dropped_components = components;
+    report.dropped_voxels = voxels;
+  }
+  if (options.fill_cavities) {
+    const auto [pockets, voxels] = fillCavities(grid);
+    report.cavities_filled = pockets;
+    report.cavity_voxels = voxels;
+  }
+  report.empty = grid.empty();
+  report.touches_border = !report.empty && grid.touchesBorder();
+  if (options.incomplete && report.touches_border) {
+    report.anchors = borderAnchors(grid);
+    for (auto& a : report.anchors) a += Eigen::Vector3i::Constant(std::max(0, options.pad));
+  }
+  if (options.pad > 0) grid = grid.padded(options.pad);
+  return report;
+}
+
+}  // namespace topopose::hull

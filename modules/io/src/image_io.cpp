@@ -1,0 +1,102 @@
+#include "topopose/io/image_io.h"
+
+#include "topopose/common/error.h"
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <opencv2/videoio.hpp>
+
+#include <filesystem>
+
+namespace topopose::io {
+
+namespace {
+
+cv::Mat readAny(const std::string& path, int flags, const std::string& who) {
+  if (!std::filesystem::exists(path))
+    throw InputError(path + ": no such image (" + who + ")");
+  cv::Mat img;
+  try {
+    img = cv::imread(path, flags);
+  } catch (const cv::Exception& e) {
+    throw InputError(path + ": cannot read the image (" + e.err + ")");
+  }
+  if (img.empty()) throw InputError(path + ": not an image OpenCV can read (" + who + ")");
+  return img;
+}
+
+void checkSize(const cv::Mat& img, const std::string& path, int width, int height,
+               const std::string& who) {
+  if (width > 0 && height > 0 && (img.cols != width || img.rows != height))
+    throw InputError(path + ": image is " + std::to_string(img.cols) + "x" +
+                     std::to_string(img.rows) + " but " + who + " declares image_size [" +
+                     std::to_string(width) + ", " + std::to_string(height) + "]");
+}
+
+cv::Mat toBgr8(const cv::Mat& in) {
+  cv::Mat img = in;
+  if (img.depth() != CV_8U) {
+    img.convertTo(img, CV_8U, img.depth() == CV_16U ? 1.0 / 257.0 : 1.0);
+  }
+  if (img.channels() == 1) cv::cvtColor(img, img, cv::COLOR_GRAY2BGR);
+  else if (img.channels() == 4) cv::cvtColor(img, img, cv::COLOR_BGRA2BGR);
+  return img;
+}
+
+}  // namespace
+
+cv::Mat readGrayImage(const std::string& path, int width, int height, const std::string& who) {
+  cv::Mat img = readAny(path, cv::IMREAD_GRAYSCALE, who);
+  checkSize(img, path, width, height, who);
+  return img;
+}
+
+cv::Mat readColorImage(const std::string& path, int width, int height, const std::string& who) {
+  cv::Mat img = readAny(path, cv::IMREAD_COLOR, who);
+  checkSize(img, path, width, height, who);
+  return img;
+}
+
+cv::Mat readDepthImage(const std::string& path, int width, int height, const std::string& who) {
+  cv::Mat img = readAny(path, cv::IMREAD_ANYDEPTH | cv::IMREAD_ANYCOLOR, who);
+  if (img.channels() != 1 || img.depth() != CV_16U)
+    throw InputError(path + ": expected a 16-bit single-channel depth image (" + who + ")");
+  checkSize(img, path, width, height, who);
+  return img;
+}
+
+std::vector<cv::Mat> readBackgroundFrames(const std::string& path, int width, int height,
+                                          const std::string& who, int max_frames) {
+  if (!std::filesystem::exists(path))
+    throw InputError(path + ": no such background image or video (" + who + ")");
+  // An image first; anything else is tried as a video.
+  cv::Mat img;
+  try {
+    if (cv::haveImageReader(path)) img = cv::imread(path, cv::IMREAD_COLOR);
+  } catch (const cv::Exception&) {
+    img.release();
+  }
+  if (!img.empty()) {
+    checkSize(img, path, width, height, who);
+    return {img};
+  }
+  std::vector<cv::Mat> frames;
+  try {
+    cv::VideoCapture cap(path);
+    if (!cap.isOpened())
+      throw InputError(path + ": neither an image nor a video OpenCV can read (" + who + ")");
+    std::vector<cv::Mat> all;
+    cv::Mat f;
+    while (cap.read(f) && all.size() < 2000) all.push_back(toBgr8(f).clone());
+    if (all.empty()) throw InputError(path + ": the background video has no frame (" + who + ")");
+    const std::size_t n = std::min<std::size_t>(all.size(), static_cast<std::size_t>(
+                                                              std::max(1, max_frames)));
+    for (std::size_t i = 0; i < n; ++i) frames.push_back(all[i * all.size() / n]);
+  } catch (const cv::Exception& e) {
+    throw InputError(path + ": cannot read the background video (" + e.err + ")");
+  }
+  checkSize(frames.front(), path, width, height, who);
+  return frames;
+}
+
+}  // namespace topopose::io
