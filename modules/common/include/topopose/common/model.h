@@ -1,0 +1,79 @@
+/** \file model.h
+ * \brief The model tree (FORMATS.md section 5): named parts joined by edges
+ * of relative length (or infinite, for a limb that leaves the acquisition
+ * space), with coordinate constraints, between constraints, symmetric
+ * groups and an optional chirality. Read by io (model_io.h), used by the
+ * matching stage.
+ */
+#pragma once
+
+#include <Eigen/Core>
+
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace topopose {
+
+/** \brief One edge of a model tree between two parts (indices into parts). */
+struct ModelEdge {
+  int a = 0;
+  int b = 0;
+  double length = 0.0;    ///< relative length (normalised at match time)
+  bool infinite = false;  ///< "length": "inf" (an incomplete model's open limb)
+};
+
+/** \brief dot(pos(part) - pos(of), d) > 0, d = world up, its opposite, or explicit. */
+struct CoordinateConstraint {
+  enum class Direction { Up, Down, Explicit };
+  int part = 0;
+  int of = 0;
+  Direction direction = Direction::Up;
+  Eigen::Vector3d explicit_direction = Eigen::Vector3d::UnitZ();  ///< when Explicit
+
+  /** \brief The world direction d for a given world up. */
+  Eigen::Vector3d resolve(const Eigen::Vector3d& up) const {
+    switch (direction) {
+      case Direction::Up: return up;
+      case Direction::Down: return -up;
+      case Direction::Explicit: return explicit_direction;
+    }
+    return up;
+  }
+};
+
+/** \brief Which hand a hand model is (so a labelling and its mirror differ). */
+enum class Chirality { None, Left, Right };
+
+/** \brief "left", "right" ("" for None). */
+const char* toString(Chirality c);
+std::optional<Chirality> chiralityFromString(const std::string& name);
+
+/** \brief A model tree: the parts are its vertices (indices 0..n-1). */
+struct ModelTree {
+  std::string name;
+  std::string description;  ///< one paragraph for a person (optional "description" key)
+  bool complete = true;  ///< false: the model has an infinite limb (hand + forearm)
+  std::vector<std::string> parts;
+  std::vector<ModelEdge> edges;
+  std::vector<CoordinateConstraint> coordinate_constraints;
+  /** \brief Ordered chains m0..mn (part indices): each inner mi lies strictly
+   * inside the ball of diameter P(mi-1) P(mi+1). */
+  std::vector<std::vector<int>> between_constraints;
+  /** \brief Groups of parts that shape cannot tell apart (left/right). */
+  std::vector<std::vector<int>> symmetric;
+  Chirality chirality = Chirality::None;
+  std::string source;  ///< file it was read from, or "built-in"/"bvh:<file>"
+
+  /** \brief Index of a part by name, -1 when there is none. */
+  int partIndex(const std::string& part) const;
+  /** \brief Number of edges at each part. */
+  std::vector<int> degrees() const;
+  /** \brief True when the edges join all parts without a cycle. */
+  bool isTree() const;
+  /** \brief "" when the model is consistent, else the first problem found
+   * (duplicate part, bad index, not a tree, negative length, ...). */
+  std::string check() const;
+};
+
+}  // namespace topopose
