@@ -1,0 +1,132 @@
+// Whole synthetic captures: rig.yaml, silhouettes and ground truth on disk.
+#include "topopose/synth/capture.h"
+
+#include "topopose/common/error.h"
+#include "topopose/io/bvh_io.h"
+#include "topopose/io/files.h"
+#include "topopose/io/rig_io.h"
+#include "topopose/io/truth_io.h"
+#include "topopose/synth/bvh_pose.h"
+#include "topopose/synth/render.h"
+#include "topopose/synth/virtual_rig.h"
+
+#include <opencv2/imgcodecs.hpp>
+
+#include <filesystem>
+#include <iostream>
+
+namespace fs = std::filesystem;
+
+namespace topopose::synth {
+
+namespace {
+
+// Bounds of a subject without the part that is meant to leave the volume.
+Eigen::AlignedBox3d boundsInside(const Subject& s) {
+  Eigen::AlignedBox3d box;
+  box.setEmpty();
+  for (const Primitive& p : s.primitives)
+    if (p.part != "forearm" || s.kind != SubjectKind::Hand) box.extend(p.bounds());
+  return box;
+}
+
+Eigen::AlignedBox3d captureVolume(SubjectKind kind, const std::vector<Subject>& subjects) {
+  Eigen::AlignedBox3d vol = defaultVolume(kind);
+  Eigen::AlignedBox3d all;
+  all.setEmpty();
+  for (const Subject& s : subjects) all.extend(boundsInside(s));
+  const double margin = 0.04 * (vol.max() - vol.min()).maxCoeff();
+  Eigen::AlignedBox3d inner(vol.min() + Eigen::Vector3d::Constant(margin),
+                            vol.max() - Eigen::Vector3d::Constant(margin));
+  if (kind == SubjectKind::Hand) inner.min().z() = vol.min().z() - 1.0;  // the forearm is cut
+  if (inner.contains(all)) return vol;
+  // Grow the default volume to the subjects with the same margin; the
+  // hand's bottom face stays where it is, so that it still cuts the forearm.
+  Eigen::AlignedBox3d grown(all.min() - Eigen::Vector3d::Constant(margin),
+                            all.max() + Eigen::Vector3d::Constant(margin));
+  grown.extend(vol);
+  if (kind == SubjectKind::Hand) grown.min().z() = vol.min().z();
+  return grown;
+}
+
+// The forearm truth of a hand: where its axis (from the wrist end) leaves the volume.
+void setForearmTruth(Subject& s, const Eigen::AlignedBox3d& vol) {
+  for (const Primitive& p : s.primitives) {
+    if (p.part != "forearm" || p.type != Primitive::Type::Capsule) continue;
+    const Eigen::Vector3d o = p.b, d = (p.a - p.b).normalized();
+    double t = (p.a - p.b).norm();
+    for (int i = 0; i < 3; ++i) {
+      if (d[i] > 1e-12) t = std::min(t, (vol.max()[i] - o[i]) / d[i]);
+      if (d[i] < -1e-12) t = std::min(t, (vol.min()[i] - o[i]) / d[i]);
+    }
+    s.truth["forearm"] = o + std::max(0.0, t) * d;
+    return;
+  }
+}
+
+void writePng(const cv::Mat& img, const std::string& path) {
+  std::vector<unsigned char> buf;
+  if (!cv::imencode(".png", img, buf)) throw std::runtime_error(path + ": PNG encoding failed");
+  io::writeFileAtomic(path, std::string(buf.begin(), buf.end()));
+}
+
+}  // namespace
+
+unsigned frameSeed(unsigned seed, int frame) {
+  return seed + static_cast<unsigned>(frame);
+}
+
+void writeCapture(const CaptureOptions& o, const std::string& out_dir) {
+  if (o.cameras < 1 || o.cameras > 99)
+    throw InputError("--cameras " + std::to_string(o.cameras) + ": expected 1..99");
+  if (o.width < 16 || o.height < 16 || o.width > 10000 || o.height > 10000)
+    throw InputError("--image-size " + std::to_string(o.width) + "x" + std::to_string(o.height) +
+                     ": expected WxH between 16x16 and 10000x10000");
+  if (o.bvh.empty() && (o.poses < 1 || o.poses > 100000))
+    throw InputError("--poses " + std::to_string(o.poses) + ": expected at least 1");
+  if (out_dir.empty()) throw InputError("--out: an output folder is required");
+
+  std::vector<Subject> subjects;
+  if (!o.bvh.empty()) {
+    const io::Bvh bvh = io::readBvh(o.bvh);
+    try {
+      subjects = subjectsFromBvh(o.kind, bvh, o.max_frames, o.side);
+    } catch (const InputError& e) {
+      throw InputError(o.bvh + ": " + e.what());
+    }
+  } else {
+    PoseOptions pose;
+    pose.preset = o.pose_preset;
+    pose.side = o.side;
+    for (int k = 0; k < o.poses; ++k) subjects.push_back(makeSubject(o.kind, pose, frameSeed(o.seed, k)));
+  }
+  const Eigen::AlignedBox3d vol = captureVolume(o.kind, subjects);
+  if (o.kind == SubjectKind::Hand)
+    for (Subject& s : subjects) setForearmTruth(s, vol);
+
+  Rig rig = makeRingRig(o.cameras, o.width, o.height, vol.min(), vol.max(), o.overhead);
+  rig.frames = std::make_pair(0, static_cast<int>(subjects.size()) - 1);
+  std::error_code ec;
+  fs::create_directories(out_dir, ec);
+  if (ec) throw InputError(out_dir + ": cannot create the output folder: " + ec.message());
+  for (const Camera& c : rig.cameras) fs::create_directories(fs::path(out_dir) / c.name);
+  fs::create_directories(fs::path(out_dir) / "truth");
+
+  for (std::size_t k = 0; k < subjects.size(); ++k) {
+    const int frame = static_cast<int>(k);
+    for (const Camera& c : rig.cameras)
+      writePng(renderSilhouette(subjects[k], c),
+               (fs::path(out_dir) / formatFramePattern(c.silhouettes, frame)).string());
+    io::Truth truth;
+    truth.frame = frame;
+    truth.parts = subjects[k].truth;
+    io::writeTruth(truth, io::truthPath((fs::path(out_dir) / "truth").string(), frame));
+    if (o.progress)
+      std::cerr << "synth: frame " << frame + 1 << "/" << subjects.size() << " ("
+                << rig.cameras.size() << " silhouettes, truth)\n";
+  }
+  // The rig last: a capture with a rig.yaml is complete.
+  io::writeRig(rig, (fs::path(out_dir) / "rig.yaml").string());
+}
+
+}  // namespace topopose::synth
