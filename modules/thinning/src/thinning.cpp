@@ -1,0 +1,551 @@
+// ACK3a: asymmetric parallel curvilinear thinning on critical kernels.
+// G. Bertrand, "On critical kernels", C. R. Acad. Sci. Paris 2007;
+// G. Bertrand, M. Couprie, "Three-dimensional parallel thinning algorithms
+// based on critical kernels" (2010) and "Asymmetric parallel 3D thinning
+// scheme and algorithms based on isthmuses", Pattern Recognition Letters
+// 2016. Semantics: ALGORITHMS.md section 2.
+#include "topopose/thinning/thinning.h"
+
+#include "topopose/thinning/topology_tables.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <numeric>
+#include <thread>
+
+namespace topopose::thinning {
+namespace {
+
+// --- 2D simple points (8-adjacency for the object, 4 for the background) ---
+// The 8 in-plane neighbours (i, j) in {-1,0,1}^2 minus the centre, bit
+// (i+1) + 3 (j+1) with the centre 4 squeezed out.
+constexpr int bit2(int i, int j) {
+  const int k = (i + 1) + 3 * (j + 1);
+  return k < 4 ? k : k - 1;
+}
+
+std::array<bool, 256> makeSimple2D() {
+  std::array<bool, 256> table{};
+  for (int w = 0; w < 256; ++w) {
+    bool in[9] = {};
+    for (int k = 0; k < 9; ++k)
+      if (k != 4) in[k] = (w >> (k < 4 ? k : k - 1)) & 1;
+    // Components of `set` among the 3x3 (centre excluded), 8- or 4-adjacent;
+    // with `touching`, only those 4-adjacent to the centre count.
+    auto count = [](const bool* set, bool eight, bool touching) {
+      int label[9];
+      std::fill(label, label + 9, -1);
+      int n = 0, counted = 0;
+      for (int s = 0; s < 9; ++s) {
+        if (!set[s] || label[s] >= 0) continue;
+        int stack[9], top = 0;
+        stack[top++] = s;
+        label[s] = n;
+        bool touches = false;
+        while (top) {
+          const int p = stack[--top];
+          if (p == 1 || p == 3 || p == 5 || p == 7) touches = true;
+          for (int q = 0; q < 9; ++q) {
+            if (!set[q] || label[q] >= 0) continue;
+            const int di = std::abs(p % 3 - q % 3), dj = std::abs(p / 3 - q / 3);
+            if (eight ? std::max(di, dj) == 1 : di + dj == 1) {
+              label[q] = n;
+              stack[top++] = q;
+            }
+          }
+        }
+        ++n;
+        if (!touching || touches) ++counted;
+      }
+      return counted;
+    };
+    bool bg[9] = {};
+    for (int k = 0; k < 9; ++k) bg[k] = k != 4 && !in[k];
+    table[w] = count(in, true, false) == 1 && count(bg, false, true) == 1;
+  }
+  return table;
+}
+
+const std::array<bool, 256>& simple2D() {
+  static const std::array<bool, 256> table = makeSimple2D();
+  return table;
+}
+
+// --- a small deterministic parallel-for over contiguous chunks ---
+template <typename F>
+void parallelChunks(std::size_t n, int threads, F&& f) {
+  // Below this size a thread costs more than it saves.
+  constexpr std::size_t kMinPerThread = 2048;
+  const int t = static_cast<int>(
+      std::max<std::size_t>(1, std::min<std::size_t>(threads, n / kMinPerThread)));
+  if (t <= 1) {
+    f(0, std::size_t{0}, n);
+    return;
+  }
+  std::vector<std::thread> pool;
+  const std::size_t chunk = (n + t - 1) / t;
+  for (int k = 1; k < t; ++k) {
+    const std::size_t a = std::min(n, k * chunk), b = std::min(n, a + chunk);
+    pool.emplace_back([&f, k, a, b] { f(k, a, b); });
+  }
+  f(0, std::size_t{0}, std::min(n, chunk));
+  for (auto& th : pool) th.join();
+}
+
+// --- squared Euclidean distance transform (Felzenszwalb & Huttenlocher,
+// "Distance Transforms of Sampled Functions", Theory of Computing 2012) ---
+void edt1d(const double* f, int n, double* d, int* v, double* z) {
+  int k = 0;
+  v[0] = 0;
+  z[0] = -std::numeric_limits<double>::infinity();
+  z[1] = std::numeric_limits<double>::infinity();
+  for (int q = 1; q < n; ++q) {
+    double s;
+    for (;;) {
+      const int p = v[k];
+      s = ((f[q] + double(q) * q) - (f[p] + double(p) * p)) / (2.0 * (q - p));
+      if (s <= z[k] && k > 0) {
+        --k;
+        continue;
+      }
+      break;
+    }
+    if (s <= z[k]) {  // k == 0 and the new parabola wins everywhere
+      v[0] = q;
+      z[1] = std::numeric_limits<double>::infinity();
+      continue;
+    }
+    ++k;
+    v[k] = q;
+    z[k] = s;
+    z[k + 1] = std::numeric_limits<double>::infinity();
+  }
+  k = 0;
+  for (int q = 0; q < n; ++q) {
+    while (z[k + 1] < q) ++k;
+    const double dq = q - v[k];
+    d[q] = dq * dq + f[v[k]];
+  }
+}
+
+// Squared EDT of a dense box (dims w x h x l, x fastest) where `object` is
+// non-zero; the box is assumed surrounded by background only if its outer
+// layer is empty (callers pad).
+std::vector<std::uint32_t> edt3d(const std::vector<std::uint8_t>& object, int w, int h, int l) {
+  const double inf = 1e20;
+  std::vector<double> g(object.size());
+  for (std::size_t i = 0; i < object.size(); ++i) g[i] = object[i] ? inf : 0.0;
+  const int n = std::max({w, h, l});
+  std::vector<double> f(n), d(n), z(n + 1);
+  std::vector<int> v(n);
+  const std::size_t sx = 1, sy = static_cast<std::size_t>(w), sz = sy * h;
+  auto pass = [&](int len, std::size_t stride, int na, std::size_t sa, int nb, std::size_t sb) {
+    for (int b = 0; b < nb; ++b)
+      for (int a = 0; a < na; ++a) {
+        const std::size_t base = a * sa + b * sb;
+        for (int q = 0; q < len; ++q) f[q] = g[base + q * stride];
+        edt1d(f.data(), len, d.data(), v.data(), z.data());
+        for (int q = 0; q < len; ++q) g[base + q * stride] = d[q];
+      }
+  };
+  pass(w, sx, h, sy, l, sz);
+  pass(h, sy, w, sx, l, sz);
+  pass(l, sz, w, sx, h, sy);
+  std::vector<std::uint32_t> out(object.size());
+  for (std::size_t i = 0; i < g.size(); ++i)
+    out[i] = g[i] >= 1e19 ? std::numeric_limits<std::uint32_t>::max()
+                          : static_cast<std::uint32_t>(std::lround(g[i]));
+  return out;
+}
+
+// --- the thinning engine on a grid padded by one empty voxel ---
+enum Flag : std::uint8_t {
+  kCand = 1,    // simple and not in K (this iteration)
+  kSel = 2,     // selected into Y by a critical clique (this iteration)
+  kKeep = 4,    // in K: anchors and accumulated isthmuses
+  kListed = 8,  // in the border list
+  kAnchor = 16, // given by the caller: never removed
+};
+
+class Engine {
+ public:
+  Engine(const VoxelGrid& grid, const ThinningOptions& opts)
+      : opts_(opts), tables_(TopologyTables::instance()) {
+    w_ = grid.nx() + 2;
+    h_ = grid.ny() + 2;
+    l_ = grid.nz() + 2;
+    sy_ = w_;
+    sz_ = static_cast<std::ptrdiff_t>(w_) * h_;
+    const std::size_t n = static_cast<std::size_t>(w_) * h_ * l_;
+    obj_.assign(n, 0);
+    flags_.assign(n, 0);
+    for (int z = 0; z < grid.nz(); ++z)
+      for (int y = 0; y < grid.ny(); ++y)
+        for (int x = 0; x < grid.nx(); ++x)
+          if (grid.at(x, y, z)) obj_[inner(x, y, z)] = 1;
+    for (int dz = -1; dz <= 1; ++dz)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx)
+          if (dx || dy || dz) off_[neighbourBit(dx, dy, dz)] = dx + dy * sy_ + dz * sz_;
+    if (opts_.selection == SelectionRule::MaxDistance) dist_ = edt3d(obj_, w_, h_, l_);
+    if (opts_.persistence > 0) birth_.assign(n, 0);
+    threads_ = opts_.threads > 0 ? opts_.threads
+                                 : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  }
+
+  std::size_t inner(int x, int y, int z) const {
+    return static_cast<std::size_t>(x + 1) +
+           static_cast<std::size_t>(w_) * (static_cast<std::size_t>(y + 1) +
+                                           static_cast<std::size_t>(h_) * (z + 1));
+  }
+
+  void anchor(std::size_t i) { flags_[i] |= kKeep | kAnchor; }
+
+  ThinningResult run() {
+    ThinningResult res;
+    buildList();
+    std::vector<std::vector<std::size_t>> per_thread(threads_);
+    std::vector<std::size_t> cand, removed;
+    for (int iter = 1;; ++iter) {
+      res.iterations = iter;
+      phaseA(iter, per_thread, cand);
+      for (int d = 2; d >= 0; --d) cliquePass(d, cand, per_thread);
+      removed.clear();
+      for (std::size_t v : cand)
+        if (!(flags_[v] & kSel)) removed.push_back(v);
+      for (std::size_t v : removed) obj_[v] = 0;
+      res.removed += removed.size();
+      if (removed.empty() || (opts_.max_iterations > 0 && iter >= opts_.max_iterations)) break;
+      updateList(removed);
+    }
+    if (opts_.strict_thinness) res.leftovers = removeLeftovers();
+    return res;
+  }
+
+  void writeBack(VoxelGrid& grid) const {
+    for (int z = 0; z < grid.nz(); ++z)
+      for (int y = 0; y < grid.ny(); ++y)
+        for (int x = 0; x < grid.nx(); ++x) grid.set(x, y, z, obj_[inner(x, y, z)]);
+  }
+
+ private:
+  std::uint32_t mask(std::size_t v) const {
+    std::uint32_t m = 0;
+    for (int b = 0; b < 26; ++b) m |= static_cast<std::uint32_t>(obj_[v + off_[b]]) << b;
+    return m;
+  }
+
+  // Sequential removal of the simple voxels that are neither ending points
+  // nor anchors; deterministic (raster order, repeated until stable).
+  std::size_t removeLeftovers() {
+    std::vector<std::size_t> skel;
+    for (std::size_t v = 0; v < obj_.size(); ++v)
+      if (obj_[v] && !(flags_[v] & kAnchor)) skel.push_back(v);
+    std::size_t removed = 0;
+    for (bool changed = true; changed;) {
+      changed = false;
+      for (std::size_t v : skel) {
+        if (!obj_[v]) continue;
+        const std::uint32_t m = mask(v);
+        if ((m & (m - 1)) != 0 && tables_.simple(m)) {  // more than one neighbour
+          obj_[v] = 0;
+          ++removed;
+          changed = true;
+        }
+      }
+    }
+    return removed;
+  }
+
+  bool border(std::size_t v) const {
+    return !obj_[v - 1] || !obj_[v + 1] || !obj_[v - sy_] || !obj_[v + sy_] || !obj_[v - sz_] ||
+           !obj_[v + sz_];
+  }
+
+  // Interior voxels are never simple (T6b = 0) and never isthmuses (T26 = 1),
+  // so only the voxels with a background face neighbour are examined; voxels
+  // in K never change again and leave the list.
+  void buildList() {
+    list_.clear();
+    for (std::size_t v = 0; v < obj_.size(); ++v)
+      if (obj_[v] && !(flags_[v] & kKeep) && border(v)) {
+        list_.push_back(v);
+        flags_[v] |= kListed;
+      }
+  }
+
+  void updateList(const std::vector<std::size_t>& removed) {
+    std::vector<std::size_t> added;
+    const std::ptrdiff_t face[6] = {-1, 1, -sy_, sy_, -sz_, sz_};
+    for (std::size_t r : removed)
+      for (std::ptrdiff_t o : face) {
+        const std::size_t q = r + o;
+        if (obj_[q] && !(flags_[q] & (kListed | kKeep))) {
+          flags_[q] |= kListed;
+          added.push_back(q);
+        }
+      }
+    std::sort(added.begin(), added.end());
+    std::vector<std::size_t> kept;
+    kept.reserve(list_.size() + added.size());
+    for (std::size_t v : list_) {
+      if (obj_[v] && !(flags_[v] & kKeep)) {
+        kept.push_back(v);
+      } else {
+        flags_[v] &= static_cast<std::uint8_t>(~kListed);
+      }
+    }
+    list_.clear();
+    std::merge(kept.begin(), kept.end(), added.begin(), added.end(), std::back_inserter(list_));
+  }
+
+  // Phase A: accumulate the isthmuses into K, mark the candidates.
+  void phaseA(int iter, std::vector<std::vector<std::size_t>>& per_thread,
+              std::vector<std::size_t>& cand) {
+    for (auto& p : per_thread) p.clear();
+    parallelChunks(list_.size(), threads_, [&](int t, std::size_t a, std::size_t b) {
+      auto& out = per_thread[t];
+      for (std::size_t k = a; k < b; ++k) {
+        const std::size_t v = list_[k];
+        const std::uint32_t m = mask(v);
+        std::uint8_t f = flags_[v] & static_cast<std::uint8_t>(~(kCand | kSel));
+        if (tables_.curveIsthmus(m)) {
+          if (opts_.persistence <= 0) {
+            f |= kKeep;
+          } else {
+            if (birth_[v] == 0) birth_[v] = iter;
+            if (iter - birth_[v] >= opts_.persistence) f |= kKeep;
+          }
+        } else if (!(f & kKeep) && tables_.simple(m)) {
+          f |= kCand;
+          out.push_back(v);
+        }
+        flags_[v] = f;
+      }
+    });
+    cand.clear();
+    for (const auto& p : per_thread) cand.insert(cand.end(), p.begin(), p.end());
+  }
+
+  bool isFree(std::size_t v) const { return (flags_[v] & (kCand | kSel)) == kCand; }
+
+  std::size_t select(const std::size_t* c, int n) const {
+    std::size_t best = c[0];
+    for (int i = 1; i < n; ++i) {
+      if (opts_.selection == SelectionRule::MaxDistance) {
+        if (dist_[c[i]] > dist_[best] || (dist_[c[i]] == dist_[best] && c[i] < best)) best = c[i];
+      } else if (c[i] < best) {
+        best = c[i];
+      }
+    }
+    return best;
+  }
+
+  // One pass of phase B over the d-cliques made only of free candidates;
+  // the selected voxels join Y after the pass (order-independent).
+  void cliquePass(int d, const std::vector<std::size_t>& cand,
+                  std::vector<std::vector<std::size_t>>& per_thread) {
+    for (auto& p : per_thread) p.clear();
+    const std::ptrdiff_t axis[3] = {1, sy_, sz_};
+    const auto& s2 = simple2D();
+    parallelChunks(cand.size(), threads_, [&](int t, std::size_t a, std::size_t b) {
+      auto& out = per_thread[t];
+      for (std::size_t k = a; k < b; ++k) {
+        const std::size_t c = cand[k];
+        if (!isFree(c)) continue;
+        if (d == 2) {
+          // 2-cliques {c, c + e}: critical iff the projection of the 2x3x3
+          // block on the face plane is not a 2D simple configuration.
+          for (int ax = 0; ax < 3; ++ax) {
+            const std::size_t q = c + axis[ax];
+            if (!obj_[q] || !isFree(q)) continue;
+            const std::ptrdiff_t u = axis[(ax + 1) % 3], v = axis[(ax + 2) % 3];
+            unsigned w = 0;
+            for (int j = -1; j <= 1; ++j)
+              for (int i = -1; i <= 1; ++i) {
+                if (!i && !j) continue;
+                const std::ptrdiff_t o = i * u + j * v;
+                if (obj_[c + o] | obj_[q + o]) w |= 1u << bit2(i, j);
+              }
+            if (!s2[w]) {
+              const std::size_t pair[2] = {c, q};
+              out.push_back(select(pair, 2));
+            }
+          }
+        } else if (d == 1) {
+          // 1-cliques: X ∩ the 4 voxels around an edge, with a diagonal
+          // pair; critical iff the 2x2 blocks before and after the edge are
+          // both empty or both not. Evaluated once, from its first voxel.
+          for (int ax = 0; ax < 3; ++ax) {
+            const std::ptrdiff_t e = axis[ax], u = axis[(ax + 1) % 3], v = axis[(ax + 2) % 3];
+            for (int iv = 0; iv <= 1; ++iv)
+              for (int iu = 0; iu <= 1; ++iu) {
+                const std::size_t p00 = c - iu * u - iv * v;
+                const std::size_t sq[4] = {p00, p00 + u, p00 + v, p00 + u + v};
+                if (!((obj_[sq[0]] && obj_[sq[3]]) || (obj_[sq[1]] && obj_[sq[2]]))) continue;
+                std::size_t members[4];
+                int n = 0;
+                bool ok = true;
+                for (std::size_t s : sq) {
+                  if (!obj_[s]) continue;
+                  if (!isFree(s) || s < c) {
+                    ok = false;
+                    break;
+                  }
+                  members[n++] = s;
+                }
+                if (!ok) continue;
+                bool before = false, after = false;
+                for (std::size_t s : sq) {
+                  before = before || obj_[s - e];
+                  after = after || obj_[s + e];
+                }
+                if (before == after) out.push_back(select(members, n));
+              }
+          }
+        } else {
+          // 0-cliques: X ∩ a 2x2x2 cube whose voxels meet only in its centre
+          // vertex (both layers occupied along every axis); always critical.
+          for (int iz = 0; iz <= 1; ++iz)
+            for (int iy = 0; iy <= 1; ++iy)
+              for (int ix = 0; ix <= 1; ++ix) {
+                const std::size_t p0 = c - ix * axis[0] - iy * axis[1] - iz * axis[2];
+                std::size_t members[8];
+                int n = 0;
+                unsigned lo = 0, hi = 0;  // per axis: bit set if that layer is occupied
+                bool ok = true;
+                for (int k = 0; k < 8 && ok; ++k) {
+                  const int bx = k & 1, by = (k >> 1) & 1, bz = k >> 2;
+                  const std::size_t s = p0 + bx * axis[0] + by * axis[1] + bz * axis[2];
+                  if (!obj_[s]) continue;
+                  if (!isFree(s) || s < c) ok = false;
+                  members[n++] = s;
+                  lo |= (bx ? 0u : 1u) | (by ? 0u : 2u) | (bz ? 0u : 4u);
+                  hi |= (bx ? 1u : 0u) | (by ? 2u : 0u) | (bz ? 4u : 0u);
+                }
+                if (ok && lo == 7u && hi == 7u) out.push_back(select(members, n));
+              }
+        }
+      }
+    });
+    for (const auto& p : per_thread)
+      for (std::size_t v : p) flags_[v] |= kSel;
+  }
+
+  ThinningOptions opts_;
+  const TopologyTables& tables_;
+  int w_ = 0, h_ = 0, l_ = 0;
+  std::ptrdiff_t sy_ = 0, sz_ = 0;
+  std::ptrdiff_t off_[26] = {};
+  int threads_ = 1;
+  std::vector<std::uint8_t> obj_, flags_;
+  std::vector<std::uint32_t> dist_;
+  std::vector<int> birth_;
+  std::vector<std::size_t> list_;
+};
+
+}  // namespace
+
+std::uint32_t neighbourhoodMask(const VoxelGrid& grid, int x, int y, int z) {
+  std::uint32_t m = 0;
+  for (int dz = -1; dz <= 1; ++dz)
+    for (int dy = -1; dy <= 1; ++dy)
+      for (int dx = -1; dx <= 1; ++dx)
+        if ((dx || dy || dz) && grid.get(x + dx, y + dy, z + dz))
+          m |= 1u << neighbourBit(dx, dy, dz);
+  return m;
+}
+
+std::vector<std::uint32_t> squaredDistanceToBackground(const VoxelGrid& grid) {
+  const int w = grid.nx() + 2, h = grid.ny() + 2, l = grid.nz() + 2;
+  std::vector<std::uint8_t> obj(static_cast<std::size_t>(w) * h * l, 0);
+  auto in = [&](int x, int y, int z) {
+    return static_cast<std::size_t>(x + 1) +
+           static_cast<std::size_t>(w) * (static_cast<std::size_t>(y + 1) +
+                                          static_cast<std::size_t>(h) * (z + 1));
+  };
+  for (int z = 0; z < grid.nz(); ++z)
+    for (int y = 0; y < grid.ny(); ++y)
+      for (int x = 0; x < grid.nx(); ++x) obj[in(x, y, z)] = grid.at(x, y, z) ? 1 : 0;
+  const std::vector<std::uint32_t> d = edt3d(obj, w, h, l);
+  std::vector<std::uint32_t> out(grid.size(), 0);
+  for (int z = 0; z < grid.nz(); ++z)
+    for (int y = 0; y < grid.ny(); ++y)
+      for (int x = 0; x < grid.nx(); ++x) out[grid.index(x, y, z)] = d[in(x, y, z)];
+  return out;
+}
+
+std::vector<Eigen::Vector3i> borderAnchors(const VoxelGrid& grid) {
+  std::vector<Eigen::Vector3i> anchors;
+  auto onBorder = [&](int x, int y, int z) {
+    return x == 0 || y == 0 || z == 0 || x == grid.nx() - 1 || y == grid.ny() - 1 ||
+           z == grid.nz() - 1;
+  };
+  std::vector<std::uint8_t> seen(grid.size(), 0);
+  for (std::size_t i = 0; i < grid.size(); ++i) {
+    if (!grid[i] || seen[i]) continue;
+    const Eigen::Vector3i s = grid.coords(i);
+    if (!onBorder(s.x(), s.y(), s.z())) continue;
+    // One 26-connected component of the border voxels (connectivity inside
+    // the border set itself).
+    std::vector<Eigen::Vector3i> comp{s};
+    seen[i] = 1;
+    for (std::size_t h = 0; h < comp.size(); ++h) {
+      const Eigen::Vector3i p = comp[h];
+      for (int dz = -1; dz <= 1; ++dz)
+        for (int dy = -1; dy <= 1; ++dy)
+          for (int dx = -1; dx <= 1; ++dx) {
+            const Eigen::Vector3i q = p + Eigen::Vector3i(dx, dy, dz);
+            if (!grid.contains(q) || !grid.at(q) || !onBorder(q.x(), q.y(), q.z())) continue;
+            const std::size_t qi = grid.index(q);
+            if (seen[qi]) continue;
+            seen[qi] = 1;
+            comp.push_back(q);
+          }
+    }
+    Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+    for (const auto& p : comp) centroid += p.cast<double>();
+    centroid /= static_cast<double>(comp.size());
+    const Eigen::Vector3i* best = nullptr;
+    double best_d = std::numeric_limits<double>::infinity();
+    std::size_t best_i = 0;
+    for (const auto& p : comp) {
+      const double d = (p.cast<double>() - centroid).squaredNorm();
+      const std::size_t pi = grid.index(p);
+      if (d < best_d - 1e-12 || (std::abs(d - best_d) <= 1e-12 && pi < best_i)) {
+        best_d = d;
+        best = &p;
+        best_i = pi;
+      }
+    }
+    anchors.push_back(*best);
+  }
+  return anchors;
+}
+
+ThinningResult thinACK3a(VoxelGrid& grid, const ThinningOptions& opts) {
+  Engine engine(grid, opts);
+  std::vector<Eigen::Vector3i> anchors;
+  for (const auto& a : opts.anchors)
+    if (grid.contains(a) && grid.at(a)) anchors.push_back(a);
+  if (opts.border_anchors) {
+    for (const auto& a : borderAnchors(grid)) anchors.push_back(a);
+  }
+  for (const auto& a : anchors) engine.anchor(engine.inner(a.x(), a.y(), a.z()));
+  ThinningResult res = engine.run();
+  engine.writeBack(grid);
+  res.anchors = std::move(anchors);
+  res.remaining = grid.count();
+  return res;
+}
+
+VoxelGrid skeletonize(const VoxelGrid& grid, const ThinningOptions& opts, ThinningResult* result) {
+  VoxelGrid out = grid;
+  ThinningResult r = thinACK3a(out, opts);
+  if (result) *result = std::move(r);
+  return out;
+}
+
+}  // namespace topopose::thinning
