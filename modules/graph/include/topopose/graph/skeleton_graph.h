@@ -1,0 +1,140 @@
+/** \file skeleton_graph.h
+ * \brief From a curvilinear skeleton to the data tree (ALGORITHMS.md section 3):
+ * a kind per skeleton voxel (classifySkeleton), the edge-weighted tree of
+ * ending points, junction clusters and runs of linking points (buildTree),
+ * with cycle breaking at the thinnest point of the shape and limb tips on
+ * the hull. Plain functions on VoxelGrid: see skeleton_graph_estimation.h for
+ * the PCL-style wrapper.
+ *
+ * The rules buildTree follows (what a user of the tree may rely on):
+ * - Only the largest 26-connected component of the skeleton is used (ties:
+ *   the one with the lowest voxel index); an empty skeleton gives an empty tree.
+ * - Vertices: each ending point (1 skeleton neighbour), each 26-connected
+ *   cluster of intersection points (more than 2 neighbours; position: the
+ *   cluster mean), each anchor voxel (a linking anchor splits its run), and
+ *   the single voxel of a one-voxel skeleton (kind Isolated). A closed curve
+ *   without any other vertex gets one vertex of kind Linking (its first voxel
+ *   in index order), so that the curve is a cycle.
+ * - Edges: one per run of linking points between two vertices, and one per
+ *   pair of vertices whose voxels touch directly. A run of a single linking
+ *   voxel whose two neighbours touch each other only closes a triangle of
+ *   mutually adjacent voxels (no tunnel) and is ignored.
+ * - Weight (world units): voxel_size x (L + n), where L is the length of the
+ *   polyline through the voxel centres of the run, from the vertex voxel at one
+ *   end to the vertex voxel at the other (steps of 1, sqrt 2, sqrt 3), and n
+ *   the number of the edge's ends that are ending points (each adds 1 voxel:
+ *   the ending voxel itself, ALGORITHMS.md section 3).
+ * - Anchors: the vertex holding an anchor voxel is flagged `anchor`, and its
+ *   edges are `infinite` (their weight is still the length above).
+ * - A vertex left with exactly two edges and no anchor (a kink of the curve
+ *   where a few voxels have 3 neighbours, or a junction whose third branch
+ *   was the stump of a cut cycle) is merged away: its two edges become one,
+ *   weights added (plus the distance between the two voxels where the runs
+ *   met the vertex).
+ * - Cycles (the edges minus the vertices plus one is the number of
+ *   independent cycles): with CyclePolicy::Abort the graph is returned as it
+ *   is with `has_cycle` set (the caller reports `skeleton_has_cycle`). With
+ *   CyclePolicy::Break (default) each independent cycle is cut once:
+ *   the cut edges are those left out of a maximum spanning tree keyed by the
+ *   edge's thickness (the smallest distance to the background of its inner
+ *   voxels, from the hull's Euclidean distance transform), so each cut edge is
+ *   the thinnest of the cycle it closes; it is cut at its thinnest inner voxel
+ *   (ties: the one nearest the middle of the run). Without a hull, the key is
+ *   the edge length (each cycle loses its longest edge) and the cut is at the
+ *   middle voxel. The cut voxel is removed; each half that keeps an inner
+ *   voxel ends in a new Ending vertex at the voxel next to the cut, weighted
+ *   by the same rule (its run from its old vertex to the new end, +1 voxel
+ *   for the new ending). An edge without inner voxels is simply removed.
+ *   `cycles_broken` counts the cuts, `cycle_cuts` holds the world position
+ *   of each cut voxel (for an edge without inner voxels: the middle of it).
+ * - Stumps (with a hull only, `prune_cut_stumps`): a half that hangs from a
+ *   junction and is no longer than `stump_factor` x the distance to the
+ *   background at that junction + 1 voxel never left the body part it grows
+ *   from (the hip side of a hand resting on the hip): it is removed, and the
+ *   junction, left with two edges, is merged away.
+ * - Limb tips (with a hull): for every ending vertex that is not an anchor,
+ *   from the ending voxel along the branch's last direction (from the run
+ *   voxel `tip_direction_voxels` back, or the far vertex when the run is
+ *   shorter, to the ending voxel) to where that ray leaves the hull (the
+ *   middle of the last step inside and the first step outside, steps of 0.1
+ *   voxel). Without a hull the tip is the skeleton end itself.
+ */
+#pragma once
+
+#include "topopose/common/tree.h"
+#include "topopose/common/voxel_grid.h"
+
+#include <Eigen/Core>
+
+#include <cstdint>
+#include <vector>
+
+namespace topopose::graph {
+
+/** \brief The kind of a skeleton voxel by its number of 26-neighbours in the
+ * skeleton: 0 isolated, 1 ending, 2 linking, more intersection. */
+enum class VoxelKind : std::uint8_t {
+  Empty = 0,         ///< not a skeleton voxel
+  Isolated = 1,      ///< no neighbour
+  Ending = 2,        ///< one neighbour
+  Linking = 3,       ///< two neighbours
+  Intersection = 4   ///< three or more
+};
+
+/** \brief "empty", "isolated", "ending", "linking", "intersection". */
+const char* toString(VoxelKind kind);
+
+/** \brief A kind per voxel of the grid (same index as the grid), Empty where
+ * the grid is empty. */
+std::vector<VoxelKind> classifySkeleton(const VoxelGrid& skeleton);
+
+/** \brief Number of occupied 26-neighbours of voxel v (outside the grid: empty). */
+int countNeighbours26(const VoxelGrid& grid, const Eigen::Vector3i& v);
+
+/** \brief Exact squared Euclidean distance, in voxel units squared, from the
+ * centre of every voxel to the centre of the nearest empty voxel (outside the
+ * grid counts as empty); 0 on empty voxels. Felzenszwalb and Huttenlocher,
+ * "Distance Transforms of Sampled Functions", Theory of Computing 8 (2012),
+ * separable 1D lower envelopes of parabolas. */
+std::vector<float> squaredDistanceToBackground(const VoxelGrid& grid);
+
+enum class CyclePolicy {
+  Break,  ///< cut each cycle at the thinnest point of the shape (default)
+  Abort   ///< keep the cycles and set has_cycle (the paper's behaviour)
+};
+
+struct TreeOptions {
+  /** \brief The hull the skeleton was thinned from, on the same lattice
+   * (same voxel size; its origin may differ by whole voxels). Optional: it
+   * gives limb tips and the thinnest point of each cycle. Not owned. */
+  const VoxelGrid* hull = nullptr;
+  /** \brief Anchor voxels, lattice coordinates of the skeleton grid (voxels
+   * that are not skeleton voxels are ignored). */
+  std::vector<Eigen::Vector3i> anchors;
+  CyclePolicy on_cycle = CyclePolicy::Break;
+  /** \brief Remove the short stump a cut leaves on a thick junction (hull only). */
+  bool prune_cut_stumps = true;
+  double stump_factor = 1.5;
+  /** \brief How far back along a branch its last direction is taken from. */
+  int tip_direction_voxels = 4;
+};
+
+/** \brief The data tree of a skeleton; see the file comment for the rules.
+ * Throws std::invalid_argument when the hull is not on the skeleton's lattice. */
+SkeletonTree buildTree(const VoxelGrid& skeleton, const TreeOptions& options = {});
+
+/** \brief Anchors for an incomplete model, when only the hull and the
+ * skeleton are known (not the acquisition box): the ending points of the
+ * skeleton that lie on a face of the hull's bounding box where the hull is
+ * cut flat, i.e. the 3x3 square around the ending point in that face is all
+ * hull (a limb that leaves the acquisition box; a skeleton end elsewhere sits
+ * a limb radius inside the limb's end, and a thin tip that reaches the box
+ * has no full square around it). In skeleton lattice coordinates; same
+ * lattice requirement as buildTree. */
+std::vector<Eigen::Vector3i> anchorsOnHullBox(const VoxelGrid& skeleton, const VoxelGrid& hull);
+
+/** \brief Lattice offset o such that skeleton voxel v is hull voxel v + o;
+ * throws std::invalid_argument when the grids are not on one lattice. */
+Eigen::Vector3i latticeOffset(const VoxelGrid& from, const VoxelGrid& to);
+
+}  // namespace topopose::graph

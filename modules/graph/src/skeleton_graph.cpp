@@ -1,0 +1,740 @@
+#include "topopose/graph/skeleton_graph.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <numeric>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+#include <utility>
+
+namespace topopose::graph {
+
+namespace {
+
+const std::array<Eigen::Vector3i, 26>& offsets26() {
+  static const std::array<Eigen::Vector3i, 26> offsets = [] {
+    std::array<Eigen::Vector3i, 26> o;
+    int n = 0;
+    for (int dz = -1; dz <= 1; ++dz)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx)
+          if (dx || dy || dz) o[static_cast<std::size_t>(n++)] = Eigen::Vector3i(dx, dy, dz);
+    return o;
+  }();
+  return offsets;
+}
+
+constexpr double kInfinity = std::numeric_limits<double>::infinity();
+
+// The 1D squared distance transform of Felzenszwalb and Huttenlocher (2012):
+// the lower envelope of the parabolas (q - p)^2 + f(p) over the samples p
+// with a finite f. d receives the envelope at every q (infinite if none).
+void distance1d(const std::vector<double>& f, std::vector<double>& d, std::vector<int>& v,
+                std::vector<double>& z) {
+  const int n = static_cast<int>(f.size());
+  int k = -1;
+  for (int q = 0; q < n; ++q) {
+    if (!std::isfinite(f[static_cast<std::size_t>(q)])) continue;
+    const double fq = f[static_cast<std::size_t>(q)] + static_cast<double>(q) * q;
+    double s = -kInfinity;
+    while (k >= 0) {
+      const int p = v[static_cast<std::size_t>(k)];
+      s = (fq - (f[static_cast<std::size_t>(p)] + static_cast<double>(p) * p)) / (2.0 * (q - p));
+      if (s > z[static_cast<std::size_t>(k)]) break;
+      --k;
+    }
+    if (k < 0) s = -kInfinity;
+    ++k;
+    v[static_cast<std::size_t>(k)] = q;
+    z[static_cast<std::size_t>(k)] = s;
+    z[static_cast<std::size_t>(k) + 1] = kInfinity;
+  }
+  if (k < 0) {
+    std::fill(d.begin(), d.end(), kInfinity);
+    return;
+  }
+  int j = 0;
+  for (int q = 0; q < n; ++q) {
+    while (z[static_cast<std::size_t>(j) + 1] < q) ++j;
+    const int p = v[static_cast<std::size_t>(j)];
+    d[static_cast<std::size_t>(q)] =
+        static_cast<double>(q - p) * (q - p) + f[static_cast<std::size_t>(p)];
+  }
+}
+
+double stepLength(const VoxelGrid& g, std::size_t i, std::size_t j) {
+  return (g.coords(i) - g.coords(j)).cast<double>().norm();
+}
+
+double polylineLength(const VoxelGrid& g, const std::vector<std::size_t>& path) {
+  double len = 0.0;
+  for (std::size_t i = 1; i < path.size(); ++i) len += stepLength(g, path[i - 1], path[i]);
+  return len;
+}
+
+bool adjacent26(const VoxelGrid& g, std::size_t i, std::size_t j) {
+  const Eigen::Vector3i d = (g.coords(i) - g.coords(j)).cwiseAbs();
+  return i != j && d.maxCoeff() <= 1;
+}
+
+// True for a path with inner voxels made of at most 3 distinct voxels that
+// are all mutually 26-adjacent (a 2x2x2 block: contractible).
+bool isTriangle(const VoxelGrid& g, const std::vector<std::size_t>& path) {
+  if (path.size() < 3) return false;
+  std::vector<std::size_t> distinct(path);
+  std::sort(distinct.begin(), distinct.end());
+  distinct.erase(std::unique(distinct.begin(), distinct.end()), distinct.end());
+  if (distinct.size() > 3) return false;
+  for (std::size_t i = 0; i < distinct.size(); ++i)
+    for (std::size_t j = i + 1; j < distinct.size(); ++j)
+      if (!adjacent26(g, distinct[i], distinct[j])) return false;
+  return true;
+}
+
+struct Node {
+  std::vector<std::size_t> voxels;  // skeleton grid indices
+  VertexKind kind = VertexKind::Ending;
+  bool anchor = false;
+  bool alive = true;
+};
+
+struct Arc {
+  int a = 0;
+  int b = 0;
+  std::vector<std::size_t> path;  // from a voxel of node a to a voxel of node b
+  bool alive = true;
+};
+
+// The working graph: nodes, arcs (a multigraph: loops and parallel arcs
+// are how cycles show) and, per node, its incident alive arcs.
+class Builder {
+ public:
+  Builder(const VoxelGrid& skeleton, const TreeOptions& options)
+      : skel_(skeleton), opt_(options) {}
+
+  SkeletonTree run();
+
+ private:
+  void selectComponent();
+  void makeNodes();
+  void makeArcs();
+  void walkRun(int n, std::size_t v, std::size_t u);
+  void makeClosedCurves();
+  void breakCycles();
+  void mergeDegreeTwo();
+  SkeletonTree output() const;
+  std::optional<Eigen::Vector3d> tipOf(int n) const;
+
+  int addNode(Node node) {
+    nodes_.push_back(std::move(node));
+    inc_.emplace_back();
+    const int id = static_cast<int>(nodes_.size()) - 1;
+    for (std::size_t v : nodes_.back().voxels) node_of_[v] = id;
+    return id;
+  }
+  int addArc(int a, int b, std::vector<std::size_t> path) {
+    arcs_.push_back(Arc{a, b, std::move(path), true});
+    const int id = static_cast<int>(arcs_.size()) - 1;
+    inc_[static_cast<std::size_t>(a)].push_back(id);
+    inc_[static_cast<std::size_t>(b)].push_back(id);  // a loop appears twice
+    return id;
+  }
+  void killArc(int e) {
+    Arc& arc = arcs_[static_cast<std::size_t>(e)];
+    if (!arc.alive) return;
+    arc.alive = false;
+    for (int n : {arc.a, arc.b}) {
+      auto& l = inc_[static_cast<std::size_t>(n)];
+      auto it = std::find(l.begin(), l.end(), e);
+      if (it != l.end()) l.erase(it);
+    }
+  }
+  int aliveNodes() const {
+    return static_cast<int>(
+        std::count_if(nodes_.begin(), nodes_.end(), [](const Node& n) { return n.alive; }));
+  }
+  int aliveArcs() const {
+    return static_cast<int>(
+        std::count_if(arcs_.begin(), arcs_.end(), [](const Arc& a) { return a.alive; }));
+  }
+  // Squared distance to the background at a skeleton voxel (0 off the hull).
+  double dt2(std::size_t skel_index) const {
+    const Eigen::Vector3i h = skel_.coords(skel_index) + offset_;
+    if (!hull_->contains(h)) return 0.0;
+    return static_cast<double>(hull_dt2_[hull_->index(h)]);
+  }
+  // The path of arc e oriented to start at node n.
+  std::vector<std::size_t> pathFrom(int e, int n) const {
+    const Arc& arc = arcs_[static_cast<std::size_t>(e)];
+    std::vector<std::size_t> p = arc.path;
+    if (arc.a != n) std::reverse(p.begin(), p.end());
+    return p;
+  }
+  Eigen::Vector3d nodePosition(const Node& n) const {
+    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+    for (std::size_t v : n.voxels) sum += skel_.toWorld(v);
+    return sum / static_cast<double>(n.voxels.size());
+  }
+
+  const VoxelGrid& skel_;
+  const TreeOptions& opt_;
+  const VoxelGrid* hull_ = nullptr;
+  Eigen::Vector3i offset_ = Eigen::Vector3i::Zero();
+  std::vector<float> hull_dt2_;
+
+  std::vector<VoxelKind> kinds_;
+  std::vector<std::size_t> comp_;     // voxels of the kept component, increasing index
+  std::vector<std::uint8_t> in_comp_;
+  std::vector<std::uint8_t> is_anchor_;
+  std::vector<int> node_of_;
+  std::vector<std::uint8_t> run_seen_;
+  std::vector<Node> nodes_;
+  std::vector<Arc> arcs_;
+  std::vector<std::vector<int>> inc_;
+  SkeletonTree tree_;
+};
+
+void Builder::selectComponent() {
+  const std::size_t n = skel_.size();
+  std::vector<int> label(n, -1);
+  std::vector<std::size_t> best, current, stack;
+  int next = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!skel_[i] || label[i] >= 0) continue;
+    current.clear();
+    stack.assign(1, i);
+    label[i] = next;
+    while (!stack.empty()) {
+      const std::size_t c = stack.back();
+      stack.pop_back();
+      current.push_back(c);
+      const Eigen::Vector3i p = skel_.coords(c);
+      for (const auto& o : offsets26()) {
+        const Eigen::Vector3i q = p + o;
+        if (!skel_.contains(q)) continue;
+        const std::size_t qi = skel_.index(q);
+        if (skel_[qi] && label[qi] < 0) {
+          label[qi] = next;
+          stack.push_back(qi);
+        }
+      }
+    }
+    if (current.size() > best.size()) best = current;
+    ++next;
+  }
+  std::sort(best.begin(), best.end());
+  comp_ = std::move(best);
+  in_comp_.assign(n, 0);
+  for (std::size_t v : comp_) in_comp_[v] = 1;
+}
+
+void Builder::makeNodes() {
+  node_of_.assign(skel_.size(), -1);
+  for (std::size_t v : comp_) {
+    if (node_of_[v] >= 0) continue;
+    const VoxelKind k = kinds_[v];
+    Node node;
+    if (k == VoxelKind::Intersection) {
+      // The 26-connected cluster of intersection points around v.
+      node.kind = VertexKind::Junction;
+      std::vector<std::size_t> stack{v};
+      node_of_[v] = -2;
+      while (!stack.empty()) {
+        const std::size_t c = stack.back();
+        stack.pop_back();
+        node.voxels.push_back(c);
+        const Eigen::Vector3i p = skel_.coords(c);
+        for (const auto& o : offsets26()) {
+          const Eigen::Vector3i q = p + o;
+          if (!skel_.contains(q)) continue;
+          const std::size_t qi = skel_.index(q);
+          if (in_comp_[qi] && kinds_[qi] == VoxelKind::Intersection && node_of_[qi] == -1) {
+            node_of_[qi] = -2;
+            stack.push_back(qi);
+          }
+        }
+      }
+      std::sort(node.voxels.begin(), node.voxels.end());
+    } else if (k == VoxelKind::Ending) {
+      node.kind = VertexKind::Ending;
+      node.voxels = {v};
+    } else if (k == VoxelKind::Isolated) {
+      node.kind = VertexKind::Isolated;
+      node.voxels = {v};
+    } else if (k == VoxelKind::Linking && is_anchor_[v]) {
+      node.kind = VertexKind::Linking;
+      node.voxels = {v};
+    } else {
+      continue;
+    }
+    for (std::size_t x : node.voxels) node.anchor = node.anchor || is_anchor_[x];
+    addNode(std::move(node));
+  }
+}
+
+void Builder::walkRun(int n, std::size_t v, std::size_t u) {
+  std::vector<std::size_t> path{v, u};
+  run_seen_[u] = 1;
+  std::size_t prev = v, cur = u;
+  for (;;) {
+    // cur is a linking voxel: exactly two neighbours, one of them prev.
+    std::size_t next = cur;
+    const Eigen::Vector3i p = skel_.coords(cur);
+    for (const auto& o : offsets26()) {
+      const Eigen::Vector3i q = p + o;
+      if (!skel_.contains(q)) continue;
+      const std::size_t qi = skel_.index(q);
+      if (in_comp_[qi] && qi != prev) {
+        next = qi;
+        break;
+      }
+    }
+    if (next == cur) return;  // cannot happen on a linking voxel
+    path.push_back(next);
+    if (node_of_[next] >= 0) {
+      // A run whose voxels (at most three) are all mutually adjacent closes a
+      // triangle: no tunnel, no edge (the vertices touch directly, or it is
+      // the same vertex).
+      if (isTriangle(skel_, path)) return;
+      addArc(n, node_of_[next], std::move(path));
+      return;
+    }
+    if (run_seen_[next]) return;  // cannot happen: runs start and end at vertices
+    run_seen_[next] = 1;
+    prev = cur;
+    cur = next;
+  }
+}
+
+void Builder::makeArcs() {
+  run_seen_.assign(skel_.size(), 0);
+  std::set<std::pair<int, int>> direct;
+  const int count = static_cast<int>(nodes_.size());
+  for (int n = 0; n < count; ++n) {
+    const std::vector<std::size_t> voxels = nodes_[static_cast<std::size_t>(n)].voxels;
+    for (std::size_t v : voxels) {
+      const Eigen::Vector3i p = skel_.coords(v);
+      for (const auto& o : offsets26()) {
+        const Eigen::Vector3i q = p + o;
+        if (!skel_.contains(q)) continue;
+        const std::size_t u = skel_.index(q);
+        if (!in_comp_[u]) continue;
+        const int m = node_of_[u];
+        if (m == n) continue;
+        if (m >= 0) {
+          if (n < m && direct.insert({n, m}).second) addArc(n, m, {v, u});
+        } else if (!run_seen_[u]) {
+          walkRun(n, v, u);
+        }
+      }
+    }
+  }
+}
+
+void Builder::makeClosedCurves() {
+  for (std::size_t s : comp_) {
+    if (node_of_[s] >= 0 || run_seen_[s]) continue;
+    // A closed curve of linking voxels without any vertex: one Linking vertex.
+    Node node;
+    node.kind = VertexKind::Linking;
+    node.voxels = {s};
+    const int id = addNode(std::move(node));
+    std::size_t first = s;
+    const Eigen::Vector3i p = skel_.coords(s);
+    for (const auto& o : offsets26()) {
+      const Eigen::Vector3i q = p + o;
+      if (skel_.contains(q) && in_comp_[skel_.index(q)]) {
+        first = skel_.index(q);
+        break;
+      }
+    }
+    if (first == s) continue;
+    const std::size_t arcs_before = arcs_.size();
+    walkRun(id, s, first);
+    if (arcs_.size() == arcs_before) {
+      // Three mutually adjacent voxels: contractible, one voxel stands for it.
+      nodes_[static_cast<std::size_t>(id)].kind = VertexKind::Isolated;
+      for (std::size_t v : comp_) run_seen_[v] = 1;
+    }
+  }
+}
+
+void Builder::breakCycles() {
+  const int rank = aliveArcs() - aliveNodes() + 1;
+  if (rank <= 0) return;
+  if (opt_.on_cycle == CyclePolicy::Abort) {
+    tree_.has_cycle = true;
+    return;
+  }
+  // Keys: the thickness of an arc (smallest distance to the background of its
+  // inner voxels), or minus its length without a hull.
+  const std::size_t narcs = arcs_.size();
+  std::vector<double> key(narcs, 0.0);
+  for (std::size_t e = 0; e < narcs; ++e) {
+    const Arc& arc = arcs_[e];
+    if (!arc.alive) continue;
+    if (hull_) {
+      double k = kInfinity;
+      for (std::size_t i = 1; i + 1 < arc.path.size(); ++i) k = std::min(k, dt2(arc.path[i]));
+      if (arc.path.size() <= 2) k = std::min(dt2(arc.path.front()), dt2(arc.path.back()));
+      key[e] = k;
+    } else {
+      key[e] = -polylineLength(skel_, arc.path);
+    }
+  }
+  std::vector<int> order;
+  for (std::size_t e = 0; e < narcs; ++e)
+    if (arcs_[e].alive) order.push_back(static_cast<int>(e));
+  std::stable_sort(order.begin(), order.end(), [&](int x, int y) {
+    return key[static_cast<std::size_t>(x)] > key[static_cast<std::size_t>(y)];
+  });
+  // Maximum spanning tree (Kruskal): an arc left out is the thinnest arc of
+  // the cycle it closes with the tree.
+  std::vector<int> parent(nodes_.size());
+  std::iota(parent.begin(), parent.end(), 0);
+  auto find = [&](int x) {
+    while (parent[static_cast<std::size_t>(x)] != x) {
+      parent[static_cast<std::size_t>(x)] =
+          parent[static_cast<std::size_t>(parent[static_cast<std::size_t>(x)])];
+      x = parent[static_cast<std::size_t>(x)];
+    }
+    return x;
+  };
+  std::vector<int> cuts;
+  for (int e : order) {
+    const int ra = find(arcs_[static_cast<std::size_t>(e)].a);
+    const int rb = find(arcs_[static_cast<std::size_t>(e)].b);
+    if (ra == rb) {
+      cuts.push_back(e);
+    } else {
+      parent[static_cast<std::size_t>(ra)] = rb;
+    }
+  }
+  std::sort(cuts.begin(), cuts.end());
+
+  struct Half {
+    int arc;
+    int root;
+    int end_node;
+  };
+  std::vector<Half> halves;
+  for (int e : cuts) {
+    const Arc arc = arcs_[static_cast<std::size_t>(e)];  // copy: arcs_ grows below
+    killArc(e);
+    ++tree_.cycles_broken;
+    const std::vector<std::size_t>& p = arc.path;
+    const std::size_t last = p.size() - 1;
+    if (p.size() <= 2) {
+      tree_.cycle_cuts.push_back(0.5 * (skel_.toWorld(p.front()) + skel_.toWorld(p.back())));
+      continue;
+    }
+    // The cut voxel: the thinnest inner voxel, nearest the middle on ties.
+    std::size_t m = p.size() / 2;
+    if (hull_) {
+      double best = kInfinity, best_off = kInfinity;
+      const double mid = 0.5 * static_cast<double>(last);
+      for (std::size_t i = 1; i < last; ++i) {
+        const double d = dt2(p[i]);
+        const double off = std::abs(static_cast<double>(i) - mid);
+        if (d < best || (d == best && off < best_off)) {
+          best = d;
+          best_off = off;
+          m = i;
+        }
+      }
+    }
+    tree_.cycle_cuts.push_back(skel_.toWorld(p[m]));
+    if (m >= 2) {
+      Node end;
+      end.kind = VertexKind::Ending;
+      end.voxels = {p[m - 1]};
+      const int id = addNode(std::move(end));
+      const int h = addArc(arc.a, id, std::vector<std::size_t>(p.begin(), p.begin() + static_cast<long>(m)));
+      halves.push_back({h, arc.a, id});
+    }
+    if (m + 2 <= last) {
+      Node end;
+      end.kind = VertexKind::Ending;
+      end.voxels = {p[m + 1]};
+      const int id = addNode(std::move(end));
+      std::vector<std::size_t> q(p.begin() + static_cast<long>(m) + 1, p.end());
+      std::reverse(q.begin(), q.end());
+      const int h = addArc(arc.b, id, std::move(q));
+      halves.push_back({h, arc.b, id});
+    }
+  }
+  if (!hull_ || !opt_.prune_cut_stumps) return;
+  for (const Half& h : halves) {
+    const Node& root = nodes_[static_cast<std::size_t>(h.root)];
+    if (root.kind != VertexKind::Junction || root.anchor) continue;
+    double r2 = 0.0;
+    for (std::size_t v : root.voxels) r2 = std::max(r2, dt2(v));
+    const double len = polylineLength(skel_, arcs_[static_cast<std::size_t>(h.arc)].path);
+    if (len <= opt_.stump_factor * std::sqrt(r2) + 1.0) {
+      killArc(h.arc);
+      nodes_[static_cast<std::size_t>(h.end_node)].alive = false;
+    }
+  }
+}
+
+void Builder::mergeDegreeTwo() {
+  bool changed = true;
+  while (changed) {
+    changed = false;
+    for (std::size_t n = 0; n < nodes_.size(); ++n) {
+      Node& node = nodes_[n];
+      if (!node.alive || node.anchor) continue;
+      const auto& l = inc_[n];
+      if (node.kind == VertexKind::Junction && l.size() == 1 && !tree_.has_cycle) {
+        node.kind = VertexKind::Ending;  // a junction whose other branches were stumps
+        continue;
+      }
+      if (l.size() != 2 || l[0] == l[1]) continue;
+      if (node.kind != VertexKind::Junction && node.kind != VertexKind::Linking) continue;
+      const int e1 = l[0], e2 = l[1];
+      const int self = static_cast<int>(n);
+      const Arc& a1 = arcs_[static_cast<std::size_t>(e1)];
+      const Arc& a2 = arcs_[static_cast<std::size_t>(e2)];
+      const int x = a1.a == self ? a1.b : a1.a;
+      const int y = a2.a == self ? a2.b : a2.a;
+      std::vector<std::size_t> p1 = pathFrom(e1, self);
+      std::reverse(p1.begin(), p1.end());  // now x ... n
+      const std::vector<std::size_t> p2 = pathFrom(e2, self);  // n ... y
+      std::vector<std::size_t> path = p1;
+      path.insert(path.end(), p2.begin() + (p1.back() == p2.front() ? 1 : 0), p2.end());
+      killArc(e1);
+      killArc(e2);
+      node.alive = false;
+      addArc(x, y, std::move(path));
+      changed = true;
+    }
+  }
+}
+
+std::optional<Eigen::Vector3d> Builder::tipOf(int n) const {
+  const Node& node = nodes_[static_cast<std::size_t>(n)];
+  const Eigen::Vector3d end_world = skel_.toWorld(node.voxels.front());
+  if (!hull_) return end_world;
+  const auto& l = inc_[static_cast<std::size_t>(n)];
+  if (l.size() != 1) return end_world;
+  const std::vector<std::size_t> p = pathFrom(l[0], n);
+  const Eigen::Vector3d e = skel_.coords(p.front()).cast<double>();
+  Eigen::Vector3d back;
+  const std::size_t k = static_cast<std::size_t>(std::max(1, opt_.tip_direction_voxels));
+  if (p.size() - 1 > k) {
+    back = skel_.coords(p[k]).cast<double>();
+  } else {
+    const Arc& arc = arcs_[static_cast<std::size_t>(l[0])];
+    const Node& far = nodes_[static_cast<std::size_t>(arc.a == n ? arc.b : arc.a)];
+    back = (nodePosition(far) - skel_.origin()) / skel_.voxelSize();
+  }
+  Eigen::Vector3d d = e - back;
+  if (d.norm() < 1e-9) return end_world;
+  d.normalize();
+  const Eigen::Vector3d q0 = e + offset_.cast<double>();  // hull lattice coordinates
+  auto inside = [&](const Eigen::Vector3d& q) {
+    const Eigen::Vector3i v(static_cast<int>(std::lround(q.x())), static_cast<int>(std::lround(q.y())),
+                            static_cast<int>(std::lround(q.z())));
+    return hull_->contains(v) && hull_->at(v) != 0;
+  };
+  if (!inside(q0)) return end_world;
+  const double step = 0.1;
+  const double t_max = static_cast<double>(hull_->dims().sum());
+  double t = 0.0;
+  while (t < t_max && inside(q0 + (t + step) * d)) t += step;
+  const Eigen::Vector3d q = q0 + (t + 0.5 * step) * d;
+  return hull_->origin() + hull_->voxelSize() * q;
+}
+
+SkeletonTree Builder::output() const {
+  SkeletonTree out;
+  out.cycles_broken = tree_.cycles_broken;
+  out.cycle_cuts = tree_.cycle_cuts;
+  out.has_cycle = tree_.has_cycle;
+  std::vector<int> id(nodes_.size(), -1);
+  for (std::size_t n = 0; n < nodes_.size(); ++n) {
+    const Node& node = nodes_[n];
+    if (!node.alive) continue;
+    TreeVertex v;
+    v.id = static_cast<int>(out.vertices.size());
+    id[n] = v.id;
+    v.position = nodePosition(node);
+    v.kind = node.kind;
+    v.anchor = node.anchor;
+    if (node.kind == VertexKind::Ending && !node.anchor) v.tip = tipOf(static_cast<int>(n));
+    out.vertices.push_back(v);
+  }
+  for (const Arc& arc : arcs_) {
+    if (!arc.alive) continue;
+    const Node& a = nodes_[static_cast<std::size_t>(arc.a)];
+    const Node& b = nodes_[static_cast<std::size_t>(arc.b)];
+    TreeEdge e;
+    e.a = id[static_cast<std::size_t>(arc.a)];
+    e.b = id[static_cast<std::size_t>(arc.b)];
+    const double ends = (a.kind == VertexKind::Ending ? 1.0 : 0.0) +
+                        (b.kind == VertexKind::Ending ? 1.0 : 0.0);
+    e.weight = skel_.voxelSize() * (polylineLength(skel_, arc.path) + ends);
+    e.infinite = a.anchor || b.anchor;
+    out.edges.push_back(e);
+  }
+  return out;
+}
+
+SkeletonTree Builder::run() {
+  if (opt_.hull) {
+    hull_ = opt_.hull;
+    offset_ = latticeOffset(skel_, *hull_);
+    hull_dt2_ = squaredDistanceToBackground(*hull_);
+  }
+  kinds_ = classifySkeleton(skel_);
+  selectComponent();
+  if (comp_.empty()) return {};
+  is_anchor_.assign(skel_.size(), 0);
+  for (const Eigen::Vector3i& a : opt_.anchors)
+    if (skel_.contains(a) && in_comp_[skel_.index(a)]) is_anchor_[skel_.index(a)] = 1;
+  makeNodes();
+  makeArcs();
+  makeClosedCurves();
+  breakCycles();
+  mergeDegreeTwo();
+  return output();
+}
+
+}  // namespace
+
+const char* toString(VoxelKind kind) {
+  switch (kind) {
+    case VoxelKind::Empty: return "empty";
+    case VoxelKind::Isolated: return "isolated";
+    case VoxelKind::Ending: return "ending";
+    case VoxelKind::Linking: return "linking";
+    case VoxelKind::Intersection: return "intersection";
+  }
+  return "empty";
+}
+
+int countNeighbours26(const VoxelGrid& grid, const Eigen::Vector3i& v) {
+  int n = 0;
+  for (const auto& o : offsets26()) {
+    const Eigen::Vector3i q = v + o;
+    if (grid.get(q.x(), q.y(), q.z())) ++n;
+  }
+  return n;
+}
+
+std::vector<VoxelKind> classifySkeleton(const VoxelGrid& skeleton) {
+  std::vector<VoxelKind> kinds(skeleton.size(), VoxelKind::Empty);
+  for (std::size_t i = 0; i < skeleton.size(); ++i) {
+    if (!skeleton[i]) continue;
+    const int n = countNeighbours26(skeleton, skeleton.coords(i));
+    kinds[i] = n == 0   ? VoxelKind::Isolated
+               : n == 1 ? VoxelKind::Ending
+               : n == 2 ? VoxelKind::Linking
+                        : VoxelKind::Intersection;
+  }
+  return kinds;
+}
+
+std::vector<float> squaredDistanceToBackground(const VoxelGrid& grid) {
+  // Work on the grid padded by one empty layer, so that outside is background.
+  const int nx = grid.nx() + 2, ny = grid.ny() + 2, nz = grid.nz() + 2;
+  const std::size_t sx = 1, sy = static_cast<std::size_t>(nx),
+                    sz = static_cast<std::size_t>(nx) * static_cast<std::size_t>(ny);
+  std::vector<double> g(sz * static_cast<std::size_t>(nz), 0.0);
+  for (int z = 0; z < grid.nz(); ++z)
+    for (int y = 0; y < grid.ny(); ++y)
+      for (int x = 0; x < grid.nx(); ++x)
+        if (grid.at(x, y, z))
+          g[(x + 1) * sx + (y + 1) * sy + (z + 1) * sz] = kInfinity;
+  const int nmax = std::max({nx, ny, nz});
+  std::vector<double> f, d;
+  std::vector<int> v(static_cast<std::size_t>(nmax));
+  std::vector<double> zz(static_cast<std::size_t>(nmax) + 1);
+  auto pass = [&](int n, std::size_t stride, int n1, std::size_t s1, int n2, std::size_t s2) {
+    f.resize(static_cast<std::size_t>(n));
+    d.resize(static_cast<std::size_t>(n));
+    for (int j = 0; j < n2; ++j)
+      for (int i = 0; i < n1; ++i) {
+        const std::size_t base = static_cast<std::size_t>(i) * s1 + static_cast<std::size_t>(j) * s2;
+        for (int q = 0; q < n; ++q) f[static_cast<std::size_t>(q)] = g[base + static_cast<std::size_t>(q) * stride];
+        distance1d(f, d, v, zz);
+        for (int q = 0; q < n; ++q) g[base + static_cast<std::size_t>(q) * stride] = d[static_cast<std::size_t>(q)];
+      }
+  };
+  pass(nx, sx, ny, sy, nz, sz);
+  pass(ny, sy, nx, sx, nz, sz);
+  pass(nz, sz, nx, sx, ny, sy);
+  std::vector<float> out(grid.size(), 0.0f);
+  for (int z = 0; z < grid.nz(); ++z)
+    for (int y = 0; y < grid.ny(); ++y)
+      for (int x = 0; x < grid.nx(); ++x)
+        out[grid.index(x, y, z)] = static_cast<float>(g[(x + 1) * sx + (y + 1) * sy + (z + 1) * sz]);
+  return out;
+}
+
+Eigen::Vector3i latticeOffset(const VoxelGrid& from, const VoxelGrid& to) {
+  const double s = from.voxelSize();
+  if (std::abs(s - to.voxelSize()) > 1e-6 * s) {
+    std::ostringstream msg;
+    msg << "the hull's voxel size " << to.voxelSize() << " differs from the skeleton's " << s;
+    throw std::invalid_argument(msg.str());
+  }
+  const Eigen::Vector3d q = (from.origin() - to.origin()) / s;
+  Eigen::Vector3i o;
+  for (int i = 0; i < 3; ++i) {
+    o[i] = static_cast<int>(std::lround(q[i]));
+    if (std::abs(q[i] - o[i]) > 0.02) {
+      std::ostringstream msg;
+      msg << "the hull (origin " << to.origin().transpose() << ") and the skeleton (origin "
+          << from.origin().transpose() << ") are not on one lattice of voxel size " << s;
+      throw std::invalid_argument(msg.str());
+    }
+  }
+  return o;
+}
+
+std::vector<Eigen::Vector3i> anchorsOnHullBox(const VoxelGrid& skeleton, const VoxelGrid& hull) {
+  const Eigen::Vector3i off = latticeOffset(skeleton, hull);
+  Eigen::Vector3i lo = Eigen::Vector3i::Constant(std::numeric_limits<int>::max());
+  Eigen::Vector3i hi = Eigen::Vector3i::Constant(std::numeric_limits<int>::min());
+  for (std::size_t i = 0; i < hull.size(); ++i) {
+    if (!hull[i]) continue;
+    const Eigen::Vector3i c = hull.coords(i);
+    lo = lo.cwiseMin(c);
+    hi = hi.cwiseMax(c);
+  }
+  std::vector<Eigen::Vector3i> anchors;
+  if (lo.x() > hi.x()) return anchors;
+  const std::vector<VoxelKind> kinds = classifySkeleton(skeleton);
+  for (std::size_t i = 0; i < skeleton.size(); ++i) {
+    if (kinds[i] != VoxelKind::Ending) continue;
+    const Eigen::Vector3i v = skeleton.coords(i);
+    const Eigen::Vector3i h = v + off;
+    bool anchor = false;
+    for (int axis = 0; axis < 3 && !anchor; ++axis) {
+      if (h[axis] != lo[axis] && h[axis] != hi[axis]) continue;
+      const int u = (axis + 1) % 3, w = (axis + 2) % 3;
+      bool full = true;
+      for (int a = -1; a <= 1 && full; ++a)
+        for (int b = -1; b <= 1 && full; ++b) {
+          Eigen::Vector3i q = h;
+          q[u] += a;
+          q[w] += b;
+          full = hull.contains(q) && hull.at(q) != 0;
+        }
+      anchor = full;
+    }
+    if (anchor) anchors.push_back(v);
+  }
+  return anchors;
+}
+
+SkeletonTree buildTree(const VoxelGrid& skeleton, const TreeOptions& options) {
+  Builder builder(skeleton, options);
+  return builder.run();
+}
+
+}  // namespace topopose::graph

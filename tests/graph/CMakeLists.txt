@@ -1,0 +1,20 @@
+# Hand-made skeletons with known trees (fast, no other stage needed).
+topopose_add_test(test_skeleton_graph
+  SOURCES test_skeleton_graph.cpp
+  DEPS topopose::graph)
+
+# The `topopose tree` command on small volumes.
+if(TARGET topopose_io AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/test_cmd_tree.cpp)
+  topopose_add_test(test_cmd_tree
+    SOURCES test_cmd_tree.cpp
+    DEPS topopose::graph topopose::io)
+  add_dependencies(test_cmd_tree topopose)
+endif()
+
+# End to end on synthetic subjects: needs the synth, hull and thinning stages.
+if(TARGET topopose_synth AND TARGET topopose_hull AND TARGET topopose_thinning
+   AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/test_graph_synthetic.cpp)
+  topopose_add_test(test_graph_synthetic
+    SOURCES test_graph_synthetic.cpp
+    DEPS topopose::graph topopose::synth topopose::hull topopose::thinning)
+endif()

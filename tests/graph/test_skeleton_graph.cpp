@@ -1,0 +1,586 @@
+// Hand-made skeletons with known trees: voxel kinds, vertices (a junction
+// cluster is one vertex), weights by the documented rule, loops, anchors,
+// cycle breaking at the thinnest point, limb tips, and the PCL wrapper.
+#include "topopose/graph/skeleton_graph.h"
+#include "topopose/graph/skeleton_graph_estimation.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+#include <vector>
+
+namespace {
+
+using topopose::SkeletonTree;
+using topopose::TreeVertex;
+using topopose::VertexKind;
+using topopose::VoxelGrid;
+using namespace topopose::graph;
+using V3i = Eigen::Vector3i;
+using V3d = Eigen::Vector3d;
+
+constexpr double kS = 0.5;  // voxel size of the hand-made grids
+
+VoxelGrid grid(int n = 48) { return VoxelGrid(V3i::Constant(n), V3d(1.0, -2.0, 0.5), kS); }
+
+// A 26-connected digital segment from a to b (both included).
+void drawLine(VoxelGrid& g, const V3i& a, const V3i& b) {
+  const int n = (b - a).cwiseAbs().maxCoeff();
+  for (int i = 0; i <= n; ++i) {
+    const V3d p = a.cast<double>() + (n ? double(i) / n : 0.0) * (b - a).cast<double>();
+    g.set(V3i(int(std::lround(p.x())), int(std::lround(p.y())), int(std::lround(p.z()))), 1);
+  }
+}
+
+// Voxels within radius r of the segment a-b.
+void drawCapsule(VoxelGrid& g, const V3d& a, const V3d& b, double r) {
+  for (int z = 0; z < g.nz(); ++z)
+    for (int y = 0; y < g.ny(); ++y)
+      for (int x = 0; x < g.nx(); ++x) {
+        const V3d p(x, y, z);
+        const V3d ab = b - a;
+        const double t = std::clamp((p - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0);
+        if ((a + t * ab - p).norm() <= r) g.set(x, y, z, 1);
+      }
+}
+
+int countKind(const SkeletonTree& t, VertexKind k) {
+  return int(std::count_if(t.vertices.begin(), t.vertices.end(),
+                           [k](const TreeVertex& v) { return v.kind == k; }));
+}
+
+std::vector<double> sortedWeights(const SkeletonTree& t) {
+  std::vector<double> w;
+  for (const auto& e : t.edges) w.push_back(e.weight);
+  std::sort(w.begin(), w.end());
+  return w;
+}
+
+double totalWeight(const SkeletonTree& t) {
+  double s = 0;
+  for (const auto& e : t.edges) s += e.weight;
+  return s;
+}
+
+V3d world(const VoxelGrid& g, const V3i& v) { return g.toWorld(v); }
+
+TEST(ClassifySkeleton, KindsByNeighbourCount) {
+  VoxelGrid g = grid(16);
+  drawLine(g, V3i(2, 5, 5), V3i(8, 5, 5));   // a line...
+  drawLine(g, V3i(5, 6, 5), V3i(5, 10, 5));  // ... with a branch up from its middle
+  g.set(12, 12, 12, 1);                      // and an isolated voxel
+  const auto k = classifySkeleton(g);
+  EXPECT_EQ(k[g.index(2, 5, 5)], VoxelKind::Ending);
+  EXPECT_EQ(k[g.index(8, 5, 5)], VoxelKind::Ending);
+  EXPECT_EQ(k[g.index(5, 10, 5)], VoxelKind::Ending);
+  EXPECT_EQ(k[g.index(3, 5, 5)], VoxelKind::Linking);
+  EXPECT_EQ(k[g.index(5, 8, 5)], VoxelKind::Linking);
+  EXPECT_EQ(k[g.index(5, 5, 5)], VoxelKind::Intersection);  // (4,5) (6,5) (5,6)
+  EXPECT_EQ(k[g.index(4, 5, 5)], VoxelKind::Intersection);  // (3,5) (5,5) (5,6)
+  EXPECT_EQ(k[g.index(5, 6, 5)], VoxelKind::Intersection);  // (4,5) (5,5) (6,5) (5,7)
+  EXPECT_EQ(k[g.index(12, 12, 12)], VoxelKind::Isolated);
+  EXPECT_EQ(k[g.index(0, 0, 0)], VoxelKind::Empty);
+  EXPECT_EQ(countNeighbours26(g, V3i(5, 6, 5)), 4);
+  EXPECT_STREQ(toString(VoxelKind::Intersection), "intersection");
+}
+
+TEST(BuildTree, EmptySkeletonGivesEmptyTree) {
+  const SkeletonTree t = buildTree(grid(8));
+  EXPECT_TRUE(t.vertices.empty());
+  EXPECT_TRUE(t.edges.empty());
+  EXPECT_FALSE(t.has_cycle);
+}
+
+TEST(BuildTree, IsolatedVoxelIsAOneVertexTree) {
+  VoxelGrid g = grid(8);
+  g.set(3, 4, 5, 1);
+  const SkeletonTree t = buildTree(g);
+  ASSERT_EQ(t.vertices.size(), 1u);
+  EXPECT_EQ(t.vertices[0].kind, VertexKind::Isolated);
+  EXPECT_TRUE(t.vertices[0].position.isApprox(world(g, V3i(3, 4, 5))));
+  EXPECT_TRUE(t.edges.empty());
+  EXPECT_TRUE(t.isTree());
+}
+
+TEST(BuildTree, StraightLineIsOneEdgeOfItsLengthPlusOneVoxelPerEnd) {
+  VoxelGrid g = grid(16);
+  drawLine(g, V3i(2, 3, 4), V3i(11, 3, 4));  // 10 voxels, 9 steps
+  const SkeletonTree t = buildTree(g);
+  ASSERT_EQ(t.vertices.size(), 2u);
+  ASSERT_EQ(t.edges.size(), 1u);
+  EXPECT_EQ(countKind(t, VertexKind::Ending), 2);
+  EXPECT_NEAR(t.edges[0].weight, kS * (9 + 2), 1e-12);
+  EXPECT_FALSE(t.edges[0].infinite);
+  EXPECT_TRUE(t.isTree());
+  EXPECT_EQ(t.cycles_broken, 0);
+  // Without a hull the tip is the skeleton end itself.
+  for (const auto& v : t.vertices) {
+    ASSERT_TRUE(v.tip.has_value());
+    EXPECT_TRUE(v.tip->isApprox(v.position));
+  }
+}
+
+TEST(BuildTree, DiagonalStepsCountSqrt2AndSqrt3) {
+  VoxelGrid g = grid(16);
+  const std::vector<V3i> path = {{2, 2, 2}, {3, 3, 2}, {4, 4, 3}, {5, 4, 3}, {6, 5, 4}};
+  for (const auto& p : path) g.set(p, 1);
+  const SkeletonTree t = buildTree(g);
+  ASSERT_EQ(t.edges.size(), 1u);
+  const double len = std::sqrt(2.0) + std::sqrt(3.0) + 1.0 + std::sqrt(3.0);
+  EXPECT_NEAR(t.edges[0].weight, kS * (len + 2), 1e-12);
+}
+
+TEST(BuildTree, TwoAdjacentVoxelsAreTwoEndingsAndOneEdge) {
+  VoxelGrid g = grid(8);
+  g.set(2, 2, 2, 1);
+  g.set(3, 3, 3, 1);
+  const SkeletonTree t = buildTree(g);
+  ASSERT_EQ(t.vertices.size(), 2u);
+  ASSERT_EQ(t.edges.size(), 1u);
+  EXPECT_NEAR(t.edges[0].weight, kS * (std::sqrt(3.0) + 2), 1e-12);
+}
+
+TEST(BuildTree, JunctionClusterOfSeveralVoxelsIsOneVertexAtItsMean) {
+  // A T: the line y = 10, x = 5..15 and a branch x = 10, y = 11..16. The
+  // intersection points are (9,10) (10,10) (11,10) (10,11): one cluster.
+  VoxelGrid g = grid(24);
+  drawLine(g, V3i(5, 10, 7), V3i(15, 10, 7));
+  drawLine(g, V3i(10, 11, 7), V3i(10, 16, 7));
+  const SkeletonTree t = buildTree(g);
+  ASSERT_EQ(t.vertices.size(), 4u);
+  ASSERT_EQ(t.edges.size(), 3u);
+  EXPECT_EQ(countKind(t, VertexKind::Ending), 3);
+  ASSERT_EQ(countKind(t, VertexKind::Junction), 1);
+  const auto j = std::find_if(t.vertices.begin(), t.vertices.end(),
+                              [](const TreeVertex& v) { return v.kind == VertexKind::Junction; });
+  const V3d mean = (world(g, {9, 10, 7}) + world(g, {10, 10, 7}) + world(g, {11, 10, 7}) +
+                    world(g, {10, 11, 7})) / 4.0;
+  EXPECT_TRUE(j->position.isApprox(mean, 1e-12));
+  EXPECT_FALSE(j->tip.has_value());
+  // Runs measured from the cluster voxel they leave: (9,10)->(5,10) 4 steps,
+  // (11,10)->(15,10) 4, (10,11)->(10,16) 5; +1 voxel for each ending.
+  const std::vector<double> expected = {kS * 5, kS * 5, kS * 6};
+  const auto w = sortedWeights(t);
+  for (std::size_t i = 0; i < 3; ++i) EXPECT_NEAR(w[i], expected[i], 1e-12);
+  EXPECT_TRUE(t.isTree());
+}
+
+TEST(BuildTree, StarWithAShortArmHasAnEdgeWithoutLinkingVoxels) {
+  // Four diagonal arms in a plane from one intersection voxel; one of them is
+  // a single voxel, an ending touching the junction directly.
+  VoxelGrid g = grid(24);
+  const V3i c(12, 12, 12);
+  drawLine(g, c, c + 6 * V3i(1, 1, 0));
+  drawLine(g, c, c + 5 * V3i(-1, 1, 0));
+  drawLine(g, c, c + 4 * V3i(1, -1, 0));
+  g.set(c + V3i(-1, -1, 0), 1);
+  const SkeletonTree t = buildTree(g);
+  ASSERT_EQ(t.vertices.size(), 5u);
+  ASSERT_EQ(t.edges.size(), 4u);
+  EXPECT_EQ(countKind(t, VertexKind::Junction), 1);
+  EXPECT_EQ(countKind(t, VertexKind::Ending), 4);
+  const double r2 = std::sqrt(2.0);
+  const std::vector<double> expected = {kS * (r2 + 1), kS * (4 * r2 + 1), kS * (5 * r2 + 1),
+                                        kS * (6 * r2 + 1)};
+  const auto w = sortedWeights(t);
+  for (std::size_t i = 0; i < 4; ++i) EXPECT_NEAR(w[i], expected[i], 1e-12);
+}
+
+TEST(BuildTree, SixArmStarAndItsRotationGiveTheSameTree) {
+  VoxelGrid g = grid(32), r = grid(32);
+  const V3i c(15, 15, 15);
+  const std::vector<V3i> dirs = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
+  // Arms of length 5..10, with a bend so the star has no symmetry.
+  for (std::size_t i = 0; i < dirs.size(); ++i) {
+    const V3i a = c + 2 * dirs[i];
+    drawLine(g, c, a);
+    drawLine(g, a, a + int(3 + i) * dirs[i] + V3i(0, 0, 0) + 2 * dirs[(i + 2) % 6]);
+  }
+  // r: g rotated by 90 degrees about z, (x, y) -> (-y, x) around the centre.
+  for (std::size_t i = 0; i < g.size(); ++i)
+    if (g[i]) {
+      const V3i p = g.coords(i) - c;
+      r.set(c + V3i(-p.y(), p.x(), p.z()), 1);
+    }
+  const SkeletonTree a = buildTree(g), b = buildTree(r);
+  EXPECT_TRUE(a.isTree());
+  EXPECT_EQ(a.vertices.size(), b.vertices.size());
+  EXPECT_EQ(countKind(a, VertexKind::Ending), countKind(b, VertexKind::Ending));
+  EXPECT_EQ(countKind(a, VertexKind::Ending), 6);
+  const auto wa = sortedWeights(a), wb = sortedWeights(b);
+  ASSERT_EQ(wa.size(), wb.size());
+  for (std::size_t i = 0; i < wa.size(); ++i) EXPECT_NEAR(wa[i], wb[i], 1e-12);
+}
+
+TEST(BuildTree, OnlyTheLargestComponentIsUsed) {
+  VoxelGrid g = grid(24);
+  drawLine(g, V3i(2, 2, 2), V3i(20, 2, 2));
+  drawLine(g, V3i(2, 10, 2), V3i(6, 10, 2));
+  g.set(15, 15, 15, 1);
+  const SkeletonTree t = buildTree(g);
+  ASSERT_EQ(t.edges.size(), 1u);
+  EXPECT_NEAR(t.edges[0].weight, kS * (18 + 2), 1e-12);
+}
+
+// A thin square ring of side n in the plane z = c.z(), corner c, without its
+// four corner voxels (a corner voxel would give its two neighbours a third
+// neighbour each: a thinned curve has none). 4(n-1) voxels, length 4(n-2) + 4 sqrt 2.
+void drawRing(VoxelGrid& g, const V3i& c, int n) {
+  drawLine(g, c + V3i(1, 0, 0), c + V3i(n - 1, 0, 0));
+  drawLine(g, c + V3i(n, 1, 0), c + V3i(n, n - 1, 0));
+  drawLine(g, c + V3i(n - 1, n, 0), c + V3i(1, n, 0));
+  drawLine(g, c + V3i(0, n - 1, 0), c + V3i(0, 1, 0));
+}
+
+TEST(BuildTree, ClosedCurveIsACycle) {
+  VoxelGrid g = grid(24);
+  drawRing(g, V3i(4, 4, 8), 12);
+  TreeOptions o;
+  o.on_cycle = CyclePolicy::Abort;
+  const SkeletonTree t = buildTree(g, o);
+  EXPECT_TRUE(t.has_cycle);
+  EXPECT_FALSE(t.isTree());
+  ASSERT_EQ(t.vertices.size(), 1u);
+  EXPECT_EQ(t.vertices[0].kind, VertexKind::Linking);
+  ASSERT_EQ(t.edges.size(), 1u);
+  EXPECT_EQ(t.edges[0].a, t.edges[0].b);
+  EXPECT_NEAR(t.edges[0].weight, kS * (40 + 4 * std::sqrt(2.0)), 1e-12);  // 44 steps round
+  EXPECT_EQ(t.cycles_broken, 0);
+}
+
+TEST(BuildTree, BrokenClosedCurveIsALineOneVoxelShorter) {
+  VoxelGrid g = grid(24);
+  drawRing(g, V3i(4, 4, 8), 12);
+  const SkeletonTree t = buildTree(g);  // default: break, no hull: cut in the middle
+  EXPECT_FALSE(t.has_cycle);
+  EXPECT_TRUE(t.isTree());
+  EXPECT_EQ(t.cycles_broken, 1);
+  ASSERT_EQ(t.cycle_cuts.size(), 1u);
+  ASSERT_EQ(t.vertices.size(), 2u);
+  EXPECT_EQ(countKind(t, VertexKind::Ending), 2);
+  ASSERT_EQ(t.edges.size(), 1u);
+  // The ring less the two steps around the cut voxel (each 1 or sqrt 2), + 1
+  // voxel per ending.
+  const double ring = 40 + 4 * std::sqrt(2.0);
+  EXPECT_GE(t.edges[0].weight, kS * (ring - 2 * std::sqrt(2.0) + 2) - 1e-12);
+  EXPECT_LE(t.edges[0].weight, kS * (ring - 2 + 2) + 1e-12);
+  // The two new ends are next to the cut, on either side of it.
+  for (const auto& v : t.vertices) {
+    EXPECT_GE((v.position - t.cycle_cuts[0]).norm(), kS - 1e-12);
+    EXPECT_LE((v.position - t.cycle_cuts[0]).norm(), std::sqrt(2.0) * kS + 1e-12);
+  }
+}
+
+TEST(BuildTree, TinyTriangleIsNotACycle) {
+  VoxelGrid g = grid(8);
+  g.set(2, 2, 2, 1);
+  g.set(3, 2, 2, 1);
+  g.set(2, 3, 2, 1);
+  TreeOptions o;
+  o.on_cycle = CyclePolicy::Abort;
+  const SkeletonTree t = buildTree(g, o);
+  EXPECT_FALSE(t.has_cycle);
+  EXPECT_TRUE(t.isTree());
+  EXPECT_EQ(t.vertices.size(), 1u);
+}
+
+// A ring with a tail: the junction where they meet, a loop edge, a tail.
+VoxelGrid lollipop() {
+  VoxelGrid g = grid(32);
+  drawRing(g, V3i(4, 4, 8), 12);
+  drawLine(g, V3i(16, 10, 8), V3i(28, 10, 8));
+  return g;
+}
+
+TEST(BuildTree, LoopWithATailIsReportedWithAbort) {
+  TreeOptions o;
+  o.on_cycle = CyclePolicy::Abort;
+  const SkeletonTree t = buildTree(lollipop(), o);
+  EXPECT_TRUE(t.has_cycle);
+  EXPECT_FALSE(t.isTree());
+  EXPECT_EQ(countKind(t, VertexKind::Junction), 1);
+  EXPECT_EQ(countKind(t, VertexKind::Ending), 1);
+  EXPECT_EQ(t.edges.size(), 2u);
+}
+
+TEST(BuildTree, LoopWithATailBrokenIsAThreeEndedStar) {
+  const SkeletonTree t = buildTree(lollipop());
+  EXPECT_FALSE(t.has_cycle);
+  EXPECT_TRUE(t.isTree());
+  EXPECT_EQ(t.cycles_broken, 1);
+  EXPECT_EQ(countKind(t, VertexKind::Junction), 1);
+  EXPECT_EQ(countKind(t, VertexKind::Ending), 3);
+  // Without a hull the loop is cut in its middle: the point of the ring
+  // opposite the junction (the ring side x = 4, around y = 10).
+  ASSERT_EQ(t.cycle_cuts.size(), 1u);
+  const VoxelGrid g = lollipop();
+  EXPECT_LE((t.cycle_cuts[0] - world(g, V3i(4, 10, 8))).norm(), 1.5 * kS);
+}
+
+TEST(BuildTree, ThetaGraphHasTwoCyclesAndBothAreBroken) {
+  // Two junctions joined by three runs of different lengths.
+  VoxelGrid g = grid(32);
+  drawLine(g, V3i(4, 12, 8), V3i(24, 12, 8));   // the middle run (with tails)
+  drawLine(g, V3i(8, 12, 8), V3i(8, 4, 8));
+  drawLine(g, V3i(8, 4, 8), V3i(20, 4, 8));
+  drawLine(g, V3i(20, 4, 8), V3i(20, 12, 8));
+  drawLine(g, V3i(8, 12, 8), V3i(8, 24, 8));
+  drawLine(g, V3i(8, 24, 8), V3i(20, 24, 8));
+  drawLine(g, V3i(20, 24, 8), V3i(20, 12, 8));
+  TreeOptions o;
+  o.on_cycle = CyclePolicy::Abort;
+  const SkeletonTree cyc = buildTree(g, o);
+  EXPECT_TRUE(cyc.has_cycle);
+  EXPECT_EQ(int(cyc.edges.size()) - int(cyc.vertices.size()) + 1, 2);
+  const SkeletonTree t = buildTree(g);
+  EXPECT_TRUE(t.isTree());
+  EXPECT_EQ(t.cycles_broken, 2);
+  EXPECT_EQ(t.cycle_cuts.size(), 2u);
+  // Without a hull the two longest runs (the outer ones, 28 and 36 voxels) are
+  // cut: the middle run stays whole between the two junctions.
+  EXPECT_EQ(countKind(t, VertexKind::Junction), 2);
+  EXPECT_EQ(countKind(t, VertexKind::Ending), 6);
+}
+
+TEST(BuildTree, AnchorVertexHasAnInfiniteEdgeAndNoTip) {
+  VoxelGrid g = grid(24);
+  drawLine(g, V3i(2, 10, 10), V3i(12, 10, 10));
+  drawLine(g, V3i(12, 10, 10), V3i(20, 18, 10));
+  drawLine(g, V3i(12, 10, 10), V3i(20, 2, 10));
+  TreeOptions o;
+  o.anchors = {V3i(2, 10, 10), V3i(0, 0, 0) /* not a skeleton voxel: ignored */};
+  const SkeletonTree t = buildTree(g, o);
+  ASSERT_EQ(t.vertices.size(), 4u);
+  int anchors = 0, infinite = 0;
+  for (const auto& v : t.vertices)
+    if (v.anchor) {
+      ++anchors;
+      EXPECT_TRUE(v.position.isApprox(world(g, V3i(2, 10, 10))));
+      EXPECT_FALSE(v.tip.has_value());
+    }
+  for (const auto& e : t.edges) {
+    if (e.infinite) {
+      ++infinite;
+      EXPECT_TRUE(t.vertices[std::size_t(e.a)].anchor || t.vertices[std::size_t(e.b)].anchor);
+    }
+  }
+  EXPECT_EQ(anchors, 1);
+  EXPECT_EQ(infinite, 1);
+}
+
+TEST(BuildTree, LinkingAnchorSplitsItsRun) {
+  VoxelGrid g = grid(24);
+  drawLine(g, V3i(2, 10, 10), V3i(20, 10, 10));
+  TreeOptions o;
+  o.anchors = {V3i(8, 10, 10)};
+  const SkeletonTree t = buildTree(g, o);
+  ASSERT_EQ(t.vertices.size(), 3u);
+  ASSERT_EQ(t.edges.size(), 2u);
+  for (const auto& e : t.edges) EXPECT_TRUE(e.infinite);
+  const auto w = sortedWeights(t);
+  EXPECT_NEAR(w[0], kS * (6 + 1), 1e-12);
+  EXPECT_NEAR(w[1], kS * (12 + 1), 1e-12);
+}
+
+TEST(DistanceTransform, MatchesBruteForce) {
+  std::mt19937 rng(7);
+  for (int trial = 0; trial < 4; ++trial) {
+    VoxelGrid g(V3i(9 + trial, 7, 8 - trial), V3d::Zero(), 1.0);
+    std::bernoulli_distribution occ(0.75);
+    for (std::size_t i = 0; i < g.size(); ++i) g[i] = occ(rng) ? 1 : 0;
+    const auto d = squaredDistanceToBackground(g);
+    // Brute force: nearest empty voxel, the layer outside the grid included.
+    for (std::size_t i = 0; i < g.size(); ++i) {
+      const V3i p = g.coords(i);
+      double best = 1e30;
+      for (int z = -1; z <= g.nz(); ++z)
+        for (int y = -1; y <= g.ny(); ++y)
+          for (int x = -1; x <= g.nx(); ++x)
+            if (!g.get(x, y, z)) best = std::min(best, (V3i(x, y, z) - p).cast<double>().squaredNorm());
+      ASSERT_DOUBLE_EQ(d[i], g[i] ? best : 0.0) << "voxel " << p.transpose();
+    }
+  }
+}
+
+TEST(LimbTips, TipIsWhereTheBranchLeavesTheHull) {
+  // A capsule of radius 4 around the segment (10,20,20)-(34,20,20) and a
+  // tilted one; the skeleton is the segment: its ends sit a radius inside.
+  for (const V3i& dir : {V3i(1, 0, 0), V3i(1, 1, 0), V3i(1, 1, 1)}) {
+    VoxelGrid hull = grid(48), skel = grid(48);
+    const V3i a = V3i(12, 12, 12), b = a + 16 * dir;
+    drawCapsule(hull, a.cast<double>(), b.cast<double>(), 4.0);
+    drawLine(skel, a, b);
+    TreeOptions o;
+    o.hull = &hull;
+    const SkeletonTree t = buildTree(skel, o);
+    ASSERT_EQ(t.vertices.size(), 2u);
+    const V3d u = dir.cast<double>().normalized();
+    const V3d tip_a = hull.toWorld(a) - 4.0 * kS * u, tip_b = hull.toWorld(b) + 4.0 * kS * u;
+    for (const auto& v : t.vertices) {
+      ASSERT_TRUE(v.tip.has_value());
+      const V3d& expect = (v.position - hull.toWorld(a)).norm() < 1e-9 ? tip_a : tip_b;
+      EXPECT_LE((*v.tip - expect).norm(), kS) << "direction " << dir.transpose();
+    }
+  }
+}
+
+TEST(LimbTips, HullOnAnotherOriginOfTheSameLattice) {
+  VoxelGrid skel = grid(48);
+  drawLine(skel, V3i(12, 20, 20), V3i(30, 20, 20));
+  VoxelGrid hull(V3i(60, 60, 60), skel.origin() - V3d(3, 4, 5) * kS, kS);
+  drawCapsule(hull, V3d(15, 24, 25), V3d(33, 24, 25), 3.0);
+  TreeOptions o;
+  o.hull = &hull;
+  const SkeletonTree t = buildTree(skel, o);
+  ASSERT_EQ(t.vertices.size(), 2u);
+  for (const auto& v : t.vertices) {
+    ASSERT_TRUE(v.tip.has_value());
+    EXPECT_NEAR((*v.tip - v.position).norm(), 3.0 * kS, kS);
+  }
+  VoxelGrid off(V3i(8, 8, 8), skel.origin() + V3d(0.3, 0, 0) * kS, kS);
+  o.hull = &off;
+  EXPECT_THROW(buildTree(skel, o), std::invalid_argument);
+}
+
+// A thick ring whose hull narrows at one place: the cut must be there.
+TEST(CycleBreaking, RingIsCutWhereTheHullIsThinnest) {
+  for (const V3i& thin : {V3i(10, 4, 12), V3i(20, 16, 12), V3i(4, 9, 12)}) {
+    VoxelGrid skel = grid(32), hull = grid(32);
+    drawRing(skel, V3i(4, 4, 12), 16);
+    for (std::size_t i = 0; i < skel.size(); ++i) {
+      if (!skel[i]) continue;
+      const V3d p = skel.coords(i).cast<double>();
+      const double r = (p - thin.cast<double>()).norm() <= 2.0 ? 1.0 : 3.0;
+      drawCapsule(hull, p, p + V3d(1e-3, 0, 0), r);
+    }
+    TreeOptions o;
+    o.hull = &hull;
+    const SkeletonTree t = buildTree(skel, o);
+    EXPECT_TRUE(t.isTree());
+    ASSERT_EQ(t.cycles_broken, 1);
+    EXPECT_LE((t.cycle_cuts[0] - skel.toWorld(thin)).norm(), 2.0 * kS) << thin.transpose();
+    EXPECT_EQ(countKind(t, VertexKind::Ending), 2);
+  }
+}
+
+// The hand-on-hip configuration, made by hand: a thick trunk, an arm that
+// leaves it at the shoulder, goes out and down, and whose hand touches the
+// hip through a thin contact. Thinning keeps that tunnel: the skeleton is a
+// loop shoulder -> arm -> hand -> hip -> trunk -> shoulder.
+struct HandOnHip {
+  VoxelGrid skel = grid(56), hull = grid(56);
+  HandOnHip() {
+    drawLine(skel, V3i(20, 20, 4), V3i(20, 20, 50));   // trunk, feet to head
+    drawLine(skel, V3i(21, 20, 38), V3i(34, 20, 38));  // upper arm, out
+    drawLine(skel, V3i(34, 20, 37), V3i(34, 20, 16));  // forearm, down
+    drawLine(skel, V3i(33, 20, 16), V3i(21, 20, 16));  // hand and contact, back in
+    drawCapsule(hull, V3d(20, 20, 4), V3d(20, 20, 50), 6.0);
+    drawCapsule(hull, V3d(20, 20, 38), V3d(34, 20, 38), 2.5);
+    drawCapsule(hull, V3d(34, 20, 38), V3d(34, 20, 16), 2.5);
+    drawCapsule(hull, V3d(34, 20, 16), V3d(31, 20, 16), 2.5);  // the hand
+    drawCapsule(hull, V3d(31, 20, 16), V3d(25, 20, 16), 1.0);  // the contact
+  }
+};
+
+TEST(CycleBreaking, HandOnHipIsReportedWithAbort) {
+  HandOnHip s;
+  TreeOptions o;
+  o.hull = &s.hull;
+  o.on_cycle = CyclePolicy::Abort;
+  const SkeletonTree t = buildTree(s.skel, o);
+  EXPECT_TRUE(t.has_cycle);
+  EXPECT_EQ(t.cycles_broken, 0);
+}
+
+TEST(CycleBreaking, HandOnHipGivesTheHandOnTheArmsEnd) {
+  HandOnHip s;
+  TreeOptions o;
+  o.hull = &s.hull;
+  const SkeletonTree t = buildTree(s.skel, o);
+  ASSERT_TRUE(t.isTree());
+  EXPECT_FALSE(t.has_cycle);
+  EXPECT_EQ(t.cycles_broken, 1);
+  ASSERT_EQ(t.cycle_cuts.size(), 1u);
+  // Cut in the contact, not in the arm or the trunk.
+  const V3d cut = (t.cycle_cuts[0] - s.skel.origin()) / kS;
+  EXPECT_GE(cut.x(), 26.0);
+  EXPECT_LE(cut.x(), 29.0);
+  EXPECT_NEAR(cut.z(), 16.0, 1e-9);
+  // The hip-side stump is pruned: feet, head, hand; one shoulder junction.
+  EXPECT_EQ(countKind(t, VertexKind::Ending), 3);
+  EXPECT_EQ(countKind(t, VertexKind::Junction), 1);
+  bool hand = false;
+  for (const auto& v : t.vertices) {
+    const V3d p = (v.position - s.skel.origin()) / kS;
+    if (v.kind != VertexKind::Ending) {
+      EXPECT_NEAR(p.z(), 38.0, 1.0);  // the shoulder
+      continue;
+    }
+    EXPECT_FALSE(std::abs(p.x() - 20) < 7 && std::abs(p.z() - 16) < 4) << "an end on the hip";
+    if (std::abs(p.z() - 16) < 1.5 && p.x() >= 28) hand = true;
+  }
+  EXPECT_TRUE(hand) << "no ending at the hand";
+  // Without stump pruning the hip keeps a short branch: 4 ends.
+  o.prune_cut_stumps = false;
+  EXPECT_EQ(countKind(buildTree(s.skel, o), VertexKind::Ending), 4);
+}
+
+TEST(AnchorsOnHullBox, EndingOnAFlatCutOfTheHullIsAnAnchor) {
+  // A "forearm" cut by the box at x = 2 (flat end), a finger ending inside.
+  VoxelGrid hull = grid(40), skel = grid(40);
+  for (int x = 2; x <= 30; ++x)
+    for (int y = 16; y <= 24; ++y)
+      for (int z = 16; z <= 24; ++z) hull.set(x, y, z, 1);
+  drawCapsule(hull, V3d(30, 20, 20), V3d(36, 20, 20), 1.0);
+  drawLine(skel, V3i(2, 20, 20), V3i(37, 20, 20));
+  const auto anchors = anchorsOnHullBox(skel, hull);
+  ASSERT_EQ(anchors.size(), 1u);
+  EXPECT_EQ(anchors[0], V3i(2, 20, 20));  // the thin tip at x = 37 is no anchor
+}
+
+TEST(SkeletonGraphEstimation, LabelsEveryPointAndBuildsTheTree) {
+  VoxelGrid g = grid(24);
+  drawLine(g, V3i(5, 10, 7), V3i(15, 10, 7));
+  drawLine(g, V3i(10, 11, 7), V3i(10, 16, 7));
+  pcl::PointCloud<pcl::PointXYZ>::Ptr cloud(new pcl::PointCloud<pcl::PointXYZ>);
+  std::vector<std::size_t> index;
+  for (std::size_t i = 0; i < g.size(); ++i)
+    if (g[i]) {
+      const V3d p = g.toWorld(i);
+      cloud->push_back(pcl::PointXYZ(float(p.x()), float(p.y()), float(p.z())));
+      index.push_back(i);
+    }
+  SkeletonGraphEstimation<pcl::PointXYZ, pcl::PointXYZL> est;
+  est.setInputCloud(cloud);
+  est.setVoxelSize(kS);
+  pcl::PointCloud<pcl::PointXYZL> out;
+  est.compute(out);
+  ASSERT_EQ(out.size(), cloud->size());
+  const auto kinds = classifySkeleton(g);
+  for (std::size_t k = 0; k < out.size(); ++k) {
+    EXPECT_EQ(out[k].label, std::uint32_t(kinds[index[k]]));
+    EXPECT_EQ(out[k].x, (*cloud)[k].x);
+  }
+  const SkeletonTree& t = est.getTree();
+  const SkeletonTree ref = buildTree(g);
+  ASSERT_EQ(t.vertices.size(), ref.vertices.size());
+  const auto wa = sortedWeights(t), wb = sortedWeights(ref);
+  for (std::size_t i = 0; i < wa.size(); ++i) EXPECT_NEAR(wa[i], wb[i], 1e-6);
+  EXPECT_NEAR(totalWeight(t), kS * 16, 1e-6);
+
+  // Without a voxel size the estimator refuses: empty output.
+  SkeletonGraphEstimation<pcl::PointXYZ, pcl::Label> bad;
+  bad.setInputCloud(cloud);
+  pcl::PointCloud<pcl::Label> labels;
+  bad.compute(labels);
+  EXPECT_TRUE(labels.empty());
+  bad.setVoxelSize(kS);
+  bad.setCyclePolicy(CyclePolicy::Abort);
+  bad.compute(labels);
+  ASSERT_EQ(labels.size(), cloud->size());
+  EXPECT_EQ(labels[0].label, std::uint32_t(kinds[index[0]]));
+}
+
+}  // namespace
