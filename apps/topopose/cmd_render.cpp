@@ -1,0 +1,158 @@
+// topopose render: a picture of one frame's result (hull, skeleton, data
+// tree, labelled parts), offscreen, into a PNG.
+#include "command.h"
+
+#include "topopose/common/error.h"
+#include "topopose/io/result_io.h"
+#include "topopose/io/volume_io.h"
+#include "topopose/render/snapshot.h"
+
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <optional>
+#include <sstream>
+
+namespace {
+
+Eigen::Vector3d parseVector(const std::string& option, const std::string& text) {
+  std::stringstream ss(text);
+  Eigen::Vector3d v;
+  char sep = 0;
+  for (int i = 0; i < 3; ++i) {
+    if (i > 0 && !(ss >> sep && sep == ','))
+      throw topopose::InputError(option + ": expected X,Y,Z, got '" + text + "'");
+    if (!(ss >> v[i]) || !std::isfinite(v[i]))
+      throw topopose::InputError(option + ": expected X,Y,Z, got '" + text + "'");
+  }
+  if (ss >> sep) throw topopose::InputError(option + ": expected X,Y,Z, got '" + text + "'");
+  return v;
+}
+
+std::pair<int, int> parseSize(const std::string& text) {
+  int w = 0, h = 0;
+  char x = 0, extra = 0;
+  std::stringstream ss(text);
+  if (!(ss >> w >> x >> h) || (x != 'x' && x != 'X') || (ss >> extra) || w < 16 || h < 16 ||
+      w > 8192 || h > 8192)
+    throw topopose::InputError("--size: expected WIDTHxHEIGHT between 16 and 8192, e.g. 800x800, "
+                               "got '" + text + "'");
+  return {w, h};
+}
+
+std::string titleOf(const topopose::FrameResult& r) {
+  std::ostringstream t;
+  t << "frame " << r.frame;
+  if (!r.model.empty()) t << "  |  " << r.model;
+  if (r.matched) {
+    t << "  |  matched";
+  } else {
+    t << "  |  aborted";
+    const std::string reason = topopose::toString(r.reason);
+    if (!reason.empty()) t << ": " << reason;
+  }
+  if (r.distance) {
+    char buf[96];
+    std::snprintf(buf, sizeof buf, "  |  distance %.3g (threshold %.3g)", *r.distance, r.threshold);
+    t << buf;
+  }
+  if (!r.matched && !r.message.empty()) t << "\n" << r.message;
+  return t.str();
+}
+
+}  // namespace
+
+TOPOPOSE_COMMAND(
+    "render", "draw a result (hull, skeleton, tree, labelled parts) into a PNG",
+    [](CLI::App& sub) {
+      struct Options {
+        std::string result, hull, skeleton, out, view = "front", size = "800x800", up = "0,0,1";
+        std::string origin;
+        double voxel_size = 0.0;
+        double opacity = 0.25;
+        bool voxels = false;
+        bool no_labels = false;
+      };
+      auto o = std::make_shared<Options>();
+      sub.description(
+          "Draws one frame's result into a PNG, offscreen: the hull as a translucent surface\n"
+          "(or its voxels), the skeleton as dark cubes, the data tree in blue and each matched\n"
+          "part as a coloured ball with its name, with the frame, status and distance as title.\n"
+          "Works without a display: when DISPLAY is unset or does not answer, a private Xvfb is\n"
+          "started for the run and stopped after it (install: apt-get install xvfb xauth\n"
+          "libgl1-mesa-dri).\n"
+          "The volumes are the PCD files of `topopose hull` / `skeletonize` (or run\n"
+          "--save-stages); their lattice is the result's grid unless --voxel-size/--origin say.\n"
+          "Example:\n"
+          "  topopose render --result OUT/frames/12.json --hull OUT/stages/12/hull.pcd \\\n"
+          "      --skeleton OUT/stages/12/skeleton.pcd --view all --out frame12.png");
+      sub.add_option("--result", o->result, "the frame's result (OUT/frames/F.json)")
+          ->required();
+      sub.add_option("--out", o->out, "the PNG to write (replaced whole)")->required();
+      sub.add_option("--hull", o->hull, "hull volume (PCD/PLY of voxel centres) to draw");
+      sub.add_option("--skeleton", o->skeleton, "skeleton volume (PCD/PLY of voxel centres) to draw");
+      sub.add_option("--voxel-size", o->voxel_size,
+                     "lattice step of the volumes (default: the result's grid.voxel_size)");
+      sub.add_option("--origin", o->origin,
+                     "X,Y,Z lattice origin of the volumes (default: the result's grid.origin, "
+                     "else the points' minimum corner)");
+      sub.add_option("--view", o->view,
+                     "front, side, top, back, a comma list of them (side by side / 2x2), or all "
+                     "(the four in a 2x2 mosaic)")
+          ->capture_default_str();
+      sub.add_option("--size", o->size, "picture size WIDTHxHEIGHT in pixels")->capture_default_str();
+      sub.add_option("--up", o->up, "X,Y,Z world up direction, up in the picture")
+          ->capture_default_str();
+      sub.add_option("--opacity", o->opacity, "hull opacity, 0 (hidden) to 1 (opaque)")
+          ->capture_default_str();
+      sub.add_flag("--voxels", o->voxels, "draw the hull's voxels as cubes instead of a surface");
+      sub.add_flag("--no-labels", o->no_labels, "do not write the part names");
+
+      return std::function<int()>{[o] {
+        namespace tr = topopose::render;
+        const topopose::FrameResult result = topopose::io::readResult(o->result);
+
+        tr::SnapshotOptions opt;
+        std::tie(opt.width, opt.height) = parseSize(o->size);
+        opt.views = tr::parseViews(o->view);
+        if (!(o->opacity >= 0.0 && o->opacity <= 1.0))
+          throw topopose::InputError("--opacity: expected a number from 0 to 1, got " +
+                                     std::to_string(o->opacity));
+        opt.hull_opacity = o->opacity;
+        opt.hull_as_voxels = o->voxels;
+        opt.labels = !o->no_labels;
+
+        tr::Scene scene;
+        scene.up = parseVector("--up", o->up);
+        if (scene.up.norm() < 1e-12) throw topopose::InputError("--up: must not be zero");
+        scene.title = titleOf(result);
+        scene.parts = result.parts;
+        if (result.tree) scene.tree = &*result.tree;
+
+        std::optional<topopose::VoxelGrid> hull, skeleton;
+        if (!o->hull.empty() || !o->skeleton.empty()) {
+          double voxel = o->voxel_size;
+          if (voxel <= 0.0 && result.grid && result.grid->voxel_size > 0.0)
+            voxel = result.grid->voxel_size;
+          if (voxel <= 0.0)
+            throw topopose::InputError(
+                (o->voxel_size < 0.0 ? "--voxel-size: must be positive"
+                                     : o->result + ": has no grid.voxel_size; give --voxel-size"));
+          std::optional<Eigen::Vector3d> origin;
+          if (!o->origin.empty())
+            origin = parseVector("--origin", o->origin);
+          else if (result.grid && o->voxel_size <= 0.0)
+            origin = result.grid->origin;
+          if (!o->hull.empty()) hull = topopose::io::readVolume(o->hull, voxel, origin);
+          if (!o->skeleton.empty())
+            skeleton = topopose::io::readVolume(o->skeleton, voxel, origin);
+        }
+        if (hull) scene.hull = &*hull;
+        if (skeleton) scene.skeleton = &*skeleton;
+
+        tr::renderSnapshot(scene, opt, o->out);
+        std::cout << "wrote " << o->out << " (" << opt.width << "x" << opt.height << ", "
+                  << o->view << ")\n";
+        return 0;
+      }};
+    });

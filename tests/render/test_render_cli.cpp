@@ -1,0 +1,92 @@
+// `topopose render`: a picture from a result file and its volumes, and clear
+// refusals of bad input (exit status 1, one line naming what is wrong).
+#include "render_test_util.h"
+#include "test_support.h"
+
+#include "topopose/io/files.h"
+#include "topopose/io/result_io.h"
+#include "topopose/io/volume_io.h"
+
+#include <cstdlib>
+
+namespace topopose {
+namespace {
+
+std::string stderrOf(const std::string& dir) { return io::readTextFile(dir + "/stderr.txt"); }
+
+class RenderCli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+#if defined(TOPOPOSE_SANITIZED)
+    // The renderer's child runs Mesa's GL, whose caches live until exit.
+    ::setenv("LSAN_OPTIONS", "detect_leaks=0", 1);
+#endif
+  }
+};
+
+TEST_F(RenderCli, MissingResultFileIsAnInputError) {
+  const std::string dir = test::scratchDir("cli");
+  const std::string missing = dir + "/no_such_result.json";
+  EXPECT_EQ(test::runTopopose("render --result \"" + missing + "\" --out \"" + dir + "/p.png\"", dir),
+            1);
+  const std::string err = stderrOf(dir);
+  EXPECT_NE(err.find("no_such_result.json"), std::string::npos) << err;
+  EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << "one line expected: " << err;
+  EXPECT_FALSE(std::filesystem::exists(dir + "/p.png"));
+}
+
+TEST_F(RenderCli, RendersAResultWithItsHullAndSkeleton) {
+  const std::string dir = test::scratchDir("cli");
+  const test::CapsuleScene capsule;
+  FrameResult r;
+  r.frame = 7;
+  r.matched = true;
+  r.model = "human";
+  r.distance = 0.12;
+  r.threshold = 2.0;
+  r.parts = capsule.parts;
+  r.tree = capsule.tree;
+  r.grid = GridInfo{capsule.hull.dims(), capsule.hull.voxelSize(), capsule.hull.origin()};
+  io::writeResult(r, dir + "/7.json");
+  io::writeVolume(capsule.hull, dir + "/hull.pcd");
+  io::writeVolume(capsule.skeleton, dir + "/skeleton.pcd");
+
+  const std::string png = dir + "/seven.png";
+  ASSERT_EQ(test::runTopopose("render --result \"" + dir + "/7.json\" --hull \"" + dir +
+                                  "/hull.pcd\" --skeleton \"" + dir +
+                                  "/skeleton.pcd\" --size 320x240 --out \"" + png + "\"",
+                              dir),
+            0)
+      << stderrOf(dir);
+  test::expectShowsCapsule(png, 320, 240);
+}
+
+TEST_F(RenderCli, RefusesBadOptionsWithOneClearLine) {
+  const std::string dir = test::scratchDir("cli");
+  FrameResult r;
+  r.frame = 1;
+  io::writeResult(r, dir + "/1.json");
+  const std::string base = "render --result \"" + dir + "/1.json\" --out \"" + dir + "/p.png\" ";
+  struct Case {
+    std::string args, expect;
+  };
+  for (const Case& c : {Case{"--view sideways", "sideways"}, Case{"--size 10x", "--size"},
+                        Case{"--up 0,0", "--up"}, Case{"--opacity 3", "--opacity"},
+                        Case{"--hull \"" + dir + "/missing.pcd\"", "--voxel-size"}}) {
+    EXPECT_EQ(test::runTopopose(base + c.args, dir), 1) << c.args;
+    const std::string err = stderrOf(dir);
+    EXPECT_NE(err.find(c.expect), std::string::npos) << c.args << ": " << err;
+  }
+  EXPECT_FALSE(std::filesystem::exists(dir + "/p.png"));
+}
+
+TEST_F(RenderCli, HelpTeachesWithAnExample) {
+  const std::string dir = test::scratchDir("cli");
+  EXPECT_EQ(test::runTopopose("render --help", dir), 0);
+  const std::string out = io::readTextFile(dir + "/stdout.txt");
+  for (const char* s : {"--result", "--hull", "--view", "Xvfb", "Example", "800x800"})
+    EXPECT_NE(out.find(s), std::string::npos) << s << " missing from:\n" << out;
+}
+
+}  // namespace
+}  // namespace topopose
