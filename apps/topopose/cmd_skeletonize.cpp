@@ -1,0 +1,100 @@
+// topopose skeletonize: the curvilinear skeleton of a hull (FORMATS.md 6).
+#include "cli_util.h"
+#include "command.h"
+
+#include "topopose/common/error.h"
+#include "topopose/hull/postprocess.h"
+#include "topopose/io/volume_io.h"
+#include "topopose/thinning/thinning.h"
+#include "topopose/thinning/topology_tables.h"
+
+#include <chrono>
+#include <cmath>
+#include <iostream>
+#include <memory>
+
+namespace topopose::app {
+
+namespace {
+
+std::function<int()> setupSkeletonize(CLI::App& sub) {
+  struct Opts {
+    std::string in, out, origin, anchors = "none", selection = "distance";
+    double voxel_size = 0.0;
+    int persistence = 0, threads = 0;
+    bool ascii = false, plain = false;
+  };
+  auto o = std::make_shared<Opts>();
+  sub.description(
+      "Thins a voxel hull to its curvilinear skeleton by ACK3a, the asymmetric parallel\n"
+      "thinning on critical kernels (Bertrand & Couprie): one voxel thick curves that keep\n"
+      "the hull's topology (components, cavities, tunnels). The input and the output are\n"
+      "PCD files of voxel centres on the lattice of --voxel-size through --origin (default:\n"
+      "the minimum corner of the points). Prints the voxel counts, iterations and time.\n\n"
+      "Examples:\n"
+      "  topopose skeletonize --in hull.pcd --voxel-size 0.022 --out skeleton.pcd\n"
+      "  topopose skeletonize --in hand.pcd --voxel-size 0.003 --anchors border --persistence 2 \\\n"
+      "      --out hand_skeleton.pcd");
+  sub.add_option("--in", o->in, "hull: PCD (or PLY) of voxel centres")->required();
+  sub.add_option("--voxel-size", o->voxel_size, "lattice spacing, world units (> 0)")->required();
+  sub.add_option("--origin", o->origin,
+                 "X,Y,Z: the centre of some voxel of the lattice (default: the minimum corner "
+                 "of the points)");
+  sub.add_option("--anchors", o->anchors,
+                 "none (default) or border: keep the border centroids, one voxel per "
+                 "26-connected patch of the hull on the bounding box of its points (an "
+                 "incomplete model: the limb that leaves the acquisition space)")
+      ->check(CLI::IsMember({"none", "border"}));
+  sub.add_option("--persistence", o->persistence,
+                 "ACK3p: a curve voxel becomes permanent only after being an isthmus for P "
+                 "iterations; prunes short spurious branches of noisy hulls and shortens every "
+                 "branch by about P voxels (default 0: ACK3a)")
+      ->check(CLI::Range(0, 1000));
+  sub.add_option("--selection", o->selection,
+                 "which voxel a critical clique keeps: distance (default; the largest distance "
+                 "to the background, better centred) or raster (the first in raster order)")
+      ->check(CLI::IsMember({"raster", "distance"}));
+  sub.add_option("--threads", o->threads,
+                 "worker threads (default 0: all cores); the result is the same for any number")
+      ->check(CLI::Range(0, 256));
+  sub.add_flag("--plain", o->plain,
+               "plain ACK3a: keep the few former isthmus voxels that became simple (default: "
+               "remove them one by one, which never changes topology)");
+  sub.add_flag("--ascii", o->ascii, "write an ASCII PCD (default: binary)");
+  sub.add_option("--out", o->out, "skeleton: PCD of voxel centres, same lattice")->required();
+  return [o]() {
+    if (!(o->voxel_size > 0.0) || !std::isfinite(o->voxel_size))
+      throw InputError("--voxel-size: must be a positive number, got " +
+                       std::to_string(o->voxel_size));
+    std::optional<Eigen::Vector3d> origin;
+    if (!o->origin.empty()) origin = parseVec3(o->origin, "--origin");
+    const bool border = o->anchors == "border";
+    // The grid of readVolume just holds the points: border anchors are
+    // taken on that grid (the bounding box of the hull); otherwise pad it.
+    VoxelGrid grid = io::readVolume(o->in, o->voxel_size, origin, border ? 0 : 1);
+    thinning::ThinningOptions opts;
+    if (border) opts.anchors = hull::borderAnchors(grid);
+    opts.persistence = o->persistence;
+    opts.selection = o->selection == "raster" ? thinning::SelectionRule::Raster
+                                              : thinning::SelectionRule::MaxDistance;
+    opts.threads = o->threads;
+    opts.strict_thinness = !o->plain;
+    const std::size_t before = grid.count();
+    thinning::TopologyTables::instance();  // loaded or computed once, not timed
+    const auto t0 = std::chrono::steady_clock::now();
+    const thinning::ThinningResult r = thinning::thinACK3a(grid, opts);
+    const double ms =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    io::writeVolume(grid, o->out, o->ascii);
+    std::cout << "skeleton: " << r.remaining << " voxels (hull " << before << "), "
+              << r.iterations << " iterations, " << r.anchors.size() << " anchors, " << ms
+              << " ms -> " << o->out << "\n";
+    return 0;
+  };
+}
+
+TOPOPOSE_COMMAND("skeletonize", "stage 2: the curvilinear skeleton of a hull", setupSkeletonize);
+
+}  // namespace
+
+}  // namespace topopose::app
