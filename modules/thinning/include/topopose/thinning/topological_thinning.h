@@ -39,6 +39,8 @@ class TopologicalThinning : public pcl::Filter<PointT> {
   using ConstPtr = std::shared_ptr<const TopologicalThinning<PointT>>;
 
   TopologicalThinning() { filter_name_ = "TopologicalThinning"; }
+  /** \brief "TopologicalThinning" (public here, for messages of callers). */
+  using pcl::Filter<PointT>::getClassName;
 
   /** \brief Lattice spacing (required, > 0). */
   void setVoxelSize(double voxel_size) { voxel_size_ = voxel_size; }
