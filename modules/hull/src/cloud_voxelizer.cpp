@@ -152,8 +152,10 @@ void CloudVoxelizer::compute(VoxelGrid& output) {
     const Eigen::Vector3i v = output.toVoxel(Eigen::Vector3d(p.x, p.y, p.z));
     if (output.contains(v)) output.set(v, 1);
   }
-  if (k > 0) closeHull(output, k);
-  if (fill_) fillCavities(output);
+  if (fill_)
+    closeAndFill(output, k);
+  else if (k > 0)
+    closeHull(output, k);
 }
 
 void CloudVoxelizer::compute(Cloud& output) {

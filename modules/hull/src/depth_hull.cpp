@@ -261,8 +261,11 @@ std::optional<std::pair<Eigen::Vector3d, Eigen::Vector3d>> autoVolume(
       best_depth = near;
       best_cam = ci;
       best_points.clear();
+      // Only the near part of the blob: a hand held out is depth-continuous
+      // with the arm and the body behind, which must not pull the cube away.
       for (int i : b) {
         const double d = D.at<float>(i / w, i % w);
+        if (d > near + 0.5 * size) continue;
         const Eigen::Vector3d xc = Kinv * Eigen::Vector3d(i % w, i / w, 1.0) * d;
         best_points.push_back(cam.R.transpose() * (xc - cam.t));
       }

@@ -69,6 +69,24 @@ std::size_t closeHull(VoxelGrid& grid, int k) {
   return grid.count() - before;
 }
 
+std::size_t closeAndFill(VoxelGrid& grid, int k) {
+  if (grid.size() == 0) return 0;
+  const std::size_t before = grid.count();
+  if (k <= 0) {
+    fillCavities(grid);
+    return grid.count() - before;
+  }
+  VoxelGrid work = grid.padded(k + 1);
+  dilate(work, k);
+  fillCavities(work);
+  erode(work, k);
+  for (int z = 0; z < grid.nz(); ++z)
+    for (int y = 0; y < grid.ny(); ++y)
+      for (int x = 0; x < grid.nx(); ++x)
+        if (work.at(x + k + 1, y + k + 1, z + k + 1)) grid.set(x, y, z, 1);
+  return grid.count() - before;
+}
+
 int label26(const VoxelGrid& grid, std::vector<int>& labels, std::vector<std::size_t>& sizes) {
   labels.assign(grid.size(), 0);
   sizes.assign(1, 0);

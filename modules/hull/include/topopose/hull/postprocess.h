@@ -54,6 +54,13 @@ HullReport postprocessHull(VoxelGrid& grid, const PostprocessOptions& options = 
  * Returns the number of voxels added. */
 std::size_t closeHull(VoxelGrid& grid, int k);
 
+/** \brief Closing that also fills the inside: dilate by k, fill the
+ * cavities of the dilated set, erode by k (grid extended by empty voxels as
+ * above). Turns sparse samples of a closed surface (gaps up to ~2k voxels)
+ * into a solid; a plain closing of isolated samples would not join them.
+ * Returns the number of voxels added. */
+std::size_t closeAndFill(VoxelGrid& grid, int k);
+
 /** \brief Dilation / erosion by a (2k+1)^3 cube; outside the grid is empty. */
 void dilate(VoxelGrid& grid, int k);
 void erode(VoxelGrid& grid, int k);

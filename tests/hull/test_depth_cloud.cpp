@@ -1,0 +1,401 @@
+#include "hull_test_util.h"
+#include "test_support.h"
+
+#include "topopose/common/error.h"
+#include "topopose/hull/cloud_voxelizer.h"
+#include "topopose/hull/depth_hull.h"
+#include "topopose/hull/postprocess.h"
+#include "topopose/io/cloud_io.h"
+#include "topopose/io/depth_rig_io.h"
+
+#include <opencv2/imgcodecs.hpp>
+#include <pcl/io/pcd_io.h>
+#include <pcl/io/ply_io.h>
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+using namespace topopose;
+
+namespace {
+
+constexpr double kScale = 0.0001;  // 0.1 mm per raw unit
+// Far enough that the perspective flare of the carved region behind the
+// box's front face (thickness * 0.1 / 2.5) stays under one voxel.
+const Eigen::Vector3d kBoxMin(-0.1, -0.08, 2.5), kBoxMax(0.1, 0.08, 2.6);
+
+DepthCamera frontCamera() {
+  DepthCamera d;
+  d.camera.name = "front";
+  d.camera.width = 320;
+  d.camera.height = 240;
+  d.camera.K << 1000, 0, 159.5, 0, 1000, 119.5, 0, 0, 1;
+  d.depth_scale = kScale;
+  d.depth = "front/%d.png";
+  return d;
+}
+
+// First hit of the pixel-centre ray with an axis-aligned box (slab method).
+std::optional<double> hitBox(const Eigen::Vector3d& o, const Eigen::Vector3d& d,
+                             const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) {
+  double t0 = 0, t1 = 1e30;
+  for (int a = 0; a < 3; ++a) {
+    if (std::abs(d[a]) < 1e-15) {
+      if (o[a] < lo[a] || o[a] > hi[a]) return std::nullopt;
+      continue;
+    }
+    double ta = (lo[a] - o[a]) / d[a], tb = (hi[a] - o[a]) / d[a];
+    if (ta > tb) std::swap(ta, tb);
+    t0 = std::max(t0, ta);
+    t1 = std::min(t1, tb);
+  }
+  if (t0 > t1) return std::nullopt;
+  return t0;
+}
+
+cv::Mat boxDepth(const Camera& cam) {
+  cv::Mat img(cam.height, cam.width, CV_16U, cv::Scalar(0));
+  for (int v = 0; v < cam.height; ++v)
+    for (int u = 0; u < cam.width; ++u) {
+      Eigen::Vector3d o, d;
+      test::pixelRay(cam, u, v, o, d);
+      const auto t = hitBox(o, d, kBoxMin, kBoxMax);
+      if (!t) continue;
+      const double z = (cam.R * (o + *t * d) + cam.t).z();
+      img.at<std::uint16_t>(v, u) = static_cast<std::uint16_t>(std::lround(z / kScale));
+    }
+  return img;
+}
+
+// Every voxel whose centre is inside the box shrunk by `in` is occupied, and
+// every occupied voxel lies in the box grown by `out`.
+void expectBox(const VoxelGrid& g, double in, double out) {
+  std::size_t missing = 0, extra = 0;
+  for (std::size_t i = 0; i < g.size(); ++i) {
+    const Eigen::Vector3d p = g.toWorld(i);
+    const bool inner = (p.array() > kBoxMin.array() + in).all() &&
+                       (p.array() < kBoxMax.array() - in).all();
+    const bool outer = (p.array() >= kBoxMin.array() - out).all() &&
+                       (p.array() <= kBoxMax.array() + out).all();
+    if (inner && !g[i]) ++missing;
+    if (!outer && g[i] && extra++ < 3) ADD_FAILURE() << "extra voxel at " << p.transpose();
+    if (inner && !g[i] && missing < 3) ADD_FAILURE() << "missing voxel at " << p.transpose();
+  }
+  EXPECT_EQ(missing, 0u);
+  EXPECT_EQ(extra, 0u);
+}
+
+DepthRig boxRig() {
+  DepthRig rig;
+  rig.up = Eigen::Vector3d(0, -1, 0);
+  rig.volume_min = Eigen::Vector3d(-0.15, -0.15, 2.45);
+  rig.volume_max = Eigen::Vector3d(0.15, 0.15, 2.68);
+  rig.cameras.push_back(frontCamera());
+  rig.cameras[0].thickness = 0.1;
+  return rig;
+}
+
+}  // namespace
+
+TEST(DepthHull, BoxFromOneDepthImageToAVoxel) {
+  const DepthRig rig = boxRig();
+  hull::DepthHullSource src;
+  src.setDepthRig(rig);
+  src.setGridSize(60);
+  src.setDepthImages({boxDepth(rig.cameras[0].camera)});
+  VoxelGrid g;
+  src.compute(g);
+  const double s = g.voxelSize();
+  expectBox(g, 0.0, s);
+  EXPECT_FALSE(g.touchesBorder());
+}
+
+TEST(DepthHull, TwoOpposedCamerasCarveTheBoxWithALargeThickness) {
+  DepthRig rig = boxRig();
+  rig.cameras[0].thickness = 1.0;
+  DepthCamera back = frontCamera();
+  back.camera.name = "back";
+  back.thickness = 1.0;
+  back.camera = test::lookAt("back", Eigen::Vector3d(0, 0, 5.1), Eigen::Vector3d(0, 0, 2.55),
+                             Eigen::Vector3d(0, -1, 0), 320, 240, 1000);
+  rig.cameras.push_back(back);
+  hull::DepthHullSource src;
+  src.setDepthRig(rig);
+  src.setGridSize(60);
+  src.setThreads(2);
+  src.setDepthImages({boxDepth(rig.cameras[0].camera), boxDepth(rig.cameras[1].camera)});
+  VoxelGrid g;
+  src.compute(g);
+  expectBox(g, 0.0, g.voxelSize());
+}
+
+TEST(DepthHull, DepthRangeAndSizeChecks) {
+  DepthRig rig = boxRig();
+  rig.cameras[0].depth_range = std::make_pair(0.2, 2.45);  // the box is beyond
+  hull::DepthHullSource src;
+  src.setDepthRig(rig);
+  src.setGridSize(30);
+  src.setDepthImages({boxDepth(rig.cameras[0].camera)});
+  VoxelGrid g;
+  src.compute(g);
+  EXPECT_EQ(g.count(), 0u);
+  EXPECT_THROW(src.setDepthImages({cv::Mat(10, 10, CV_16U, cv::Scalar(0))}), InputError);
+  EXPECT_THROW(src.setDepthImages({cv::Mat(240, 320, CV_8U, cv::Scalar(0))}), InputError);
+}
+
+TEST(DepthHull, AutoVolumeCentresOnTheNearestBlob) {
+  DepthRig rig = boxRig();
+  rig.auto_volume = true;
+  rig.auto_size = 0.3;
+  const Camera& cam = rig.cameras[0].camera;
+  cv::Mat img = boxDepth(cam);
+  img.setTo(cv::Scalar(40000), img == 0);  // a wall at 4 m behind the box
+  hull::DepthHullSource src;
+  src.setDepthRig(rig);
+  src.setGridSize(40);
+  src.setDepthImages({img});
+  const auto [lo, hi] = src.volume();
+  EXPECT_NEAR((hi - lo).x(), 0.3, 1e-9);
+  const Eigen::Vector3d c = 0.5 * (lo + hi);
+  EXPECT_NEAR(c.x(), 0.0, 0.02);
+  EXPECT_NEAR(c.y(), 0.0, 0.02);
+  EXPECT_NEAR(c.z(), 2.5, 0.03);  // the front face the sensor sees
+  VoxelGrid g;
+  src.compute(g);
+  EXPECT_GT(g.count(), 100u);
+  src.setDepthImages({cv::Mat(240, 320, CV_16U, cv::Scalar(0))});
+  EXPECT_THROW(src.volume(), InputError);
+}
+
+TEST(DepthRigIo, RoundTripAndErrors) {
+  const std::string dir = test::scratchDir("depthrig");
+  DepthRig rig = boxRig();
+  rig.cameras[0].depth_range = std::make_pair(0.2, 2.9);
+  io::writeDepthRig(rig, dir + "/depth_rig.yaml");
+  const DepthRig back = io::readDepthRig(dir + "/depth_rig.yaml");
+  ASSERT_EQ(back.cameras.size(), 1u);
+  EXPECT_TRUE(back.cameras[0].camera.K.isApprox(rig.cameras[0].camera.K));
+  EXPECT_DOUBLE_EQ(back.cameras[0].depth_scale, kScale);
+  EXPECT_DOUBLE_EQ(*back.cameras[0].thickness, 0.1);
+  EXPECT_DOUBLE_EQ(back.cameras[0].depth_range->second, 2.9);
+  EXPECT_TRUE(back.up.isApprox(Eigen::Vector3d(0, -1, 0)));
+  EXPECT_EQ(io::depthFramePath(back, back.cameras[0], 7), dir + "/front/7.png");
+  DepthRig a = rig;
+  a.auto_volume = true;
+  a.auto_size = 0.32;
+  io::writeDepthRig(a, dir + "/auto.yaml");
+  EXPECT_TRUE(io::readDepthRig(dir + "/auto.yaml").auto_volume);
+  EXPECT_DOUBLE_EQ(io::readDepthRig(dir + "/auto.yaml").auto_size, 0.32);
+  {
+    std::ofstream(dir + "/bad.yaml") << "%YAML:1.0\n---\nvolume: {auto: farthest, size: 1}\n"
+                                        "depth_cameras: []\n";
+  }
+  try {
+    io::readDepthRig(dir + "/bad.yaml");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("auto"), std::string::npos) << e.what();
+  }
+  {
+    std::ofstream(dir + "/bad2.yaml")
+        << "%YAML:1.0\n---\nvolume: {auto: nearest, size: 1}\ndepth_cameras:\n"
+           "  - name: d0\n    image_size: [64, 48]\n"
+           "    K: !!opencv-matrix {rows: 3, cols: 3, dt: d, data: [50., 0., 32., 0., 50., 24., 0., 0., 1.]}\n"
+           "    depth: \"%d.png\"\n";
+  }
+  try {
+    io::readDepthRig(dir + "/bad2.yaml");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("depth_scale"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("d0"), std::string::npos) << e.what();
+  }
+  // Frames through io: a missing file is an InputError naming it.
+  hull::DepthHullSource src;
+  src.setDepthRig(back);
+  try {
+    src.setFrame(3);
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("front/3.png"), std::string::npos) << e.what();
+  }
+  std::filesystem::create_directories(dir + "/front");
+  cv::imwrite(dir + "/front/3.png", boxDepth(back.cameras[0].camera));
+  src.setGridSize(40);
+  src.setFrame(3);
+  VoxelGrid g;
+  src.compute(g);
+  EXPECT_GT(g.count(), 1000u);
+  EXPECT_EQ(io::depthRigFrames(back), std::vector<int>{3});
+}
+
+TEST(CloudVoxelizer, OrganizedCloudIsCarvedLikeItsDepthImage) {
+  const DepthRig rig = boxRig();
+  const Camera& cam = rig.cameras[0].camera;
+  const cv::Mat depth = boxDepth(cam);
+  auto cloud = std::make_shared<pcl::PointCloud<pcl::PointXYZ>>(cam.width, cam.height);
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  for (int v = 0; v < cam.height; ++v)
+    for (int u = 0; u < cam.width; ++u) {
+      auto& p = cloud->at(static_cast<std::size_t>(u), static_cast<std::size_t>(v));
+      const double z = depth.at<std::uint16_t>(v, u) * kScale;
+      if (z <= 0) {
+        p.x = p.y = p.z = nan;
+        continue;
+      }
+      p.x = static_cast<float>((u - cam.K(0, 2)) * z / cam.K(0, 0));
+      p.y = static_cast<float>((v - cam.K(1, 2)) * z / cam.K(1, 1));
+      p.z = static_cast<float>(z);
+    }
+  cloud->is_dense = false;
+  DepthCamera fitted;
+  cv::Mat fdepth;
+  ASSERT_TRUE(hull::depthFromOrganizedCloud(*cloud, fitted, fdepth));
+  EXPECT_NEAR(fitted.camera.K(0, 0), 1000, 0.5);
+  EXPECT_NEAR(fitted.camera.K(1, 2), 119.5, 0.5);
+  hull::CloudVoxelizer vox;
+  vox.setInputCloud(cloud);
+  vox.setGridSize(50);
+  vox.setThickness(0.1);
+  vox.setCropBox(Eigen::Vector3d(-0.15, -0.15, 2.45), Eigen::Vector3d(0.15, 0.15, 2.68));
+  VoxelGrid g;
+  vox.compute(g);
+  EXPECT_TRUE(vox.usedDepthCarving());
+  expectBox(g, 0.0, g.voxelSize());
+}
+
+TEST(CloudVoxelizer, SparseSurfaceSamplesBecomeOneSolid) {
+  // Fibonacci samples on a sphere of radius 1, about 2 voxels apart at N = 40.
+  auto cloud = std::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
+  const int n = 1200;
+  for (int i = 0; i < n; ++i) {
+    const double z = 1 - 2 * (i + 0.5) / n, r = std::sqrt(1 - z * z);
+    const double phi = i * M_PI * (3 - std::sqrt(5.0));
+    cloud->push_back(pcl::PointXYZ(static_cast<float>(r * std::cos(phi)),
+                                   static_cast<float>(r * std::sin(phi)),
+                                   static_cast<float>(z)));
+  }
+  cloud->push_back(pcl::PointXYZ(std::nanf(""), 0, 0));
+  hull::CloudVoxelizer vox;
+  vox.setInputCloud(cloud);
+  vox.setGridSize(40);
+  VoxelGrid g;
+  vox.compute(g);
+  EXPECT_GE(vox.usedClosing(), 1);
+  EXPECT_FALSE(g.touchesBorder());
+  std::vector<int> labels;
+  std::vector<std::size_t> sizes;
+  EXPECT_EQ(hull::label26(g, labels, sizes), 1);
+  EXPECT_EQ(hull::fillCavities(g).first, 0u);
+  const double vol = static_cast<double>(g.count()) * std::pow(g.voxelSize(), 3);
+  EXPECT_NEAR(vol / (4.0 / 3.0 * M_PI), 1.0, 0.2);
+  EXPECT_TRUE(g.at(g.toVoxel(Eigen::Vector3d(0, 0, 0))));  // solid, not a shell
+}
+
+TEST(CloudVoxelizer, CropBoxKeepsOnlyItsPoints) {
+  auto cloud = std::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
+  for (int i = 0; i < 10; ++i)
+    for (int j = 0; j < 10; ++j) {
+      cloud->push_back(pcl::PointXYZ(0.1f * i, 0.1f * j, 0.0f));
+      cloud->push_back(pcl::PointXYZ(5 + 0.1f * i, 0.1f * j, 0.0f));
+    }
+  hull::CloudVoxelizer vox;
+  vox.setInputCloud(cloud);
+  vox.setGridSize(20);
+  vox.setCropBox(Eigen::Vector3d(-0.5, -0.5, -0.5), Eigen::Vector3d(1.5, 1.5, 0.5));
+  VoxelGrid g;
+  vox.compute(g);
+  EXPECT_GT(g.count(), 50u);
+  EXPECT_LT(g.maxCorner().x(), 1.6);
+  vox.setCropBox(Eigen::Vector3d(10, 10, 10), Eigen::Vector3d(11, 11, 11));
+  EXPECT_THROW(vox.compute(g), InputError);
+}
+
+TEST(CloudIo, EveryEncodingReadsTheSamePoints) {
+  const std::string dir = test::scratchDir("clouds");
+  pcl::PointCloud<pcl::PointXYZ> c(4, 3);
+  for (std::size_t i = 0; i < c.size(); ++i)
+    c[i] = pcl::PointXYZ(0.5f * i, 1.0f - i, 2.0f + 0.25f * i);
+  c[5].x = c[5].y = c[5].z = std::numeric_limits<float>::quiet_NaN();
+  c.is_dense = false;
+  c.sensor_origin_ = Eigen::Vector4f(1, 2, 3, 0);
+  pcl::io::savePCDFileASCII(dir + "/a.pcd", c);
+  pcl::io::savePCDFileBinary(dir + "/b.pcd", c);
+  pcl::io::savePCDFileBinaryCompressed(dir + "/c.pcd", c);
+  pcl::io::savePLYFileASCII(dir + "/d.ply", c);
+  pcl::io::savePLYFileBinary(dir + "/e.ply", c);
+  for (const char* f : {"a.pcd", "b.pcd", "c.pcd", "d.ply", "e.ply"}) {
+    const auto r = io::readCloud(dir + "/" + f);
+    ASSERT_EQ(r.size(), c.size()) << f;
+    for (std::size_t i = 0; i < c.size(); ++i) {
+      if (i == 5) {
+        EXPECT_FALSE(std::isfinite(r[i].x)) << f;
+        continue;
+      }
+      EXPECT_FLOAT_EQ(r[i].x, c[i].x) << f;
+      EXPECT_FLOAT_EQ(r[i].z, c[i].z) << f;
+    }
+    if (std::string(f).find(".pcd") != std::string::npos) {
+      EXPECT_EQ(r.width, 4u) << f;
+      EXPECT_EQ(r.height, 3u) << f;
+      EXPECT_FLOAT_EQ(r.sensor_origin_.y(), 2.0f) << f;
+    }
+  }
+  const auto merged = io::readClouds({dir + "/a.pcd", dir + "/b.pcd"});
+  EXPECT_EQ(merged.size(), 22u);  // NaNs dropped
+  EXPECT_EQ(merged.height, 1u);
+}
+
+TEST(CloudIo, CorruptOrMissingFilesAreInputErrorsNamingThem) {
+  const std::string dir = test::scratchDir("corrupt");
+  {
+    std::ofstream f(dir + "/short.pcd", std::ios::binary);
+    f << "# .PCD v.7\nVERSION .7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\n"
+         "WIDTH 100\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 100\nDATA binary\n0123456789";
+  }
+  {
+    std::ofstream f(dir + "/garbage.pcd");
+    f << "this is not a point cloud\n\x01\x02\x03";
+  }
+  {
+    std::ofstream f(dir + "/nofields.pcd");
+    f << "# .PCD v.7\nVERSION .7\nFIELDS intensity\nSIZE 4\nTYPE F\nCOUNT 1\n"
+         "WIDTH 2\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 2\nDATA ascii\n1\n2\n";
+  }
+  {
+    std::ofstream f(dir + "/bad.ply");
+    f << "ply\nformat binary_little_endian 1.0\nelement vertex 1000\nproperty float x\n"
+         "property float y\nproperty float z\nend_header\nabc";
+  }
+  {
+    std::ofstream f(dir + "/cloud.xyz");
+    f << "1 2 3\n";
+  }
+  for (const char* name : {"short.pcd", "garbage.pcd", "nofields.pcd", "bad.ply", "cloud.xyz",
+                           "missing.pcd"}) {
+    try {
+      io::readCloud(dir + "/" + name);
+      ADD_FAILURE() << name << ": expected an InputError";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(name), std::string::npos) << e.what();
+    }
+  }
+}
+
+TEST(CloudIo, AsciiWithBadNumbersIsAnInputError) {
+  const std::string dir = test::scratchDir("ascii");
+  {
+    std::ofstream f(dir + "/words.pcd");
+    f << "# .PCD v.7\nVERSION .7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\n"
+         "WIDTH 3\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 3\nDATA ascii\n1 2 3\nfoo bar baz\n";
+  }
+  try {
+    const auto c = io::readCloud(dir + "/words.pcd");
+    // Accepting is fine only if what was read is the finite first point.
+    ASSERT_GE(c.size(), 1u);
+    EXPECT_FLOAT_EQ(c[0].x, 1.0f);
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("words.pcd"), std::string::npos) << e.what();
+  }
+}
