@@ -1,0 +1,193 @@
+// topopose hull: the voxel hull of one frame (FORMATS.md section 6), from
+// silhouettes (or raw footage), depth images or point clouds.
+#include "cli_util.h"
+#include "command.h"
+
+#include "topopose/common/error.h"
+#include "topopose/hull/cloud_voxelizer.h"
+#include "topopose/hull/depth_hull.h"
+#include "topopose/hull/postprocess.h"
+#include "topopose/hull/visual_hull.h"
+#include "topopose/io/cloud_io.h"
+#include "topopose/io/depth_rig_io.h"
+#include "topopose/io/rig_io.h"
+#include "topopose/io/volume_io.h"
+
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+#include <memory>
+#include <sstream>
+
+namespace topopose::app {
+
+namespace {
+
+std::vector<std::string> splitCommas(const std::vector<std::string>& items) {
+  std::vector<std::string> out;
+  for (const std::string& item : items) {
+    std::stringstream ss(item);
+    std::string part;
+    while (std::getline(ss, part, ','))
+      if (!part.empty()) out.push_back(part);
+  }
+  return out;
+}
+
+std::function<int()> setupHull(CLI::App& sub) {
+  struct Opts {
+    std::string rig, depth_rig, box, out;
+    std::vector<std::string> clouds;
+    int frame = -1, grid = 100, threads = 1, close = -1;
+    double thickness = 0.0;
+    bool incomplete = false, raw = false, ascii = false;
+  };
+  auto o = std::make_shared<Opts>();
+  sub.description(
+      "Computes the voxel hull of one frame and writes it as a PCD of voxel centres.\n"
+      "  --rig: the visual hull of the silhouettes (a voxel is kept iff its centre projects\n"
+      "         inside every camera's silhouette); cameras with images: and background:\n"
+      "         are segmented against their empty-scene image or video first.\n"
+      "  --depth-rig: the depth hull (inside iff behind every camera's measured surface by\n"
+      "         at most the thickness); volume {auto: nearest, size: S} is supported.\n"
+      "  --cloud: a .pcd/.ply point cloud (several files of one frame: repeat or separate\n"
+      "         with commas) voxelised, closed and filled; an organized cloud is carved like\n"
+      "         a depth image from its VIEWPOINT.\n"
+      "Then post-processing: tunnel closing (--close), the largest 26-connected component,\n"
+      "cavities filled. The grid has --grid voxels along the longest side of the volume.\n"
+      "Prints the grid (voxel size, origin: pass them to `topopose skeletonize`) and what the\n"
+      "post-processing did. Exit 0 also for an empty hull (it is reported).\n\n"
+      "Examples:\n"
+      "  topopose hull --rig capture/rig.yaml --frame 0 --grid 100 --out hull.pcd\n"
+      "  topopose hull --depth-rig hand/depth_rig.yaml --frame 30 --grid 64 --thickness 0.04 \\\n"
+      "      --incomplete --out hand.pcd\n"
+      "  topopose hull --cloud scan.pcd --grid 100 --out body.pcd\n"
+      "  topopose hull --cloud frame.pcd --box -1,-1,0,1,1,2 --grid 80 --out crop.pcd");
+  sub.add_option("--rig", o->rig, "rig.yaml: multi-view silhouettes (FORMATS.md 1)");
+  sub.add_option("--depth-rig", o->depth_rig, "depth_rig.yaml: depth images (FORMATS.md 2)");
+  sub.add_option("--cloud", o->clouds, "point cloud file(s) of the frame (.pcd, .ply)");
+  sub.add_option("--frame", o->frame,
+                 "frame number (default: the first frame the rig has files for)");
+  sub.add_option("--grid", o->grid, "voxels along the longest side of the volume (default 100)")
+      ->check(CLI::Range(4, 1024));
+  sub.add_option("--box", o->box,
+                 "minx,miny,minz,maxx,maxy,maxz: clouds only, keep the points inside and use "
+                 "this box as the volume (default: the points' bounding box)");
+  sub.add_option("--thickness", o->thickness,
+                 "depth input: how far behind the measured surface a voxel still counts as "
+                 "inside, world units (default: the rig's per-camera value, else 0.3; use "
+                 "~0.04 for a hand)");
+  sub.add_option("--close", o->close,
+                 "tunnel closing radius in voxels before the other steps (default: 1 for "
+                 "silhouettes, where limbs touching the body make handles; 0 for depth and "
+                 "clouds, which the cloud voxelizer closes itself)")
+      ->check(CLI::Range(0, 16));
+  sub.add_flag("--incomplete", o->incomplete,
+               "the subject leaves the volume (a hand and its forearm): report the border "
+               "anchors instead of flagging the border contact");
+  sub.add_flag("--raw", o->raw, "write the hull before any post-processing");
+  sub.add_option("--threads", o->threads,
+                 "worker threads (default 1; 0 = all cores); the result does not depend on it")
+      ->check(CLI::Range(0, 256));
+  sub.add_flag("--ascii", o->ascii, "write an ASCII PCD (default: binary)");
+  sub.add_option("--out", o->out, "output: PCD of the voxel centres")->required();
+
+  return [o]() {
+    const int sources = !o->rig.empty() + !o->depth_rig.empty() + !o->clouds.empty();
+    if (sources != 1)
+      throw InputError("give exactly one input: --rig, --depth-rig or --cloud");
+    if (!o->box.empty() && o->clouds.empty())
+      throw InputError("--box: only with --cloud (rigs give their own volume)");
+    const auto t0 = std::chrono::steady_clock::now();
+    VoxelGrid grid;
+    int closing = 0;
+    std::string what;
+    if (!o->rig.empty()) {
+      const Rig rig = io::readRig(o->rig);
+      int frame = o->frame;
+      if (frame < 0) {
+        const auto frames = io::rigFrames(rig);
+        if (frames.empty())
+          throw InputError(o->rig + ": no frame with a file for every camera (give --frame)");
+        frame = frames.front();
+      }
+      hull::VisualHullSource src;
+      src.setRig(rig);
+      src.setGridSize(o->grid);
+      src.setThreads(o->threads);
+      src.setFrame(frame);
+      src.compute(grid);
+      closing = o->close >= 0 ? o->close : 1;
+      what = "visual hull of frame " + std::to_string(frame) + " (" +
+             std::to_string(rig.cameras.size()) + " cameras)";
+    } else if (!o->depth_rig.empty()) {
+      const DepthRig rig = io::readDepthRig(o->depth_rig);
+      int frame = o->frame;
+      if (frame < 0) {
+        const auto frames = io::depthRigFrames(rig);
+        if (frames.empty())
+          throw InputError(o->depth_rig + ": no frame with a file for every camera (give --frame)");
+        frame = frames.front();
+      }
+      hull::DepthHullSource src;
+      src.setDepthRig(rig);
+      src.setGridSize(o->grid);
+      src.setThreads(o->threads);
+      if (o->thickness > 0) src.setThickness(o->thickness);
+      src.setFrame(frame);
+      src.compute(grid);
+      closing = o->close >= 0 ? o->close : 0;
+      what = "depth hull of frame " + std::to_string(frame);
+    } else {
+      const auto files = splitCommas(o->clouds);
+      auto cloud = std::make_shared<pcl::PointCloud<pcl::PointXYZ>>(io::readClouds(files));
+      hull::CloudVoxelizer vox;
+      vox.setInputCloud(cloud);
+      vox.setGridSize(o->grid);
+      if (o->thickness > 0) vox.setThickness(o->thickness);
+      if (!o->box.empty()) {
+        const auto b = parseNumbers(o->box, 6, "--box");
+        vox.setCropBox(Eigen::Vector3d(b[0], b[1], b[2]), Eigen::Vector3d(b[3], b[4], b[5]));
+      }
+      vox.compute(grid);
+      closing = o->close >= 0 ? o->close : 0;
+      what = "cloud of " + std::to_string(cloud->size()) + " points" +
+             (vox.usedDepthCarving() ? " (organized: carved as a depth image)"
+                                     : " (closing radius " + std::to_string(vox.usedClosing()) +
+                                           ")");
+    }
+    std::ostringstream msg;
+    msg << what << ": grid " << grid.nx() << "x" << grid.ny() << "x" << grid.nz()
+        << ", voxel size " << grid.voxelSize() << ", origin " << grid.origin().x() << ","
+        << grid.origin().y() << "," << grid.origin().z() << ", " << grid.count()
+        << " voxels";
+    if (!o->raw) {
+      hull::PostprocessOptions post;
+      post.closing = closing;
+      post.incomplete = o->incomplete;
+      post.pad = 0;  // a PCD of centres has no grid to pad
+      const hull::HullReport r = hull::postprocessHull(grid, post);
+      msg << "; after post-processing " << grid.count() << " voxels (closing +"
+          << r.closing_voxels << ", dropped " << r.dropped_components << " components / "
+          << r.dropped_voxels << " voxels, filled " << r.cavities_filled << " cavities / "
+          << r.cavity_voxels << " voxels)";
+      if (r.empty) msg << "; the hull is EMPTY";
+      if (r.touches_border)
+        msg << (o->incomplete ? "; leaves the volume at " + std::to_string(r.anchors.size()) +
+                                    " border patches (anchors)"
+                              : std::string("; the hull TOUCHES THE BORDER of the volume"));
+    }
+    io::writeVolume(grid, o->out, o->ascii);
+    const double ms =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    std::cout << msg.str() << "\nwrote " << o->out << " (" << ms << " ms)\n";
+    return 0;
+  };
+}
+
+}  // namespace
+
+TOPOPOSE_COMMAND("hull", "stage 1: the voxel hull of one frame (silhouettes, depth images, point clouds)",
+                 setupHull);
+
+}  // namespace topopose::app
