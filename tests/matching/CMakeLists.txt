@@ -1,3 +1,3 @@
 topopose_add_test(test_matching
-  SOURCES test_alignment.cpp
-  DEPS topopose::matching topopose::io)
+  SOURCES test_alignment.cpp test_registration.cpp test_models.cpp test_hand.cpp
+  DEPS topopose::matching topopose::io topopose::synth)

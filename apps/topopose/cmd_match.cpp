@@ -1,0 +1,118 @@
+// topopose match: stage 4, align a data tree with a model tree and label its
+// parts (FORMATS.md sections 3, 5 and 6).
+#include "command.h"
+
+#include "cli_util.h"
+#include "topopose/common/error.h"
+#include "topopose/io/model_io.h"
+#include "topopose/io/result_io.h"
+#include "topopose/io/tree_io.h"
+#include "topopose/matching/tree_matching_registration.h"
+
+#include <chrono>
+#include <iostream>
+#include <memory>
+
+namespace {
+
+struct Options {
+  std::string model, tree, out, up = "0,0,1", chirality;
+  double threshold = 2.0, tolerance = 0.3;
+  int frame = 0;
+  bool no_coordinate = false, no_between = false, keep_best = false;
+};
+
+std::function<int()> setup(CLI::App& sub) {
+  auto o = std::make_shared<Options>();
+  sub.description(
+      "Aligns a data tree (from `topopose tree`, or the \"tree\" of a result file) with a\n"
+      "model tree by the optimal homeomorphic alignment of edge-weighted trees (Raynal,\n"
+      "Couprie & Biri 2009; ALGORITHMS.md sections 4-5) and writes the labelled parts as\n"
+      "a result file (FORMATS.md section 3).\n"
+      "  - Edge weights of both trees are normalised to sum to 1, so the distance of two\n"
+      "    finite trees lies in [0, 2]; a frame whose distance exceeds --threshold is\n"
+      "    aborted (distance_above_threshold). Default 2.0, the paper's permissive value;\n"
+      "    0.4 is its strict one (fewer frames matched, fewer false positives).\n"
+      "  - Coordinate constraints of the model (human: head above neck) use --up.\n"
+      "  - Between constraints (hand: thumb, index, middle, ring, little in a row where the\n"
+      "    fingers leave the palm) choose among equally good labellings; the mirror order\n"
+      "    is told apart by the hand's chirality and the palm side (fingers flex towards\n"
+      "    the palm). No order within --between-tolerance of the optimum satisfying them:\n"
+      "    constraints_unsatisfiable (or, with --keep-best, the optimum, said so).\n"
+      "  - Left and right limbs (symmetric groups) cannot be told apart by shape: they are\n"
+      "    assigned in increasing data vertex id; evaluation compares them as a set.\n"
+      "  - Data trees beyond 40 vertices or degree 6 are refused (tree_too_large).\n"
+      "The result is written whole or not at all; an aborted frame is still a result\n"
+      "(exit status 0).");
+  sub.add_option("--model", o->model,
+                 "human | hand | quadruped (built-in) or a model .json file (FORMATS.md 5)")
+      ->required();
+  sub.add_option("--tree", o->tree, "data tree JSON (a bare tree or a result with \"tree\")")
+      ->required()
+      ->check(CLI::ExistingFile);
+  sub.add_option("--threshold", o->threshold, "T_d, maximal normalised distance (default 2.0)");
+  sub.add_option("--up", o->up,
+                 "X,Y,Z world up direction for coordinate constraints (default 0,0,1)");
+  sub.add_option("--chirality", o->chirality,
+                 "left | right: which hand the capture shows (default: the model's; hand: right)")
+      ->check(CLI::IsMember({"left", "right"}));
+  sub.add_option("--between-tolerance", o->tolerance,
+                 "extra distance a constrained labelling may cost over the optimum (default 0.3)");
+  sub.add_flag("--no-coordinate-constraints", o->no_coordinate,
+               "ignore the model's coordinate constraints");
+  sub.add_flag("--no-between", o->no_between, "ignore between constraints and chirality");
+  sub.add_flag("--keep-best", o->keep_best,
+               "when no labelling satisfies the between constraints, keep the optimum");
+  sub.add_option("--frame", o->frame, "frame number written in the result (default 0)");
+  sub.add_option("--out", o->out, "result JSON to write")->required();
+  sub.footer(
+      "Examples:\n"
+      "  topopose match --model human --tree tree.json --out result.json\n"
+      "  topopose match --model hand --chirality left --up 0,-1,0 --tree t.json --out r.json\n"
+      "  topopose match --model my_model.json --tree t.json --threshold 0.4 --out r.json");
+  return std::function<int()>([o] {
+    using topopose::InputError;
+    const auto t0 = std::chrono::steady_clock::now();
+    const topopose::ModelTree model =
+        topopose::io::readModel(o->model, topopose::io::modelSearchDirs(TOPOPOSE_DATA_DIR));
+    const topopose::SkeletonTree tree = topopose::io::readTree(o->tree);
+    topopose::matching::MatchingParameters p;
+    if (!(o->threshold >= 0))
+      throw InputError("--threshold: expected a number >= 0, got " + std::to_string(o->threshold));
+    if (!(o->tolerance >= 0)) throw InputError("--between-tolerance: expected a number >= 0");
+    p.threshold = o->threshold;
+    p.up = topopose::app::parseVec3(o->up, "--up");
+    if (p.up.norm() == 0) throw InputError("--up: a zero vector is not a direction");
+    p.up.normalize();
+    if (!o->chirality.empty()) p.chirality = *topopose::chiralityFromString(o->chirality);
+    p.coordinate_constraints = !o->no_coordinate;
+    p.between_constraints = !o->no_between;
+    p.keep_best_when_unsatisfiable = o->keep_best;
+    p.between_tolerance = o->tolerance;
+    topopose::matching::TreeMatchingRegistration reg;
+    reg.setModel(model);
+    reg.setInputTree(tree);
+    reg.setParameters(p);
+    topopose::FrameResult result;
+    result.frame = o->frame;
+    const auto t1 = std::chrono::steady_clock::now();
+    reg.align(result);
+    const auto t2 = std::chrono::steady_clock::now();
+    result.timings_ms["matching"] = std::chrono::duration<double, std::milli>(t2 - t1).count();
+    result.timings_ms["total"] = std::chrono::duration<double, std::milli>(t2 - t0).count();
+    topopose::io::writeResult(result, o->out);
+    if (result.matched) {
+      std::cout << "matched " << result.parts.size() << " parts of model \"" << model.name
+                << "\" (distance " << *result.distance << "): " << o->out << "\n";
+    } else {
+      std::cout << "aborted (" << topopose::toString(result.reason) << "): " << result.message
+                << ": " << o->out << "\n";
+    }
+    return 0;
+  });
+}
+
+}  // namespace
+
+TOPOPOSE_COMMAND("match", "stage 4: align a data tree with a model tree and label its parts",
+                 setup);

@@ -1,0 +1,51 @@
+/** \file model_io.h
+ * \brief Model trees as JSON (FORMATS.md section 5), the built-in models
+ * (human, hand, quadruped in data/models), and model trees derived from a
+ * BVH skeleton.
+ */
+#pragma once
+
+#include "topopose/common/model.h"
+#include "topopose/io/bvh_io.h"
+
+#include <nlohmann/json.hpp>
+
+#include <string>
+#include <vector>
+
+namespace topopose::io {
+
+/** \brief The names of the models shipped with the tool. */
+const std::vector<std::string>& builtinModelNames();
+
+/** \brief Folders searched for built-in models, in order: $TOPOPOSE_MODELS_DIR
+ * (when set), `data_dir`/models (when not empty), and ../share/topopose/models
+ * next to the running executable (an installed tool). */
+std::vector<std::string> modelSearchDirs(const std::string& data_dir);
+
+/** \brief The file of a model given by a built-in name ("human") or a path
+ * ("my_model.json"); InputError when a built-in cannot be found. */
+std::string resolveModelPath(const std::string& name_or_path,
+                             const std::vector<std::string>& search_dirs);
+
+/** \brief Parses and validates a model. Throws InputError naming `source`,
+ * the key at fault and why: missing or mistyped key, unknown part, duplicate
+ * part, the edges are not a tree, negative length, bad direction, bad
+ * chirality, bad between or symmetric group. */
+ModelTree modelFromJson(const nlohmann::ordered_json& j, const std::string& source);
+nlohmann::ordered_json modelToJson(const ModelTree& model);
+
+/** \brief readModel("hand", dirs) or readModel("path/model.json", dirs). */
+ModelTree readModel(const std::string& name_or_path, const std::vector<std::string>& search_dirs);
+/** \brief Reads a model file by path only. */
+ModelTree readModelFile(const std::string& path);
+void writeModel(const ModelTree& model, const std::string& path);
+
+/** \brief A model tree from a BVH skeleton: every end site becomes a part
+ * (named after the joint it ends), every joint with two or more children
+ * (or a root with one) a junction part, and each chain of single-child
+ * joints between them one edge whose length is the sum of the joint offsets
+ * along it. Throws InputError when the skeleton has no joints or several roots. */
+ModelTree modelFromBvh(const Bvh& bvh, const std::string& name);
+
+}  // namespace topopose::io

@@ -1,0 +1,152 @@
+/** \file tree_matching_registration.h
+ * \brief The matching stage (ALGORITHMS.md sections 4 and 5): a data tree
+ * in, labelled 3D parts out. A PCL-style stage: setModel, setInputTree,
+ * parameters, align(FrameResult&).
+ *
+ * What align() does, in order:
+ *  1. the optimal homeomorphic alignment of the model with the data tree, a
+ *     model edge (part, of) of a coordinate constraint being matched only to
+ *     a data path whose end positions satisfy it;
+ *  2. the threshold: distance > T_d aborts (`distance_above_threshold`);
+ *  3. between constraints: the parts of each chain are assigned to the data
+ *     branches they were matched to in every order; an order is kept when
+ *     the chain holds where the branches leave the rest of the tree (a point
+ *     at a fixed distance along each branch's first edge from its junction:
+ *     `base_fraction` of their mean length), not at the tips, which flexed
+ *     fingers curl out of line, and, when the chirality is known, when the
+ *     order runs the right way round the palm. Among the orders kept, the
+ *     one with the smallest alignment cost (the DP re-run with those parts
+ *     pinned) wins if it costs at most the optimum + `between_tolerance`;
+ *     else the frame is aborted (`constraints_unsatisfiable`) or, with
+ *     setKeepBestWhenUnsatisfiable(true), the optimum is kept and the
+ *     message says so;
+ *  4. symmetric groups (left/right limbs, which shape cannot tell apart):
+ *     the data vertices of a group are assigned to its parts in the order
+ *     the parts are listed, by increasing data vertex id, whenever that
+ *     costs no more than the alignment found (a deterministic rule; the
+ *     evaluation compares a symmetric group as a set);
+ *  5. parts: every model part matched (or merged by a contraction) to a
+ *     data vertex is reported at the limb tip for an extremity with a tip,
+ *     else at the vertex; a part inside a merged path (degree 2 in the
+ *     model) is placed along the data path at the same fraction of length.
+ *
+ * The palm side (incomplete models whose infinite limb is the wrist W):
+ * y = from W to the mean base point (the hand's axis); the palm side n is
+ * where the inner chain members' tips bend off the axis (fingers flex
+ * towards the palm: the thumb and little finger, at the chain's ends, also
+ * point sideways, so they are left out). When that bend is below
+ * `palm_side_min` of the finger lengths (a flat hand) n is unknown: the
+ * chain is tested as is and the chirality says nothing. Otherwise the base
+ * points are projected onto the palm plane (normal n) before the chain test,
+ * which removes the palmar scatter flexion gives them, and with x the
+ * direction of the chain (least squares of base point against rank),
+ * (x × y) . n < 0 for a right hand (x × y points out of the back of a right
+ * hand whose chain runs thumb to little), > 0 for a left hand.
+ */
+#pragma once
+
+#include "topopose/common/model.h"
+#include "topopose/common/result.h"
+#include "topopose/common/tree.h"
+#include "topopose/matching/homeomorphic_alignment.h"
+
+#include <Eigen/Core>
+
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace topopose::matching {
+
+/** \brief Parameters of the matching stage. */
+struct MatchingParameters {
+  double threshold = 2.0;  ///< T_d on the normalised distance (the paper uses 0.4 and 2.0)
+  Eigen::Vector3d up = Eigen::Vector3d::UnitZ();
+  Chirality chirality = Chirality::None;  ///< None: the model's
+  bool coordinate_constraints = true;
+  bool between_constraints = true;
+  bool keep_best_when_unsatisfiable = false;
+  double between_tolerance = 0.3;  ///< extra normalised cost a constrained order may have
+  double base_fraction = 0.2;      ///< where a branch "leaves the palm", along its first edge
+  double palm_side_min = 0.1;      ///< bend of the fingers off the hand axis / their length below which the palm side is unknown
+  AlignmentLimits limits;
+};
+
+/** \brief How the between constraints were settled (for messages and tests). */
+struct BetweenReport {
+  bool applied = false;
+  int orders_tried = 0;
+  int orders_kept = 0;       ///< satisfy the chains (and the palm side)
+  int palm_side_rejected = 0;
+  bool changed = false;      ///< the optimum's order was replaced
+  bool satisfied = true;
+};
+
+class TreeMatchingRegistration {
+ public:
+  using Ptr = std::shared_ptr<TreeMatchingRegistration>;
+  using ConstPtr = std::shared_ptr<const TreeMatchingRegistration>;
+
+  void setModel(const ModelTree& model) { model_ = model; }
+  const ModelTree& getModel() const { return model_; }
+  void setInputTree(const SkeletonTree& tree) { tree_ = tree; }
+  void setParameters(const MatchingParameters& p) { params_ = p; }
+  const MatchingParameters& getParameters() const { return params_; }
+  void setThreshold(double t) { params_.threshold = t; }
+  void setUpDirection(const Eigen::Vector3d& up) { params_.up = up; }
+  void setChirality(Chirality c) { params_.chirality = c; }
+  void setUseCoordinateConstraints(bool on) { params_.coordinate_constraints = on; }
+  void setUseBetweenConstraints(bool on) { params_.between_constraints = on; }
+  void setKeepBestWhenUnsatisfiable(bool on) { params_.keep_best_when_unsatisfiable = on; }
+
+  /** \brief Fills `result` (status, reason, message, distance, threshold,
+   * model, parts, tree); returns result.matched. Frames that cannot be
+   * matched are results with a reason, not exceptions. */
+  bool align(FrameResult& result);
+
+  /** \brief The final alignment of the last align() (model / data vertices). */
+  const Alignment& getAlignment() const { return alignment_; }
+  const BetweenReport& getBetweenReport() const { return between_; }
+  const std::string& getClassName() const { return name_; }
+
+  /** \brief Where the branch of data vertex `vertex` (a leaf) leaves the rest
+   * of the tree: its junction (the first vertex of degree >= 3 on the way in)
+   * and the unit direction and length of its first edge from there. */
+  struct BranchStart {
+    Eigen::Vector3d junction = Eigen::Vector3d::Zero();
+    Eigen::Vector3d direction = Eigen::Vector3d::Zero();
+    double length = 0.0;
+  };
+  static BranchStart branchStart(const SkeletonTree& tree, int vertex);
+
+ private:
+  /** \brief The DP with the constraint filter and optional pins. */
+  HomeomorphicAlignment::Status run(const std::vector<int>& pins, bool constrained,
+                                    Alignment& out, std::string& why) const;
+  /** \brief Base points, hand axis and palm side for the data vertices in `data`. */
+  void prepareChainGeometry(const std::vector<int>& data);
+  bool chainsHold(const std::vector<int>& model_to_data) const;
+  /** \brief +1 palm side agrees with the chirality, -1 disagrees, 0 unknown. */
+  int palmSide(const std::vector<int>& model_to_data) const;
+  void settleBetween(FrameResult& result);
+  void settleSymmetric();
+  void fillParts(FrameResult& result) const;
+  Eigen::Vector3d tipOf(int data_vertex) const;
+
+  ModelTree model_;
+  SkeletonTree tree_;
+  MatchingParameters params_;
+  Alignment alignment_;
+  BetweenReport between_;
+  struct ChainGeometry {
+    std::map<int, Eigen::Vector3d> base;  ///< data vertex -> base point (projected when n known)
+    std::map<int, Eigen::Vector3d> tip;
+    bool has_axis = false, has_normal = false;
+    Eigen::Vector3d wrist = Eigen::Vector3d::Zero(), axis = Eigen::Vector3d::Zero(),
+                    normal = Eigen::Vector3d::Zero();
+  } geo_;
+  std::string name_ = "TreeMatchingRegistration";
+};
+
+}  // namespace topopose::matching

@@ -1,0 +1,448 @@
+#include "topopose/matching/tree_matching_registration.h"
+
+#include "topopose/common/error.h"
+
+#include <Eigen/Geometry>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <numeric>
+#include <sstream>
+
+namespace topopose::matching {
+
+namespace {
+
+std::string fmt(double x) {
+  std::ostringstream s;
+  s.precision(4);
+  s << x;
+  return s.str();
+}
+
+// Model paths: parent[c][x] = neighbour of x towards c.
+std::vector<std::vector<int>> pathParents(const ModelTree& m) {
+  const std::size_t n = m.parts.size();
+  std::vector<std::vector<int>> adj(n);
+  for (const ModelEdge& e : m.edges) {
+    adj[static_cast<std::size_t>(e.a)].push_back(e.b);
+    adj[static_cast<std::size_t>(e.b)].push_back(e.a);
+  }
+  std::vector<std::vector<int>> parent(n, std::vector<int>(n, -1));
+  for (std::size_t c = 0; c < n; ++c) {
+    std::vector<int> stack{static_cast<int>(c)};
+    parent[c][c] = static_cast<int>(c);
+    while (!stack.empty()) {
+      const int x = stack.back();
+      stack.pop_back();
+      for (int y : adj[static_cast<std::size_t>(x)])
+        if (parent[c][static_cast<std::size_t>(y)] < 0) {
+          parent[c][static_cast<std::size_t>(y)] = x;
+          stack.push_back(y);
+        }
+    }
+  }
+  return parent;
+}
+
+}  // namespace
+
+TreeMatchingRegistration::BranchStart TreeMatchingRegistration::branchStart(
+    const SkeletonTree& tree, int vertex) {
+  const auto inc = tree.incidentEdges();
+  BranchStart out;
+  out.junction = tree.vertices[static_cast<std::size_t>(vertex)].position;
+  if (inc[static_cast<std::size_t>(vertex)].size() != 1) return out;
+  auto other = [&](int e, int x) {
+    const TreeEdge& te = tree.edges[static_cast<std::size_t>(e)];
+    return te.a == x ? te.b : te.a;
+  };
+  int prev = vertex;
+  int cur = other(inc[static_cast<std::size_t>(vertex)][0], vertex);
+  int steps = 0;
+  while (inc[static_cast<std::size_t>(cur)].size() == 2 &&
+         steps++ < static_cast<int>(tree.vertices.size())) {
+    const auto& ce = inc[static_cast<std::size_t>(cur)];
+    const int nxt = other(ce[0], cur) == prev ? other(ce[1], cur) : other(ce[0], cur);
+    prev = cur;
+    cur = nxt;
+  }
+  out.junction = tree.vertices[static_cast<std::size_t>(cur)].position;
+  const Eigen::Vector3d d = tree.vertices[static_cast<std::size_t>(prev)].position - out.junction;
+  out.length = d.norm();
+  if (out.length > 0) out.direction = d / out.length;
+  return out;
+}
+
+Eigen::Vector3d TreeMatchingRegistration::tipOf(int d) const {
+  const TreeVertex& v = tree_.vertices[static_cast<std::size_t>(d)];
+  return v.tip ? *v.tip : v.position;
+}
+
+HomeomorphicAlignment::Status TreeMatchingRegistration::run(const std::vector<int>& pins,
+                                                            bool constrained, Alignment& out,
+                                                            std::string& why) const {
+  HomeomorphicAlignment ha;
+  ha.setModel(WeightedTree::fromModel(model_));
+  ha.setData(WeightedTree::fromSkeleton(tree_));
+  ha.setLimits(params_.limits);
+  ha.setPins(pins);
+  if (constrained && !model_.coordinate_constraints.empty()) {
+    // For every ordered model pair (a, c): the constraints whose two parts lie
+    // on the path a..c, with the sign of their order along it.
+    const int n = static_cast<int>(model_.parts.size());
+    const auto parent = pathParents(model_);
+    auto at = std::make_shared<std::vector<std::vector<std::pair<double, Eigen::Vector3d>>>>(
+        static_cast<std::size_t>(n * n));
+    for (int a = 0; a < n; ++a)
+      for (int c = 0; c < n; ++c) {
+        if (a == c) continue;
+        std::vector<int> order(static_cast<std::size_t>(n), -1);
+        int k = 0;
+        for (int x = a;; x = parent[static_cast<std::size_t>(c)][static_cast<std::size_t>(x)]) {
+          order[static_cast<std::size_t>(x)] = k++;
+          if (x == c) break;
+        }
+        for (const CoordinateConstraint& cc : model_.coordinate_constraints) {
+          const int op = order[static_cast<std::size_t>(cc.part)];
+          const int oq = order[static_cast<std::size_t>(cc.of)];
+          if (op < 0 || oq < 0) continue;
+          (*at)[static_cast<std::size_t>(a * n + c)].push_back(
+              {oq < op ? 1.0 : -1.0, cc.resolve(params_.up)});
+        }
+      }
+    std::vector<Eigen::Vector3d> pos;
+    for (const TreeVertex& v : tree_.vertices) pos.push_back(v.position);
+    ha.setPairFilter([at, pos, n](int a, int c, int b, int d) {
+      for (const auto& [sign, dir] : (*at)[static_cast<std::size_t>(a * n + c)])
+        if (sign * (pos[static_cast<std::size_t>(d)] - pos[static_cast<std::size_t>(b)]).dot(dir) <= 0)
+          return false;
+      return true;
+    });
+  }
+  const auto status = ha.compute(out);
+  why = ha.message();
+  return status;
+}
+
+void TreeMatchingRegistration::prepareChainGeometry(const std::vector<int>& data) {
+  geo_ = ChainGeometry{};
+  std::map<int, BranchStart> starts;
+  double mean_len = 0;
+  for (int d : data) {
+    starts[d] = branchStart(tree_, d);
+    mean_len += starts[d].length;
+    geo_.tip[d] = tipOf(d);
+  }
+  const double delta = params_.base_fraction * mean_len / static_cast<double>(std::max<std::size_t>(1, data.size()));
+  for (int d : data) geo_.base[d] = starts[d].junction + delta * starts[d].direction;
+  // The wrist: the data vertex of the model's infinite limb end.
+  const auto deg = model_.degrees();
+  int ref = -1;
+  for (const ModelEdge& e : model_.edges)
+    if (e.infinite) ref = deg[static_cast<std::size_t>(e.a)] == 1 ? e.a : e.b;
+  if (ref < 0 || alignment_.model_to_data[static_cast<std::size_t>(ref)] < 0 || data.empty()) return;
+  geo_.wrist = tree_.vertices[static_cast<std::size_t>(alignment_.model_to_data[static_cast<std::size_t>(ref)])].position;
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (int d : data) mean += geo_.base[d];
+  mean /= static_cast<double>(data.size());
+  if ((mean - geo_.wrist).norm() <= 0) return;
+  geo_.axis = (mean - geo_.wrist).normalized();
+  geo_.has_axis = true;
+  // The palm side: where the inner chain members' tips bend off the axis.
+  const auto& chain = model_.between_constraints.front();
+  Eigen::Vector3d bend = Eigen::Vector3d::Zero();
+  double total = 0;
+  for (std::size_t i = 1; i + 1 < chain.size(); ++i) {
+    const int d = alignment_.model_to_data[static_cast<std::size_t>(chain[i])];
+    if (d < 0 || !geo_.base.count(d)) continue;
+    const Eigen::Vector3d v = geo_.tip[d] - geo_.base[d];
+    bend += v - v.dot(geo_.axis) * geo_.axis;
+    total += v.norm();
+  }
+  if (total <= 0 || bend.norm() < params_.palm_side_min * total) return;
+  geo_.normal = bend.normalized();
+  geo_.has_normal = true;
+  // Base points on the palm plane: flexion scatters them towards the palm.
+  const Eigen::Vector3d n = geo_.normal;
+  for (int d : data) {
+    const BranchStart& s = starts[d];
+    const Eigen::Vector3d L = s.junction - (s.junction - geo_.wrist).dot(n) * n;
+    Eigen::Vector3d u = s.direction - s.direction.dot(n) * n;
+    if (u.norm() > 1e-9) u.normalize();
+    geo_.base[d] = L + delta * u;
+  }
+}
+
+bool TreeMatchingRegistration::chainsHold(const std::vector<int>& m2d) const {
+  for (const auto& chain : model_.between_constraints) {
+    std::vector<Eigen::Vector3d> p;
+    for (int m : chain) {
+      const int d = m2d[static_cast<std::size_t>(m)];
+      if (d < 0) continue;
+      auto it = geo_.base.find(d);
+      p.push_back(it != geo_.base.end() ? it->second : branchStart(tree_, d).junction);
+    }
+    for (std::size_t i = 1; i + 1 < p.size(); ++i)
+      if ((p[i - 1] - p[i]).dot(p[i + 1] - p[i]) >= 0) return false;
+  }
+  return true;
+}
+
+int TreeMatchingRegistration::palmSide(const std::vector<int>& m2d) const {
+  const Chirality chir = params_.chirality != Chirality::None ? params_.chirality : model_.chirality;
+  if (chir == Chirality::None || !geo_.has_axis || !geo_.has_normal) return 0;
+  std::vector<Eigen::Vector3d> B;
+  for (int m : model_.between_constraints.front()) {
+    const int d = m2d[static_cast<std::size_t>(m)];
+    if (d >= 0 && geo_.base.count(d)) B.push_back(geo_.base.at(d));
+  }
+  if (B.size() < 3) return 0;
+  // The chain's direction: least squares of base point against rank.
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (const auto& b : B) mean += b;
+  mean /= static_cast<double>(B.size());
+  const double mid = 0.5 * static_cast<double>(B.size() - 1);
+  Eigen::Vector3d x = Eigen::Vector3d::Zero();
+  for (std::size_t i = 0; i < B.size(); ++i) x += (static_cast<double>(i) - mid) * (B[i] - mean);
+  const double c = x.cross(geo_.axis).dot(geo_.normal);
+  if (std::abs(c) <= 1e-12 * std::max(1e-12, x.norm())) return 0;
+  const bool negative_for_right = true;
+  return ((c < 0) == negative_for_right) == (chir == Chirality::Right) ? 1 : -1;
+}
+
+void TreeMatchingRegistration::settleBetween(FrameResult& result) {
+  if (!params_.between_constraints || model_.between_constraints.empty()) return;
+  std::vector<int> members;
+  for (const auto& chain : model_.between_constraints)
+    for (int m : chain)
+      if (alignment_.model_to_data[static_cast<std::size_t>(m)] >= 0 &&
+          std::find(members.begin(), members.end(), m) == members.end())
+        members.push_back(m);
+  if (members.size() < 2 || members.size() > 7) return;
+  between_.applied = true;
+  std::vector<int> data;
+  for (int m : members) data.push_back(alignment_.model_to_data[static_cast<std::size_t>(m)]);
+  prepareChainGeometry(data);
+  std::vector<std::size_t> perm(members.size());
+  std::iota(perm.begin(), perm.end(), 0);
+  struct Candidate {
+    std::vector<int> m2d;
+    int side;
+    bool identity;
+  };
+  std::vector<Candidate> kept;
+  do {
+    std::vector<int> m2d = alignment_.model_to_data;
+    bool identity = true;
+    for (std::size_t i = 0; i < members.size(); ++i) {
+      m2d[static_cast<std::size_t>(members[i])] = data[perm[i]];
+      identity &= perm[i] == i;
+    }
+    ++between_.orders_tried;
+    if (!chainsHold(m2d)) continue;
+    const int side = palmSide(m2d);
+    if (side < 0) {
+      ++between_.palm_side_rejected;
+      continue;
+    }
+    kept.push_back({std::move(m2d), side, identity});
+  } while (std::next_permutation(perm.begin(), perm.end()));
+  between_.orders_kept = static_cast<int>(kept.size());
+  // A conclusive palm side beats an unknown one.
+  if (std::any_of(kept.begin(), kept.end(), [](const Candidate& c) { return c.side > 0; }))
+    kept.erase(std::remove_if(kept.begin(), kept.end(), [](const Candidate& c) { return c.side <= 0; }),
+               kept.end());
+  for (const Candidate& c : kept)
+    if (c.identity) return;  // the optimum itself satisfies everything
+  Alignment best;
+  const std::size_t max_runs = 24;
+  for (std::size_t k = 0; k < kept.size() && k < max_runs; ++k) {
+    std::vector<int> pins(model_.parts.size(), -1);
+    for (int m : members) pins[static_cast<std::size_t>(m)] = kept[k].m2d[static_cast<std::size_t>(m)];
+    Alignment a;
+    std::string why;
+    if (run(pins, params_.coordinate_constraints, a, why) != HomeomorphicAlignment::Status::Ok) continue;
+    if (a.distance < best.distance) best = std::move(a);
+  }
+  const double limit = std::min(alignment_.distance + params_.between_tolerance, params_.threshold);
+  if (std::isfinite(best.distance) && best.distance <= limit) {
+    alignment_ = std::move(best);
+    between_.changed = true;
+    return;
+  }
+  between_.satisfied = false;
+  const std::string why =
+      "no order of the between-constrained parts satisfies the chain" +
+      std::string(between_.palm_side_rejected ? " on the palm side of the declared chirality" : "") +
+      " within " + fmt(params_.between_tolerance) + " of the optimal distance " +
+      fmt(alignment_.distance) + " (" + std::to_string(between_.orders_tried) + " orders tried, " +
+      std::to_string(kept.size()) + " kept)";
+  if (params_.keep_best_when_unsatisfiable) {
+    result.message = why + "; kept the optimal alignment";
+  } else {
+    result.abort(AbortReason::ConstraintsUnsatisfiable, why);
+  }
+}
+
+void TreeMatchingRegistration::settleSymmetric() {
+  for (const auto& group : model_.symmetric) {
+    std::vector<int> ids;
+    bool all = true;
+    for (int m : group) {
+      const int d = alignment_.model_to_data[static_cast<std::size_t>(m)];
+      all &= d >= 0;
+      ids.push_back(d);
+    }
+    if (!all) continue;
+    std::vector<int> sorted = ids;
+    std::sort(sorted.begin(), sorted.end());
+    if (sorted == ids) continue;
+    std::vector<int> pins(model_.parts.size(), -1);
+    if (between_.applied)
+      for (const auto& chain : model_.between_constraints)
+        for (int m : chain) pins[static_cast<std::size_t>(m)] = alignment_.model_to_data[static_cast<std::size_t>(m)];
+    for (std::size_t i = 0; i < group.size(); ++i) pins[static_cast<std::size_t>(group[i])] = sorted[i];
+    Alignment a;
+    std::string why;
+    if (run(pins, params_.coordinate_constraints, a, why) == HomeomorphicAlignment::Status::Ok &&
+        a.distance <= alignment_.distance + 1e-9)
+      alignment_ = std::move(a);
+  }
+}
+
+void TreeMatchingRegistration::fillParts(FrameResult& result) const {
+  result.parts.clear();
+  const auto deg = model_.degrees();
+  std::map<std::pair<int, int>, double> model_len;
+  for (const ModelEdge& e : model_.edges) {
+    const double l = e.infinite ? std::numeric_limits<double>::infinity() : e.length;
+    model_len[{e.a, e.b}] = model_len[{e.b, e.a}] = l;
+  }
+  std::map<std::pair<int, int>, double> data_len;
+  for (const TreeEdge& e : tree_.edges) {
+    const double l = e.infinite ? std::numeric_limits<double>::infinity() : e.weight;
+    data_len[{e.a, e.b}] = data_len[{e.b, e.a}] = l;
+  }
+  auto vpos = [&](int d) { return tree_.vertices[static_cast<std::size_t>(d)].position; };
+  for (std::size_t m = 0; m < model_.parts.size(); ++m) {
+    LabelledPart part;
+    part.name = model_.parts[m];
+    const int d = alignment_.model_to_data[m];
+    if (d >= 0) {
+      part.vertex = d;
+      part.skeleton_position = vpos(d);
+      part.position = deg[m] == 1 ? tipOf(d) : vpos(d);
+      result.parts.push_back(part);
+      continue;
+    }
+    // Inside a merged model path: the same fraction of length along the data path.
+    for (const MergedEdge& me : alignment_.merged) {
+      auto it = std::find(me.model_path.begin() + 1, me.model_path.end() - 1, static_cast<int>(m));
+      if (me.model_path.size() < 3 || it == me.model_path.end() - 1) continue;
+      double before = 0, total = 0;
+      for (std::size_t k = 0; k + 1 < me.model_path.size(); ++k) {
+        const double l = model_len.at({me.model_path[k], me.model_path[k + 1]});
+        if (me.model_path.begin() + static_cast<long>(k) < it) before += l;
+        total += l;
+      }
+      double dtotal = 0;
+      for (std::size_t k = 0; k + 1 < me.data_path.size(); ++k)
+        dtotal += data_len.at({me.data_path[k], me.data_path[k + 1]});
+      if (!std::isfinite(total) || !std::isfinite(dtotal) || total <= 0) break;
+      const double target = dtotal * before / total;
+      double acc = 0;
+      for (std::size_t k = 0; k + 1 < me.data_path.size(); ++k) {
+        const double l = data_len.at({me.data_path[k], me.data_path[k + 1]});
+        if (acc + l >= target || k + 2 == me.data_path.size()) {
+          const double t = l > 0 ? std::clamp((target - acc) / l, 0.0, 1.0) : 0.0;
+          const int a = me.data_path[k], b = me.data_path[k + 1];
+          part.skeleton_position = vpos(a) + t * (vpos(b) - vpos(a));
+          part.position = part.skeleton_position;
+          part.vertex = t < 0.5 ? a : b;
+          result.parts.push_back(part);
+          break;
+        }
+        acc += l;
+      }
+      break;
+    }
+  }
+}
+
+bool TreeMatchingRegistration::align(FrameResult& result) {
+  result.model = model_.name;
+  result.threshold = params_.threshold;
+  result.tree = tree_;
+  result.cycles_broken = tree_.cycles_broken;
+  result.parts.clear();
+  result.distance.reset();
+  result.matched = false;
+  result.reason = AbortReason::None;
+  result.message.clear();
+  alignment_ = Alignment{};
+  between_ = BetweenReport{};
+  const std::string problem = model_.check();
+  if (!problem.empty()) throw InputError("model \"" + model_.name + "\": " + problem);
+  if (tree_.vertices.empty()) {
+    result.abort(AbortReason::EmptyHull, "the data tree is empty");
+    return false;
+  }
+  if (tree_.has_cycle || (!tree_.isTree() && tree_.edges.size() >= tree_.vertices.size())) {
+    result.abort(AbortReason::SkeletonHasCycle, "the skeleton has a cycle: its graph is not a tree");
+    return false;
+  }
+  if (!tree_.isTree()) {
+    result.abort(AbortReason::InputError, "the data tree is not connected");
+    return false;
+  }
+  Alignment a;
+  std::string why;
+  const auto status = run({}, params_.coordinate_constraints, a, why);
+  if (status == HomeomorphicAlignment::Status::TooLarge) {
+    result.abort(AbortReason::TreeTooLarge, why);
+    return false;
+  }
+  if (status != HomeomorphicAlignment::Status::Ok) {
+    result.abort(AbortReason::InputError, why);
+    return false;
+  }
+  if (!std::isfinite(a.distance)) {
+    Alignment free;
+    std::string w2;
+    if (params_.coordinate_constraints && !model_.coordinate_constraints.empty() &&
+        run({}, false, free, w2) == HomeomorphicAlignment::Status::Ok && std::isfinite(free.distance)) {
+      result.abort(AbortReason::ConstraintsUnsatisfiable,
+                   "no alignment satisfies the coordinate constraints of model \"" + model_.name +
+                       "\" with up = (" + fmt(params_.up.x()) + ", " + fmt(params_.up.y()) + ", " +
+                       fmt(params_.up.z()) + ")");
+    } else {
+      result.abort(AbortReason::DistanceAboveThreshold,
+                   "no alignment of finite cost: the infinite limbs of the model and of the data "
+                   "tree (border anchors) do not correspond");
+    }
+    return false;
+  }
+  result.distance = a.distance;
+  if (a.distance > params_.threshold) {
+    result.abort(AbortReason::DistanceAboveThreshold,
+                 "distance " + fmt(a.distance) + " above the threshold " + fmt(params_.threshold));
+    return false;
+  }
+  alignment_ = std::move(a);
+  settleBetween(result);
+  if (result.reason == AbortReason::ConstraintsUnsatisfiable) return false;
+  settleSymmetric();
+  result.distance = alignment_.distance;
+  fillParts(result);
+  result.matched = true;
+  result.reason = AbortReason::None;
+  std::string msg = "matched: distance " + fmt(alignment_.distance) + " <= threshold " +
+                    fmt(params_.threshold);
+  if (between_.changed) msg += "; order of the between-constrained parts fixed by the constraints";
+  result.message = result.message.empty() ? msg : msg + "; " + result.message;
+  return true;
+}
+
+}  // namespace topopose::matching

@@ -1,0 +1,194 @@
+// Synthetic right and left hands with partly flexed fingers: does the hand
+// model put thumb..little on the right fingers (and not on the mirror)?
+// The data tree is built from the synthetic hand's geometry (no hull, no
+// thinning): a border anchor on the forearm, a junction where the thumb
+// leaves the palm near the wrist, one or two junctions where the fingers
+// leave it, and an ending near each fingertip; weights are the limb lengths
+// with 10% noise, positions get 2 mm of noise.
+#include "topopose/io/model_io.h"
+#include "topopose/matching/tree_matching_registration.h"
+#include "topopose/synth/subject.h"
+
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <iostream>
+#include <random>
+
+using topopose::Chirality;
+using topopose::FrameResult;
+using topopose::SkeletonTree;
+using topopose::TreeEdge;
+using topopose::TreeVertex;
+using topopose::VertexKind;
+using topopose::matching::MatchingParameters;
+using topopose::matching::TreeMatchingRegistration;
+using V = Eigen::Vector3d;
+
+namespace {
+
+const char* kFingers[5] = {"thumb", "index", "middle", "ring", "little"};
+
+struct HandCase {
+  SkeletonTree tree;
+  std::map<std::string, V> tips;
+};
+
+HandCase handTree(const std::string& side, unsigned seed) {
+  topopose::synth::PoseOptions pose;
+  pose.side = side;
+  pose.flexion_min = 0.1;
+  pose.flexion_max = 0.6;
+  const auto s = topopose::synth::makeSubject(topopose::synth::SubjectKind::Hand, pose, seed);
+  std::mt19937 rng(seed * 7919u + (side == "left"));
+  std::normal_distribution<double> noise(0.0, 1.0);
+  auto jitter = [&](const V& p) { return V(p + 0.002 * V(noise(rng), noise(rng), noise(rng))); };
+  HandCase hc;
+  SkeletonTree& t = hc.tree;
+  auto vertex = [&](const V& p, VertexKind k) {
+    TreeVertex v;
+    v.id = static_cast<int>(t.vertices.size());
+    v.position = jitter(p);
+    v.kind = k;
+    t.vertices.push_back(v);
+    return v.id;
+  };
+  auto edge = [&](int a, int b, double w, bool inf = false) {
+    t.edges.push_back({a, b, w * std::max(0.5, 1.0 + 0.1 * noise(rng)), inf});
+  };
+  std::map<std::string, const topopose::synth::Primitive*> prim;
+  for (const auto& p : s.primitives) prim[p.part] = &p;
+  V wrist = prim.at("forearm")->b;
+  const V palm = s.truth.at("palm");
+  const V cmc = prim.at("thumb_1")->a;
+  const int anchor = vertex(s.truth.at("forearm"), VertexKind::Ending);
+  t.vertices.back().anchor = true;
+  const V j1p = 0.5 * (wrist + cmc) + 0.3 * (palm - wrist);
+  const int j1 = vertex(j1p, VertexKind::Junction);
+  edge(anchor, j1, (j1p - s.truth.at("forearm")).norm(), true);
+  // The fingers leave at one junction, or at two (index+middle, ring+little).
+  const bool split = std::uniform_int_distribution<int>(0, 1)(rng) == 1;
+  std::vector<int> palm_junctions;
+  std::vector<V> palm_pos;
+  if (split) {
+    const V a = 0.5 * (palm + 0.5 * (prim.at("index_1")->a + prim.at("middle_1")->a));
+    const V b = 0.5 * (palm + 0.5 * (prim.at("ring_1")->a + prim.at("little_1")->a));
+    palm_junctions = {vertex(a, VertexKind::Junction), vertex(b, VertexKind::Junction)};
+    palm_pos = {a, b};
+    edge(j1, palm_junctions[0], (a - j1p).norm());
+    edge(palm_junctions[0], palm_junctions[1], (b - a).norm());
+  } else {
+    palm_junctions = {vertex(palm, VertexKind::Junction)};
+    palm_pos = {palm};
+    edge(j1, palm_junctions[0], (palm - j1p).norm());
+  }
+  for (int f = 0; f < 5; ++f) {
+    const std::string name = kFingers[f];
+    int from = f == 0 ? j1 : palm_junctions[split && f >= 3 ? 1 : 0];
+    const V from_pos = f == 0 ? j1p : palm_pos[split && f >= 3 ? 1 : 0];
+    double len = (prim.at(name + "_1")->a - from_pos).norm();
+    for (int k = 1; k <= 3; ++k)
+      len += (prim.at(name + "_" + std::to_string(k))->b - prim.at(name + "_" + std::to_string(k))->a).norm();
+    const int e = vertex(prim.at(name + "_3")->b, VertexKind::Ending);
+    t.vertices.back().tip = s.truth.at(name);
+    edge(from, e, len);
+    hc.tips[name] = s.truth.at(name);
+  }
+  // Shuffle vertex ids so that the order of the data says nothing.
+  std::vector<int> perm(t.vertices.size());
+  std::iota(perm.begin(), perm.end(), 0);
+  std::shuffle(perm.begin(), perm.end(), rng);
+  std::vector<TreeVertex> vs(t.vertices.size());
+  for (std::size_t i = 0; i < perm.size(); ++i) {
+    vs[static_cast<std::size_t>(perm[i])] = t.vertices[i];
+    vs[static_cast<std::size_t>(perm[i])].id = perm[i];
+  }
+  t.vertices = vs;
+  for (TreeEdge& e : t.edges) {
+    e.a = perm[static_cast<std::size_t>(e.a)];
+    e.b = perm[static_cast<std::size_t>(e.b)];
+  }
+  return hc;
+}
+
+// True when every finger label is on its own fingertip (within 1 cm).
+bool allFingersRight(const FrameResult& r, const HandCase& hc) {
+  if (!r.matched) return false;
+  int ok = 0;
+  for (const auto& p : r.parts)
+    for (const char* f : kFingers)
+      if (p.name == f && (p.position - hc.tips.at(f)).norm() < 0.01) ++ok;
+  return ok == 5;
+}
+
+int countRight(const std::string& side, int poses, const MatchingParameters& params) {
+  int right = 0;
+  for (int k = 0; k < poses; ++k) {
+    const HandCase hc = handTree(side, 1000u + static_cast<unsigned>(k));
+    TreeMatchingRegistration reg;
+    reg.setModel(topopose::io::readModel("hand", {std::string(TOPOPOSE_DATA_DIR) + "/models"}));
+    reg.setInputTree(hc.tree);
+    reg.setParameters(params);
+    FrameResult r;
+    reg.align(r);
+    right += allFingersRight(r, hc);
+    if (std::getenv("TOPOPOSE_DEBUG_HANDS") && !allFingersRight(r, hc)) {
+      std::cout << side << " pose " << k << ": " << (r.matched ? "matched" : "aborted") << " d="
+                << (r.distance ? *r.distance : -1) << " " << r.message << "\n";
+      for (const auto& p : r.parts) {
+        std::string truth = "-";
+        for (const char* f : kFingers)
+          if ((p.position - hc.tips.at(f)).norm() < 0.01) truth = f;
+        std::cout << "   " << p.name << " -> v" << p.vertex << " (" << truth << ")\n";
+      }
+      const auto& b = reg.getBetweenReport();
+      std::cout << "   between: tried " << b.orders_tried << " kept " << b.orders_kept << " palm-rejected "
+                << b.palm_side_rejected << " changed " << b.changed << "\n";
+    }
+  }
+  return right;
+}
+
+}  // namespace
+
+TEST(SyntheticHands, RightAndLeftHandsGetThumbToLittleInOrder) {
+#if TOPOPOSE_SANITIZED
+  const int poses = 12;
+#else
+  const int poses = 40;
+#endif
+  MatchingParameters right;
+  right.chirality = Chirality::Right;
+  MatchingParameters left;
+  left.chirality = Chirality::Left;
+  const int r = countRight("right", poses, right);
+  const int l = countRight("left", poses, left);
+  // What each ingredient buys, for the record (the figures in the report).
+  MatchingParameters no_between = right;
+  no_between.between_constraints = false;
+  MatchingParameters at_tips = right;
+  at_tips.base_fraction = 1.0;  // the chain evaluated at the skeleton ends
+  MatchingParameters no_chirality;
+  const int r_nb = countRight("right", poses, no_between);
+  const int r_tips = countRight("right", poses, at_tips);
+  const int r_nc = countRight("right", poses, no_chirality);
+  const int l_nc = countRight("left", poses, no_chirality);
+  std::cout << "[ hands    ] all five fingers right, out of " << poses << " poses:\n"
+            << "             right hand, declared right: " << r << "\n"
+            << "             left hand, declared left:   " << l << "\n"
+            << "             right, no between step:     " << r_nb << "\n"
+            << "             right, chain at the tips:   " << r_tips << "\n"
+            << "             right, no chirality:        " << r_nc << "\n"
+            << "             left, no chirality:         " << l_nc << "\n";
+  EXPECT_GE(r, poses * 8 / 10);
+  EXPECT_GE(l, poses * 8 / 10);
+}
+
+TEST(SyntheticHands, DeclaringTheWrongHandGivesTheMirror) {
+  // The same left hand declared right: the palm side now rejects the true
+  // order, so the labels are not all right (most poses).
+  MatchingParameters wrong;
+  wrong.chirality = Chirality::Right;
+  const int poses = 12;
+  EXPECT_LE(countRight("left", poses, wrong), poses / 2);
+}

@@ -1,0 +1,289 @@
+// The matching stage: coordinate constraints, threshold, between
+// constraints with chirality and palm side, symmetric groups, parts.
+#include "tree_builder.h"
+
+#include "topopose/common/error.h"
+#include "topopose/io/model_io.h"
+#include "topopose/matching/tree_matching_registration.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <set>
+
+using topopose::AbortReason;
+using topopose::Chirality;
+using topopose::FrameResult;
+using topopose::ModelTree;
+using topopose::SkeletonTree;
+using topopose::matching::TreeMatchingRegistration;
+using topopose::test::TreeBuilder;
+using V = Eigen::Vector3d;
+
+namespace {
+
+ModelTree builtin(const std::string& name) {
+  return topopose::io::readModel(name, {std::string(TOPOPOSE_DATA_DIR) + "/models"});
+}
+
+std::map<std::string, int> labels(const FrameResult& r) {
+  std::map<std::string, int> out;
+  for (const auto& p : r.parts) out[p.name] = p.vertex;
+  return out;
+}
+
+FrameResult match(const ModelTree& model, const SkeletonTree& tree,
+                  const topopose::matching::MatchingParameters& params = {}) {
+  TreeMatchingRegistration reg;
+  reg.setModel(model);
+  reg.setInputTree(tree);
+  reg.setParameters(params);
+  FrameResult r;
+  reg.align(r);
+  return r;
+}
+
+// A standing person, z up (metres), with the parts' vertex ids recorded.
+struct Person {
+  TreeBuilder b;
+  int head, neck, pelvis, hand_l, hand_r, foot_l, foot_r;
+  Person() {
+    neck = b.vertex({0, 0, 1.45});
+    head = b.leaf({0, 0, 1.72});
+    hand_l = b.leaf({0.75, 0, 1.2});
+    pelvis = b.vertex({0, 0, 0.95});
+    hand_r = b.leaf({-0.75, 0, 1.2});
+    foot_l = b.leaf({0.15, 0, 0.03});
+    foot_r = b.leaf({-0.15, 0, 0.03});
+    b.edge(neck, head);
+    b.edge(neck, hand_l, 0.95);
+    b.edge(neck, hand_r, 0.95);
+    b.edge(neck, pelvis);
+    b.edge(pelvis, foot_l, 0.9);
+    b.edge(pelvis, foot_r, 0.9);
+  }
+};
+
+}  // namespace
+
+TEST(TreeMatchingRegistration, LabelsAPersonUpToLeftRight) {
+  Person p;
+  const FrameResult r = match(builtin("human"), p.b.tree);
+  ASSERT_TRUE(r.matched) << r.message;
+  auto l = labels(r);
+  EXPECT_EQ(l["head"], p.head);
+  EXPECT_EQ(l["neck"], p.neck);
+  EXPECT_EQ(l["pelvis"], p.pelvis);
+  EXPECT_EQ(std::set<int>({l["hand_l"], l["hand_r"]}), std::set<int>({p.hand_l, p.hand_r}));
+  EXPECT_EQ(std::set<int>({l["foot_l"], l["foot_r"]}), std::set<int>({p.foot_l, p.foot_r}));
+  // The documented left/right rule: increasing data vertex id in the group's order.
+  EXPECT_LT(l["hand_l"], l["hand_r"]);
+  EXPECT_LT(l["foot_l"], l["foot_r"]);
+  EXPECT_EQ(r.parts.size(), 7u);
+  EXPECT_LT(*r.distance, 0.2);
+}
+
+TEST(TreeMatchingRegistration, TipIsThePartPosition) {
+  Person p;
+  p.b.tree.vertices[static_cast<std::size_t>(p.head)].tip = V(0, 0, 1.80);
+  const FrameResult r = match(builtin("human"), p.b.tree);
+  ASSERT_TRUE(r.matched);
+  for (const auto& part : r.parts)
+    if (part.name == "head") {
+      EXPECT_TRUE(part.position.isApprox(V(0, 0, 1.80)));
+      EXPECT_TRUE(part.skeleton_position.isApprox(V(0, 0, 1.72)));
+    }
+}
+
+TEST(TreeMatchingRegistration, CoordinateConstraintPutsTheHeadOnTheTrueHead) {
+  // A tree that reads the same upside down: a short spur hangs below the
+  // pelvis (a prop held between the legs), closer in length to the model's
+  // head than the short true head is. By shape alone the head goes on the
+  // spur (deleting the true head is cheaper than deleting the spur); "head
+  // above neck" puts it back on the true head.
+  TreeBuilder b;
+  const int neck = b.vertex({0, 0, 1.45}), pelvis = b.vertex({0, 0, 0.95});
+  const int head = b.leaf({0, 0, 1.65}), spur = b.leaf({0, 0.02, 0.67});
+  b.edge(neck, head, 0.20);
+  b.edge(pelvis, spur, 0.28);
+  b.edge(neck, b.leaf({0.7, 0, 1.3}), 0.9);
+  b.edge(neck, b.leaf({-0.7, 0, 1.3}), 0.9);
+  b.edge(neck, pelvis, 0.5);
+  b.edge(pelvis, b.leaf({0.15, 0, 0.03}), 0.9);
+  b.edge(pelvis, b.leaf({-0.15, 0, 0.03}), 0.9);
+  topopose::matching::MatchingParameters params;
+  params.coordinate_constraints = false;
+  FrameResult off = match(builtin("human"), b.tree, params);
+  ASSERT_TRUE(off.matched);
+  EXPECT_EQ(labels(off)["head"], spur);
+  params.coordinate_constraints = true;
+  FrameResult on = match(builtin("human"), b.tree, params);
+  ASSERT_TRUE(on.matched);
+  EXPECT_EQ(labels(on)["head"], head);
+  EXPECT_EQ(labels(on)["neck"], neck);
+  EXPECT_GE(*on.distance, *off.distance);
+  // The same tree with the world upside down: the constraint now wants the spur.
+  params.up = V(0, 0, -1);
+  EXPECT_EQ(labels(match(builtin("human"), b.tree, params))["head"], spur);
+}
+
+TEST(TreeMatchingRegistration, UnsatisfiableCoordinateConstraint) {
+  // A finite tree can always be aligned by deleting everything, so a
+  // constraint nothing satisfies shows as distance (then the threshold);
+  // with an infinite limb that cannot be deleted it is reported as such.
+  ModelTree m;
+  m.name = "stick";
+  m.parts = {"low", "high"};
+  m.edges = {{0, 1, 1, false}};
+  m.coordinate_constraints.push_back({1, 0, topopose::CoordinateConstraint::Direction::Up, V::UnitZ()});
+  TreeBuilder flat;  // a horizontal stick: neither end is above the other
+  flat.edge(flat.leaf({0, 0, 1}), flat.leaf({1, 0, 1}));
+  EXPECT_NEAR(*match(m, flat.tree).distance, 2.0, 1e-12);
+  topopose::matching::MatchingParameters off;
+  off.coordinate_constraints = false;
+  EXPECT_NEAR(*match(m, flat.tree, off).distance, 0.0, 1e-12);
+  m.edges[0].infinite = true;
+  m.complete = false;
+  flat.tree.edges[0].infinite = true;
+  const FrameResult r = match(m, flat.tree);
+  EXPECT_FALSE(r.matched);
+  EXPECT_EQ(r.reason, AbortReason::ConstraintsUnsatisfiable) << r.message;
+  EXPECT_TRUE(match(m, flat.tree, off).matched);
+}
+
+TEST(TreeMatchingRegistration, ThresholdCycleAndSize) {
+  Person p;
+  topopose::matching::MatchingParameters params;
+  // A very different tree: a single long limb with a tiny fork.
+  TreeBuilder b;
+  const int j = b.vertex({0, 0, 0});
+  b.edge(j, b.leaf({0, 0, 5}));
+  b.edge(j, b.leaf({0.1, 0, 0}));
+  b.edge(j, b.leaf({-0.1, 0, 0}));
+  params.threshold = 0.4;
+  FrameResult r = match(builtin("human"), b.tree, params);
+  EXPECT_FALSE(r.matched);
+  EXPECT_EQ(r.reason, AbortReason::DistanceAboveThreshold);
+  ASSERT_TRUE(r.distance.has_value());
+  EXPECT_GT(*r.distance, 0.4);
+  EXPECT_TRUE(r.parts.empty());
+
+  SkeletonTree cyc = p.b.tree;
+  cyc.edges.push_back({p.hand_l, p.foot_l, 0.5, false});
+  EXPECT_EQ(match(builtin("human"), cyc).reason, AbortReason::SkeletonHasCycle);
+
+  TreeBuilder chain;  // a path of 46 vertices: beyond the documented 40
+  int prev = chain.vertex({0, 0, 0});
+  for (int i = 0; i < 45; ++i) {
+    const int v = chain.vertex({0, 0, i + 1.0});
+    chain.edge(prev, v);
+    prev = v;
+  }
+  r = match(builtin("human"), chain.tree);
+  EXPECT_EQ(r.reason, AbortReason::TreeTooLarge) << r.message;
+  EXPECT_NE(r.message.find("46"), std::string::npos) << r.message;
+}
+
+namespace {
+
+// A model of a palm with four identical fingers and an arm, chain f1..f4.
+ModelTree fourFingers() {
+  ModelTree m;
+  m.name = "four";
+  m.parts = {"palm", "arm", "f1", "f2", "f3", "f4"};
+  m.edges = {{0, 1, 1.0, false}, {0, 2, 1.0, false}, {0, 3, 1.0, false},
+             {0, 4, 1.0, false}, {0, 5, 1.0, false}};
+  m.between_constraints = {{2, 3, 4, 5}};
+  return m;
+}
+
+// Palm at the origin, arm down, four unit fingers fanned in the xz plane at
+// the given angles (degrees from +x), added in the order given.
+SkeletonTree fan(const std::vector<double>& degrees, std::vector<int>& finger_ids) {
+  TreeBuilder b;
+  const int palm = b.vertex({0, 0, 0});
+  b.edge(palm, b.leaf({0, 0, -1}));
+  finger_ids.clear();
+  for (double a : degrees) {
+    const double r = a * M_PI / 180;
+    const int f = b.leaf({std::cos(r), 0, std::sin(r)});
+    b.edge(palm, f);
+    finger_ids.push_back(f);
+  }
+  return b.tree;
+}
+
+}  // namespace
+
+TEST(TreeMatchingRegistration, ChainOrdersFourIdenticalFingers) {
+  int changed = 0;
+  std::vector<double> angles = {50, 75, 100, 125};
+  std::sort(angles.begin(), angles.end());
+  do {
+    std::vector<int> ids;
+    const SkeletonTree t = fan(angles, ids);
+    TreeMatchingRegistration reg;
+    reg.setModel(fourFingers());
+    reg.setInputTree(t);
+    FrameResult r;
+    ASSERT_TRUE(reg.align(r)) << r.message;
+    changed += reg.getBetweenReport().changed;
+    // The labels f1..f4 must go along the fan, one way or the other.
+    auto l = labels(r);
+    std::vector<double> order;
+    for (const char* f : {"f1", "f2", "f3", "f4"}) {
+      const auto& p = t.vertices[static_cast<std::size_t>(l[f])].position;
+      order.push_back(std::atan2(p.z(), p.x()));
+    }
+    const bool up = std::is_sorted(order.begin(), order.end());
+    const bool down = std::is_sorted(order.rbegin(), order.rend());
+    EXPECT_TRUE(up || down) << order[0] << " " << order[1] << " " << order[2] << " " << order[3];
+  } while (std::next_permutation(angles.begin(), angles.end()));
+  EXPECT_GT(changed, 0) << "the optimum alone was always in order: the chain was not exercised";
+}
+
+TEST(TreeMatchingRegistration, BrokenChainIsReported) {
+  // Four fingers leaving the palm towards the corners of a regular
+  // tetrahedron: any three base points make an equilateral triangle, so no
+  // order has its inner points between their neighbours.
+  TreeBuilder b;
+  const int palm = b.vertex({0, 0, 0});
+  b.edge(palm, b.leaf({0, 0, -3}), 1.0);
+  for (const V& d : {V(1, 1, 1), V(1, -1, -1), V(-1, 1, -1), V(-1, -1, 1)})
+    b.edge(palm, b.leaf(d.normalized()), 1.0);
+  FrameResult r = match(fourFingers(), b.tree);
+  EXPECT_FALSE(r.matched);
+  EXPECT_EQ(r.reason, AbortReason::ConstraintsUnsatisfiable);
+  EXPECT_NE(r.message.find("chain"), std::string::npos) << r.message;
+  topopose::matching::MatchingParameters keep;
+  keep.keep_best_when_unsatisfiable = true;
+  r = match(fourFingers(), b.tree, keep);
+  EXPECT_TRUE(r.matched);
+  EXPECT_NE(r.message.find("kept the optimal alignment"), std::string::npos) << r.message;
+}
+
+TEST(TreeMatchingRegistration, PartInsideAMergedPathIsInterpolated) {
+  // A model with a degree-2 part (an elbow) on the way to the hand.
+  ModelTree m;
+  m.name = "arm";
+  m.parts = {"shoulder", "elbow", "hand", "a", "b"};
+  m.edges = {{0, 1, 1, false}, {1, 2, 1, false}, {0, 3, 2, false}, {0, 4, 2, false}};
+  TreeBuilder t;
+  const int s = t.vertex({0, 0, 0});
+  const int h = t.leaf({2, 0, 0});
+  t.edge(s, h);
+  t.edge(s, t.leaf({0, 2, 0}));
+  t.edge(s, t.leaf({0, -2, 0}));
+  const FrameResult r = match(m, t.tree);
+  ASSERT_TRUE(r.matched);
+  bool found = false;
+  for (const auto& p : r.parts)
+    if (p.name == "elbow") {
+      found = true;
+      EXPECT_NEAR(p.position.x(), 1.0, 1e-9);
+      EXPECT_NEAR(p.position.y(), 0.0, 1e-9);
+    }
+  EXPECT_TRUE(found);
+}
