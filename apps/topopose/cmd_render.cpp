@@ -64,7 +64,8 @@ std::string titleOf(const topopose::FrameResult& r) {
 
 TOPOPOSE_COMMAND(
     "render", "draw a result (hull, skeleton, tree, labelled parts) into a PNG",
-    [](CLI::App& sub) {
+    // In parentheses: the preprocessor would split the lambda at its commas.
+    ([](CLI::App& sub) {
       struct Options {
         std::string result, hull, skeleton, out, view = "front", size = "800x800", up = "0,0,1";
         std::string origin;
@@ -155,4 +156,4 @@ TOPOPOSE_COMMAND(
                   << o->view << ")\n";
         return 0;
       }};
-    });
+    }));

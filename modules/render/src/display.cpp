@@ -16,6 +16,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <chrono>
 #include <cstdint>
@@ -101,6 +102,42 @@ int moveHigh(int fd) {
   const int high = ::fcntl(fd, F_DUPFD_CLOEXEC, 10);
   ::close(fd);
   return high;
+}
+
+// Every live server of the process, stopped at exit (a program may call
+// exit() with servers on its stack; the guard's server lives until then).
+struct Registry {
+  std::mutex mutex;
+  std::vector<PrivateXServer*> servers;
+};
+Registry& registry() {
+  static Registry* r = new Registry;  // never destroyed: used by the exit hook
+  return *r;
+}
+
+void stopAllAtExit() {
+  Registry& r = registry();
+  std::vector<PrivateXServer*> servers;
+  {
+    std::unique_lock<std::mutex> lock(r.mutex, std::try_to_lock);
+    if (!lock.owns_lock()) return;
+    servers = r.servers;
+  }
+  for (PrivateXServer* s : servers) s->stop();
+}
+
+void track(PrivateXServer* s) {
+  static std::once_flag hook;
+  std::call_once(hook, [] { std::atexit(stopAllAtExit); });
+  Registry& r = registry();
+  std::lock_guard<std::mutex> lock(r.mutex);
+  r.servers.push_back(s);
+}
+
+void untrack(PrivateXServer* s) {
+  Registry& r = registry();
+  std::lock_guard<std::mutex> lock(r.mutex);
+  r.servers.erase(std::remove(r.servers.begin(), r.servers.end(), s), r.servers.end());
 }
 
 }  // namespace
@@ -272,6 +309,7 @@ PrivateXServer::PrivateXServer(int width, int height) {
                      why + (detail.empty() ? "" : " (" + detail + ")"));
   }
   display_ = ":" + std::to_string(number);
+  track(this);
 }
 
 PrivateXServer::~PrivateXServer() { stop(); }
@@ -280,6 +318,7 @@ void PrivateXServer::stop() {
   // A forked copy of this process (a test's death test, say) shares the
   // object but not the server: only the process that started it stops it.
   if (owner_pid_ != ::getpid()) return;
+  untrack(this);
   if (pid_ > 0) {
     ::kill(pid_, SIGTERM);
     int status = 0;
@@ -306,21 +345,13 @@ namespace {
 
 struct GuardState {
   std::mutex mutex;
-  std::unique_ptr<PrivateXServer> server;
-  bool exit_hook = false;
+  std::unique_ptr<PrivateXServer> server;  // stopped at exit by the registry
 };
 
 // Never destroyed: the exit hook may run after static destructors.
 GuardState& guardState() {
   static GuardState* state = new GuardState;
   return *state;
-}
-
-void stopPrivateServerAtExit() {
-  GuardState& s = guardState();
-  // A thread stuck inside a guard at exit must not hang the exit.
-  std::unique_lock<std::mutex> lock(s.mutex, std::try_to_lock);
-  if (s.server) s.server->stop();
 }
 
 }  // namespace
@@ -362,10 +393,6 @@ DisplayGuard::DisplayGuard() {
       restoreEnv("DISPLAY", env_display != nullptr, current);
       restoreEnv("XAUTHORITY", had_auth, old_auth);
       continue;
-    }
-    if (!s.exit_hook) {
-      std::atexit(stopPrivateServerAtExit);
-      s.exit_hook = true;
     }
     display_ = server->display();
     private_ = true;

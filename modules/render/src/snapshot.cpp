@@ -297,7 +297,7 @@ Props buildProps(const Scene& s, const SnapshotOptions& o, double scale) {
     props.actors.push_back(actor);
   }
   if (s.skeleton && s.skeleton->count())
-    props.actors.push_back(actorOf(voxelCubes(*s.skeleton, 0.7, false), kSkeletonColour));
+    props.actors.push_back(actorOf(voxelCubes(*s.skeleton, 0.85, false), kSkeletonColour));
   if (s.tree && !s.tree->vertices.empty()) {
     std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> finite, infinite;
     const auto& vs = s.tree->vertices;
@@ -554,11 +554,24 @@ void renderSnapshot(const Scene& scene, const SnapshotOptions& options,
 
   const auto ports = layout(views.size());
   const Colour& bg = options.background;
-  const int title_font =
+  int title_font =
       std::clamp(static_cast<int>(std::lround(std::min(options.width, options.height) * 0.026)),
                  11, 48);
-  const int title_lines =
-      scene.title.empty() ? 0 : 1 + static_cast<int>(std::count(scene.title.begin(), scene.title.end(), '\n'));
+  // The title's longest line must fit the width (about 0.6 em per character
+  // of bold Arial): shrink the font rather than cut the text.
+  int title_lines = 0;
+  std::size_t longest = 0;
+  {
+    std::stringstream lines(scene.title);
+    for (std::string line; std::getline(lines, line);) {
+      ++title_lines;
+      longest = std::max(longest, line.size());
+    }
+  }
+  if (longest > 0)
+    title_font = std::clamp(
+        static_cast<int>((options.width - 24) / (0.62 * static_cast<double>(longest))), 8,
+        title_font);
   for (std::size_t i = 0; i < views.size(); ++i) {
     const View view = makeView(views[i], scene.up);
     const Viewport& vp = ports[i];
@@ -569,7 +582,7 @@ void renderSnapshot(const Scene& scene, const SnapshotOptions& options,
     renderer->SetViewport(vp.x0, vp.y0, vp.x1, vp.y1);
     renderer->SetBackground(bg.x(), bg.y(), bg.z());
     renderer->SetUseDepthPeeling(1);
-    renderer->SetMaximumNumberOfPeels(8);
+    renderer->SetMaximumNumberOfPeels(4);
     renderer->SetOcclusionRatio(0.02);
     renderer->SetUseFXAA(true);
     for (const auto& a : props.actors) renderer->AddActor(a);
