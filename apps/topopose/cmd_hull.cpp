@@ -139,16 +139,16 @@ std::function<int()> setupHull(CLI::App& sub) {
       closing = o->close >= 0 ? o->close : 0;
       what = "depth hull of frame " + std::to_string(frame);
     } else {
-      const auto files = splitCommas(o->clouds);
-      auto cloud = std::make_shared<pcl::PointCloud<pcl::PointXYZ>>(io::readClouds(files));
       hull::CloudVoxelizer vox;
-      vox.setInputCloud(cloud);
-      vox.setGridSize(o->grid);
-      if (o->thickness > 0) vox.setThickness(o->thickness);
       if (!o->box.empty()) {
         const auto b = parseNumbers(o->box, 6, "--box");
         vox.setCropBox(Eigen::Vector3d(b[0], b[1], b[2]), Eigen::Vector3d(b[3], b[4], b[5]));
       }
+      const auto files = splitCommas(o->clouds);
+      auto cloud = std::make_shared<pcl::PointCloud<pcl::PointXYZ>>(io::readClouds(files));
+      vox.setInputCloud(cloud);
+      vox.setGridSize(o->grid);
+      if (o->thickness > 0) vox.setThickness(o->thickness);
       vox.compute(grid);
       closing = o->close >= 0 ? o->close : 0;
       what = "cloud of " + std::to_string(cloud->size()) + " points" +
