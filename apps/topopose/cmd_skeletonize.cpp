@@ -1,5 +1,4 @@
 // topopose skeletonize: the curvilinear skeleton of a hull (FORMATS.md 6).
-#include "cli_util.h"
 #include "command.h"
 
 #include "topopose/common/error.h"
@@ -12,10 +11,34 @@
 #include <cmath>
 #include <iostream>
 #include <memory>
+#include <optional>
+#include <sstream>
 
 namespace topopose::app {
 
 namespace {
+
+// "X,Y,Z" -> a point; InputError naming the option otherwise.
+Eigen::Vector3d parsePoint(const std::string& text, const std::string& option) {
+  std::stringstream ss(text);
+  std::string item;
+  std::vector<double> v;
+  bool ok = true;
+  while (std::getline(ss, item, ',')) {
+    try {
+      std::size_t used = 0;
+      const double d = std::stod(item, &used);
+      if (used != item.size() || !std::isfinite(d)) ok = false;
+      v.push_back(d);
+    } catch (const std::logic_error&) {
+      ok = false;
+    }
+  }
+  if (!ok || v.size() != 3)
+    throw InputError(option + ": expected X,Y,Z (three comma-separated numbers), got \"" + text +
+                     "\"");
+  return Eigen::Vector3d(v[0], v[1], v[2]);
+}
 
 std::function<int()> setupSkeletonize(CLI::App& sub) {
   struct Opts {
@@ -67,7 +90,7 @@ std::function<int()> setupSkeletonize(CLI::App& sub) {
       throw InputError("--voxel-size: must be a positive number, got " +
                        std::to_string(o->voxel_size));
     std::optional<Eigen::Vector3d> origin;
-    if (!o->origin.empty()) origin = parseVec3(o->origin, "--origin");
+    if (!o->origin.empty()) origin = parsePoint(o->origin, "--origin");
     const bool border = o->anchors == "border";
     // The grid of readVolume just holds the points: border anchors are
     // taken on that grid (the bounding box of the hull); otherwise pad it.

@@ -171,19 +171,31 @@ enum Flag : std::uint8_t {
 
 class Engine {
  public:
+  // Works on the bounding box of the occupied voxels plus one empty voxel on
+  // every side (the index order there is the grid's raster order).
   Engine(const VoxelGrid& grid, const ThinningOptions& opts)
       : opts_(opts), tables_(TopologyTables::instance()) {
-    w_ = grid.nx() + 2;
-    h_ = grid.ny() + 2;
-    l_ = grid.nz() + 2;
+    lo_ = grid.dims();
+    hi_ = Eigen::Vector3i::Constant(-1);
+    for (int z = 0; z < grid.nz(); ++z)
+      for (int y = 0; y < grid.ny(); ++y)
+        for (int x = 0; x < grid.nx(); ++x)
+          if (grid.at(x, y, z)) {
+            lo_ = lo_.cwiseMin(Eigen::Vector3i(x, y, z));
+            hi_ = hi_.cwiseMax(Eigen::Vector3i(x, y, z));
+          }
+    if (hi_.x() < 0) lo_ = hi_ + Eigen::Vector3i::Ones();  // empty: a 0-sized box
+    w_ = hi_.x() - lo_.x() + 3;
+    h_ = hi_.y() - lo_.y() + 3;
+    l_ = hi_.z() - lo_.z() + 3;
     sy_ = w_;
     sz_ = static_cast<std::ptrdiff_t>(w_) * h_;
     const std::size_t n = static_cast<std::size_t>(w_) * h_ * l_;
     obj_.assign(n, 0);
     flags_.assign(n, 0);
-    for (int z = 0; z < grid.nz(); ++z)
-      for (int y = 0; y < grid.ny(); ++y)
-        for (int x = 0; x < grid.nx(); ++x)
+    for (int z = lo_.z(); z <= hi_.z(); ++z)
+      for (int y = lo_.y(); y <= hi_.y(); ++y)
+        for (int x = lo_.x(); x <= hi_.x(); ++x)
           if (grid.at(x, y, z)) obj_[inner(x, y, z)] = 1;
     for (int dz = -1; dz <= 1; ++dz)
       for (int dy = -1; dy <= 1; ++dy)
@@ -195,10 +207,11 @@ class Engine {
                                  : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   }
 
+  /** Working index of grid voxel (x, y, z), which must lie in the box. */
   std::size_t inner(int x, int y, int z) const {
-    return static_cast<std::size_t>(x + 1) +
-           static_cast<std::size_t>(w_) * (static_cast<std::size_t>(y + 1) +
-                                           static_cast<std::size_t>(h_) * (z + 1));
+    return static_cast<std::size_t>(x - lo_.x() + 1) +
+           static_cast<std::size_t>(w_) * (static_cast<std::size_t>(y - lo_.y() + 1) +
+                                           static_cast<std::size_t>(h_) * (z - lo_.z() + 1));
   }
 
   void anchor(std::size_t i) { flags_[i] |= kKeep | kAnchor; }
@@ -225,9 +238,10 @@ class Engine {
   }
 
   void writeBack(VoxelGrid& grid) const {
-    for (int z = 0; z < grid.nz(); ++z)
-      for (int y = 0; y < grid.ny(); ++y)
-        for (int x = 0; x < grid.nx(); ++x) grid.set(x, y, z, obj_[inner(x, y, z)]);
+    grid.clear();
+    for (int z = lo_.z(); z <= hi_.z(); ++z)
+      for (int y = lo_.y(); y <= hi_.y(); ++y)
+        for (int x = lo_.x(); x <= hi_.x(); ++x) grid.set(x, y, z, obj_[inner(x, y, z)]);
   }
 
  private:
@@ -436,6 +450,7 @@ class Engine {
 
   ThinningOptions opts_;
   const TopologyTables& tables_;
+  Eigen::Vector3i lo_, hi_;  // bounding box of the object in the grid
   int w_ = 0, h_ = 0, l_ = 0;
   std::ptrdiff_t sy_ = 0, sz_ = 0;
   std::ptrdiff_t off_[26] = {};
