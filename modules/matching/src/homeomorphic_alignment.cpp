@@ -240,8 +240,13 @@ double HomeomorphicAlignment::fd(int u, int S, int v, int R) {
 // TD(a->c | b->d): the model path a..c merged into one edge and what lies
 // beyond c, against the data path b..d and what lies beyond d (a ~ b).
 double HomeomorphicAlignment::td(int a, int c, int b, int d) {
-  const std::uint64_t key = tdKey(a, c, b, d);
-  if (auto it = td_.find(key); it != td_.end()) return it->second.first;
+  const std::uint64_t key = td_flat_ ? 0 : tdKey(a, c, b, d);
+  const std::size_t flat = td_flat_ ? tdIndex(a, c, b, d) : 0;
+  if (td_flat_) {
+    if (!std::isnan(td_val_[flat])) return td_val_[flat];
+  } else if (auto it = td_.find(key); it != td_.end()) {
+    return it->second.first;
+  }
   const int p = m_.nx(c, a), q = d_.nx(d, b);
   const int ch1 = m_.full(c) & ~(1 << m_.ix(c, p));
   const int ch2 = d_.full(d) & ~(1 << d_.ix(d, q));
@@ -282,7 +287,13 @@ double HomeomorphicAlignment::td(int a, int c, int b, int d) {
       }
     }
   }
-  td_[key] = {best, choice};
+  if (td_flat_) {
+    td_val_[flat] = best;
+    td_choice_[flat] = choice;
+  } else {
+    td_[key] = {best, choice};
+  }
+  ++td_filled_;
   return best;
 }
 
@@ -316,7 +327,18 @@ HomeomorphicAlignment::Status HomeomorphicAlignment::compute(Alignment& out) {
   fd_choice_.assign(cells, 0);
   fd_filled_ = 0;
   td_.clear();
-  td_.reserve(1024);
+  td_filled_ = 0;
+  const std::size_t td_cells = static_cast<std::size_t>(m_.n) * static_cast<std::size_t>(m_.n) *
+                               static_cast<std::size_t>(d_.n) * static_cast<std::size_t>(d_.n);
+  td_flat_ = td_cells <= kFlatTdLimit;
+  if (td_flat_) {
+    td_val_.assign(td_cells, std::numeric_limits<double>::quiet_NaN());
+    td_choice_.assign(td_cells, 0);
+  } else {
+    td_val_.clear();
+    td_choice_.clear();
+    td_.reserve(4096);
+  }
 
   double best = kInf;
   int bp = -1, bq = -1;
@@ -435,7 +457,8 @@ void HomeomorphicAlignment::traceFD(int u, int S, int v, int R, Alignment& out) 
 }
 
 void HomeomorphicAlignment::traceTD(int a, int c, int b, int d, Alignment& out) {
-  const std::uint32_t ch = td_.at(tdKey(a, c, b, d)).second;
+  const std::uint32_t ch =
+      td_flat_ ? td_choice_[tdIndex(a, c, b, d)] : td_.at(tdKey(a, c, b, d)).second;
   const int p = m_.nx(c, a), q = d_.nx(d, b);
   const int ch1 = m_.full(c) & ~(1 << m_.ix(c, p));
   const int ch2 = d_.full(d) & ~(1 << d_.ix(d, q));

@@ -108,7 +108,7 @@ class HomeomorphicAlignment {
   /** \brief Why compute() refused, for a person. */
   const std::string& message() const { return message_; }
   /** \brief Number of memo entries filled by the last compute (for benchmarks). */
-  std::size_t memoEntries() const { return fd_filled_ + td_.size(); }
+  std::size_t memoEntries() const { return fd_filled_ + td_filled_; }
 
  private:
   struct Side {
@@ -182,7 +182,19 @@ class HomeomorphicAlignment {
   std::vector<double> fd_val_;
   std::vector<std::uint32_t> fd_choice_;
   std::size_t fd_filled_ = 0;
+  // TD memo: a flat table over (model pair, data pair) when it is small
+  // enough (kFlatTdLimit entries), else a hash map of the entries visited.
+  static constexpr std::size_t kFlatTdLimit = std::size_t(1) << 20;
+  std::vector<double> td_val_;
+  std::vector<std::uint32_t> td_choice_;
   std::unordered_map<std::uint64_t, std::pair<double, std::uint32_t>> td_;
+  std::size_t td_filled_ = 0;
+  bool td_flat_ = false;
+  std::size_t tdIndex(int a, int c, int b, int d) const {
+    return (static_cast<std::size_t>(a) * static_cast<std::size_t>(m_.n) + static_cast<std::size_t>(c)) *
+               static_cast<std::size_t>(d_.n) * static_cast<std::size_t>(d_.n) +
+           static_cast<std::size_t>(b) * static_cast<std::size_t>(d_.n) + static_cast<std::size_t>(d);
+  }
 };
 
 /** \brief |x - y| with |inf - inf| = 0. */
