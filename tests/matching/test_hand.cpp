@@ -34,11 +34,11 @@ struct HandCase {
   std::map<std::string, V> tips;
 };
 
-HandCase handTree(const std::string& side, unsigned seed) {
+HandCase handTree(const std::string& side, unsigned seed, double flexion_max, bool thumb_junction) {
   topopose::synth::PoseOptions pose;
   pose.side = side;
   pose.flexion_min = 0.1;
-  pose.flexion_max = 0.6;
+  pose.flexion_max = flexion_max;
   const auto s = topopose::synth::makeSubject(topopose::synth::SubjectKind::Hand, pose, seed);
   std::mt19937 rng(seed * 7919u + (side == "left"));
   std::normal_distribution<double> noise(0.0, 1.0);
@@ -84,8 +84,10 @@ HandCase handTree(const std::string& side, unsigned seed) {
   }
   for (int f = 0; f < 5; ++f) {
     const std::string name = kFingers[f];
-    int from = f == 0 ? j1 : palm_junctions[split && f >= 3 ? 1 : 0];
-    const V from_pos = f == 0 ? j1p : palm_pos[split && f >= 3 ? 1 : 0];
+    // Without its own junction the thumb leaves where the index does.
+    const bool own = f == 0 && thumb_junction;
+    int from = own ? j1 : palm_junctions[split && f >= 3 ? 1 : 0];
+    const V from_pos = own ? j1p : palm_pos[split && f >= 3 ? 1 : 0];
     double len = (prim.at(name + "_1")->a - from_pos).norm();
     for (int k = 1; k <= 3; ++k)
       len += (prim.at(name + "_" + std::to_string(k))->b - prim.at(name + "_" + std::to_string(k))->a).norm();
@@ -121,12 +123,15 @@ bool allFingersRight(const FrameResult& r, const HandCase& hc) {
   return ok == 5;
 }
 
-int countRight(const std::string& side, int poses, const MatchingParameters& params) {
+int countRight(const std::string& side, int poses, const MatchingParameters& params,
+               bool model_chirality = true, double flexion_max = 0.6, bool thumb_junction = true) {
   int right = 0;
   for (int k = 0; k < poses; ++k) {
-    const HandCase hc = handTree(side, 1000u + static_cast<unsigned>(k));
+    const HandCase hc = handTree(side, 1000u + static_cast<unsigned>(k), flexion_max, thumb_junction);
     TreeMatchingRegistration reg;
-    reg.setModel(topopose::io::readModel("hand", {std::string(TOPOPOSE_DATA_DIR) + "/models"}));
+    auto model = topopose::io::readModel("hand", {std::string(TOPOPOSE_DATA_DIR) + "/models"});
+    if (!model_chirality) model.chirality = Chirality::None;
+    reg.setModel(model);
     reg.setInputTree(hc.tree);
     reg.setParameters(params);
     FrameResult r;
@@ -166,20 +171,36 @@ TEST(SyntheticHands, RightAndLeftHandsGetThumbToLittleInOrder) {
   // What each ingredient buys, for the record (the figures in the report).
   MatchingParameters no_between = right;
   no_between.between_constraints = false;
-  MatchingParameters at_tips = right;
-  at_tips.base_fraction = 1.0;  // the chain evaluated at the skeleton ends
-  MatchingParameters no_chirality;
+  MatchingParameters at_ends = right;
+  at_ends.base_fraction = 1.0;  // the chain evaluated a whole first edge out: the skeleton ends
+  MatchingParameters none;
   const int r_nb = countRight("right", poses, no_between);
-  const int r_tips = countRight("right", poses, at_tips);
-  const int r_nc = countRight("right", poses, no_chirality);
-  const int l_nc = countRight("left", poses, no_chirality);
-  std::cout << "[ hands    ] all five fingers right, out of " << poses << " poses:\n"
-            << "             right hand, declared right: " << r << "\n"
-            << "             left hand, declared left:   " << l << "\n"
-            << "             right, no between step:     " << r_nb << "\n"
-            << "             right, chain at the tips:   " << r_tips << "\n"
-            << "             right, no chirality:        " << r_nc << "\n"
-            << "             left, no chirality:         " << l_nc << "\n";
+  const int r_ends = countRight("right", poses, at_ends);
+  const int r_nc = countRight("right", poses, none, /*model_chirality=*/false);
+  const int l_nc = countRight("left", poses, none, false);
+  const int l_wrong = countRight("left", poses, right);
+  const int r_fist = countRight("right", poses, right, true, 0.9);
+  const int l_fist = countRight("left", poses, left, true, 0.9);
+  // A skeleton where the thumb leaves at the fingers' junction (the paper's
+  // one-junction palm): structure no longer tells thumb from little.
+  const int r_one = countRight("right", poses, right, true, 0.6, false);
+  const int l_one = countRight("left", poses, left, true, 0.6, false);
+  const int r_one_nc = countRight("right", poses, none, false, 0.6, false);
+  const int l_one_nc = countRight("left", poses, none, false, 0.6, false);
+  std::cout << "[ hands    ] all five fingers on their own tips, out of " << poses
+            << " poses (flexion 0.1-0.6 of a fist):\n"
+            << "             right hand, declared right:       " << r << "\n"
+            << "             left hand, declared left:         " << l << "\n"
+            << "             right, no between step (DP only): " << r_nb << "\n"
+            << "             right, chain at the skeleton ends:" << r_ends << "\n"
+            << "             right, no chirality anywhere:     " << r_nc << "\n"
+            << "             left, no chirality anywhere:      " << l_nc << "\n"
+            << "             left hand declared right:         " << l_wrong << "\n"
+            << "             flexion up to 0.9, right / left:  " << r_fist << " / " << l_fist << "\n"
+            << "             thumb at the fingers' junction, declared, right / left: " << r_one
+            << " / " << l_one << "\n"
+            << "             thumb at the fingers' junction, no chirality, right / left: "
+            << r_one_nc << " / " << l_one_nc << "\n";
   EXPECT_GE(r, poses * 8 / 10);
   EXPECT_GE(l, poses * 8 / 10);
 }
