@@ -35,7 +35,7 @@ Eigen::AlignedBox3d captureVolume(SubjectKind kind, const std::vector<Subject>& 
   Eigen::AlignedBox3d all;
   all.setEmpty();
   for (const Subject& s : subjects) all.extend(boundsInside(s));
-  const double margin = 0.04 * (vol.max() - vol.min()).maxCoeff();
+  const double margin = 0.02 * (vol.max() - vol.min()).maxCoeff();
   Eigen::AlignedBox3d inner(vol.min() + Eigen::Vector3d::Constant(margin),
                             vol.max() - Eigen::Vector3d::Constant(margin));
   if (kind == SubjectKind::Hand) inner.min().z() = vol.min().z() - 1.0;  // the forearm is cut

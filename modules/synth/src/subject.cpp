@@ -117,8 +117,8 @@ Subject buildHuman(const HumanPose& hp) {
     if (side == 0 && hp.left_hand_on_hip) {
       // Hand on the hip: wrist above the hip, the hand pressed against its
       // side; the elbow from a two-bone inverse kinematics, pointing out.
-      W = Eigen::Vector3d(0.215, 0.0, 1.10);
-      const Eigen::Vector3d T(0.14, 0.0, 0.985);
+      W = Eigen::Vector3d(0.172, 0.0, 1.08);
+      const Eigen::Vector3d T(0.172, -0.03, 0.97);
       const Eigen::Vector3d u = (W - S).normalized();
       const double d = (W - S).norm();
       const double along = (kUpperArm * kUpperArm - kForearm * kForearm + d * d) / (2 * d);
@@ -155,7 +155,7 @@ Subject buildHuman(const HumanPose& hp) {
     s.truth["foot" + suf] = A + (kFoot + kFootR) * d_foot;
   }
   s = s.transformed(turnAboutZ(hp.turn));
-  liftTo(s, 0.05);
+  liftTo(s, 0.06);
   return s;
 }
 
@@ -163,8 +163,8 @@ HumanPose randomHumanPose(Rng& r, bool turn) {
   HumanPose hp;
   for (int side = 0; side < 2; ++side) {
     hp.arm[side].abduction = r.uniform(28, 110);
-    hp.arm[side].flexion = r.uniform(-25, 45);
-    hp.arm[side].elbow = r.uniform(0, 75);
+    hp.arm[side].flexion = r.uniform(-25, 35);
+    hp.arm[side].elbow = r.uniform(0, 60);
     hp.leg[side].abduction = r.uniform(7, 22);
     hp.leg[side].flexion = r.uniform(-20, 30);
     hp.leg[side].knee = r.uniform(0, 45);
@@ -187,10 +187,10 @@ struct FingerDef {
 };
 
 const FingerDef kFingers[4] = {
-    {"index", {0.027, 0.0, 0.092}, 9.0, {0.040, 0.024, 0.019}, 1.0},
-    {"middle", {0.008, 0.0, 0.096}, 0.0, {0.045, 0.028, 0.020}, 1.03},
-    {"ring", {-0.011, 0.0, 0.091}, -9.0, {0.042, 0.026, 0.019}, 0.97},
-    {"little", {-0.028, 0.0, 0.083}, -19.0, {0.033, 0.019, 0.017}, 0.88},
+    {"index", {0.031, 0.0, 0.092}, 15.0, {0.040, 0.024, 0.019}, 1.0},
+    {"middle", {0.010, 0.0, 0.096}, 1.0, {0.045, 0.028, 0.020}, 1.03},
+    {"ring", {-0.010, 0.0, 0.091}, -13.0, {0.042, 0.026, 0.019}, 0.97},
+    {"little", {-0.029, 0.0, 0.083}, -27.0, {0.033, 0.019, 0.017}, 0.88},
 };
 constexpr double kPhalanxR[3] = {0.0085, 0.0078, 0.0072};
 
@@ -210,7 +210,7 @@ Subject buildRightHand(const HandPose& hp) {
   P.push_back(Primitive::capsule("forearm", Eigen::Vector3d(0, 0, -0.40),
                                  Eigen::Vector3d(0, 0, -0.005), 0.026));
   P.push_back(Primitive::ellipsoid("palm", Rw * Eigen::Vector3d(0, 0, 0.048), Rw,
-                                   Eigen::Vector3d(0.042, 0.016, 0.052)));
+                                   Eigen::Vector3d(0.044, 0.016, 0.052)));
   s.truth["palm"] = Rw * Eigen::Vector3d(0, 0, 0.05);
   s.truth["forearm"] = Eigen::Vector3d(0, 0, defaultVolume(SubjectKind::Hand).min().z());
 
@@ -260,7 +260,7 @@ HandPose randomHandPose(Rng& r, const PoseOptions& o) {
       hp.flex[f][j] = std::min(1.0, k * jitter) * (f == 0 ? thumb_full[j] : full[j]);
     }
   }
-  for (double& sj : hp.spread_jitter) sj = r.uniform(-3, 3);
+  for (double& sj : hp.spread_jitter) sj = r.uniform(-2, 2);
   hp.wrist_flex = r.uniform(-12, 18);
   hp.wrist_dev = r.uniform(-10, 10);
   hp.turn = o.random_turn ? r.uniform(0, 360) : 0.0;
@@ -297,8 +297,8 @@ Subject buildQuadruped(const QuadPose& qp) {
                                            Eigen::Vector3d::UnitY());
     const Eigen::Vector3d foot = knee + 0.27 * d2;
     P.push_back(Primitive::capsule(std::string("upper_leg_") + names[i], top, knee, 0.05));
-    P.push_back(Primitive::capsule(std::string("lower_leg_") + names[i], knee, foot, 0.035));
-    s.truth[std::string("foot_") + names[i]] = foot + 0.035 * d2;
+    P.push_back(Primitive::capsule(std::string("lower_leg_") + names[i], knee, foot, 0.04));
+    s.truth[std::string("foot_") + names[i]] = foot + 0.04 * d2;
   }
   const Eigen::Vector3d n0(0.38, 0, 0.68), n1(0.58, 0, 0.92);
   P.push_back(Primitive::capsule("neck", n0, n1, 0.065));
@@ -317,11 +317,11 @@ Subject buildQuadruped(const QuadPose& qp) {
   const Eigen::Vector3d t1 = t0 + 0.22 * td1;
   const Eigen::Vector3d td2 = bendTowards(td1, Eigen::Vector3d(0, 0, -1), 45, Eigen::Vector3d::UnitY());
   const Eigen::Vector3d t2 = t1 + 0.22 * td2;
-  P.push_back(Primitive::capsule("tail_1", t0, t1, 0.03));
-  P.push_back(Primitive::capsule("tail_2", t1, t2, 0.022));
-  s.truth["tail"] = t2 + 0.022 * td2;
+  P.push_back(Primitive::capsule("tail_1", t0, t1, 0.045));
+  P.push_back(Primitive::capsule("tail_2", t1, t2, 0.038));
+  s.truth["tail"] = t2 + 0.038 * td2;
   s = s.transformed(turnAboutZ(qp.turn));
-  liftTo(s, 0.05);
+  liftTo(s, 0.06);
   return s;
 }
 

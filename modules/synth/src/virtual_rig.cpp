@@ -3,6 +3,8 @@
 
 #include "topopose/common/error.h"
 
+#include <Eigen/Geometry>
+
 #include <cmath>
 #include <cstdio>
 
@@ -74,11 +76,14 @@ Rig makeRingRig(int cameras, int width, int height, const Eigen::Vector3d& volum
   // About a 50 degree field of view across the smaller image side.
   const double focal = 0.5 * std::min(width, height) / std::tan(25.0 * kPi / 180.0);
   const double margin = std::max(2.0, 0.02 * std::min(width, height));
-  const double raise = 0.15 * size.z();
+  // Two heights, alternating, so that no horizontal limb (arms in a T-pose,
+  // a flat hand) is seen edge-on by every camera: such a plane would carve
+  // into a flat ghost slab joining everything in it.
+  auto raise = [&](int i) { return cameras < 2 ? 0.15 * size.z() : (i % 2 == 0 ? 0.30 : 0.0) * size.z(); };
   auto ringCamera = [&](int i, double dist) {
     // cam00 in front of a human (who faces -y), then counter-clockwise seen from above.
     const double a = -0.5 * kPi + 2.0 * kPi * i / cameras;
-    const Eigen::Vector3d pos = c + Eigen::Vector3d(dist * std::cos(a), dist * std::sin(a), raise);
+    const Eigen::Vector3d pos = c + Eigen::Vector3d(dist * std::cos(a), dist * std::sin(a), raise(i));
     Camera cam = lookAtCamera(cameraName(i), pos, c, rig.up, width, height, focal);
     cam.silhouettes = cam.name + "/%06d.png";
     return cam;

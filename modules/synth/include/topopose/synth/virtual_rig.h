@@ -17,8 +17,9 @@ Camera lookAtCamera(const std::string& name, const Eigen::Vector3d& centre,
                     int height, double focal);
 
 /** \brief `cameras` cameras on a ring around the volume (perpendicular to
- * +z, slightly above the volume centre), evenly spaced, all looking at the
- * volume centre, each far enough that the whole volume is in view with a
+ * +z), evenly spaced, alternately at the height of the volume centre and
+ * 0.3 x the volume height above it (one camera: 0.15 above), all looking at
+ * the volume centre, each far enough that the whole volume is in view with a
  * margin; plus, when `overhead`, one camera above looking down. Cameras are
  * named cam00, cam01, ... with silhouettes "camNN/%06d.png"; the rig's
  * volume is [volume_min, volume_max] and up is +z. */

@@ -1,0 +1,60 @@
+// The `topopose synth` command: help, refusals, and the files it writes.
+#include "test_support.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+namespace {
+std::string slurp(const std::string& p) {
+  std::ifstream in(p);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+}  // namespace
+
+TEST(CliSynth, HelpTeaches) {
+  const std::string dir = topopose::test::scratchDir("help");
+  ASSERT_EQ(topopose::test::runTopopose("synth --help", dir), 0);
+  const std::string out = slurp(dir + "/stdout.txt");
+  for (const char* s : {"--model", "--poses", "--bvh", "--cameras", "--image-size", "--seed", "--out",
+                        "human", "hand", "quadruped", "rig.yaml", "truth", "Example", "default"})
+    EXPECT_NE(out.find(s), std::string::npos) << s;
+}
+
+TEST(CliSynth, BadModelAndSizeAreRefused) {
+  const std::string dir = topopose::test::scratchDir("bad");
+  EXPECT_EQ(topopose::test::runTopopose("synth --model dog --out " + dir + "/o", dir), 1);
+  std::string err = slurp(dir + "/stderr.txt");
+  EXPECT_NE(err.find("\"dog\""), std::string::npos) << err;
+  EXPECT_EQ(err.find('\n'), err.size() - 1) << "one line: " << err;
+  EXPECT_FALSE(std::filesystem::exists(dir + "/o/rig.yaml"));
+  EXPECT_EQ(topopose::test::runTopopose("synth --model hand --image-size 640 --out " + dir + "/o", dir), 1);
+  err = slurp(dir + "/stderr.txt");
+  EXPECT_NE(err.find("--image-size"), std::string::npos) << err;
+  EXPECT_EQ(topopose::test::runTopopose("synth --model hand --cameras 0 --out " + dir + "/o", dir), 1);
+  EXPECT_EQ(topopose::test::runTopopose("synth --model hand --pose hand_on_hip --out " + dir + "/o", dir), 1);
+  EXPECT_EQ(topopose::test::runTopopose("synth --model human --poses 2 --bvh x.bvh --out " + dir + "/o", dir), 1);
+  EXPECT_EQ(topopose::test::runTopopose("synth --model human", dir), 1);  // --out is required
+}
+
+TEST(CliSynth, WritesTheCapture) {
+  const std::string dir = topopose::test::scratchDir("run");
+  const std::string out = dir + "/capture";
+  ASSERT_EQ(topopose::test::runTopopose("synth --model quadruped --poses 2 --cameras 3 --overhead "
+                                        "--image-size 160x120 --seed 7 --out " + out, dir), 0)
+      << slurp(dir + "/stderr.txt");
+  namespace fs = std::filesystem;
+  EXPECT_TRUE(fs::exists(out + "/rig.yaml"));
+  for (const char* f : {"/cam00/000000.png", "/cam02/000001.png", "/cam03/000001.png",
+                        "/truth/0.json", "/truth/1.json"})
+    EXPECT_TRUE(fs::exists(out + f)) << f;
+  EXPECT_FALSE(fs::exists(out + "/cam04"));
+  const std::string rig = slurp(out + "/rig.yaml");
+  EXPECT_NE(rig.find("[ 160, 120 ]"), std::string::npos);
+  EXPECT_NE(slurp(out + "/truth/1.json").find("\"tail\""), std::string::npos);
+  EXPECT_NE(slurp(dir + "/stderr.txt").find("frame 2/2"), std::string::npos);  // progress
+}
