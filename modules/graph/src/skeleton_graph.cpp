@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 #include <numeric>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <stdexcept>
@@ -124,9 +125,10 @@ class Builder {
   void walkRun(int n, std::size_t v, std::size_t u);
   void makeClosedCurves();
   void breakCycles();
+  std::size_t thinnestCut(const std::vector<std::size_t>& path) const;
   void mergeDegreeTwo();
   SkeletonTree output() const;
-  std::optional<Eigen::Vector3d> tipOf(int n) const;
+  void computeTips();
 
   int addNode(Node node) {
     nodes_.push_back(std::move(node));
@@ -195,6 +197,7 @@ class Builder {
   std::vector<Arc> arcs_;
   std::vector<std::vector<int>> inc_;
   SkeletonTree tree_;
+  std::vector<std::optional<Eigen::Vector3d>> tips_;
 };
 
 void Builder::selectComponent() {
@@ -362,6 +365,40 @@ void Builder::makeClosedCurves() {
   }
 }
 
+std::size_t Builder::thinnestCut(const std::vector<std::size_t>& p) const {
+  const std::size_t last = p.size() - 1;
+  std::vector<double> r(p.size(), 0.0);
+  for (std::size_t i = 1; i < last; ++i) r[i] = std::sqrt(dt2(p[i]));
+  // The thinnest inner voxel, nearest the middle on ties.
+  std::size_t m = p.size() / 2;
+  double best = kInfinity, best_off = kInfinity;
+  const double mid = 0.5 * static_cast<double>(last);
+  for (std::size_t i = 1; i < last; ++i) {
+    const double off = std::abs(static_cast<double>(i) - mid);
+    if (r[i] < best || (r[i] == best && off < best_off)) {
+      best = r[i];
+      best_off = off;
+      m = i;
+    }
+  }
+  // The thin stretch around it (within one voxel of the thinnest), and the
+  // mean thickness of its two sides: limbs taper towards their free end, so
+  // the thinner side leads to where the limb rests on the body; cut there,
+  // at the last thin voxel before the body.
+  const double tau = best + 1.0;
+  std::size_t ia = m, ib = m;
+  while (ia > 1 && r[ia - 1] <= tau) --ia;
+  while (ib + 1 < last && r[ib + 1] <= tau) ++ib;
+  double sa = 0.0, sb = 0.0;
+  for (std::size_t i = ia; i <= m; ++i) sa += r[i];
+  for (std::size_t i = m; i <= ib; ++i) sb += r[i];
+  const double mean_a = sa / static_cast<double>(m - ia + 1);
+  const double mean_b = sb / static_cast<double>(ib - m + 1);
+  if (mean_b + opt_.taper_margin < mean_a) return ib;
+  if (mean_a + opt_.taper_margin < mean_b) return ia;
+  return m;
+}
+
 void Builder::breakCycles() {
   const int rank = aliveArcs() - aliveNodes() + 1;
   if (rank <= 0) return;
@@ -431,21 +468,7 @@ void Builder::breakCycles() {
       tree_.cycle_cuts.push_back(0.5 * (skel_.toWorld(p.front()) + skel_.toWorld(p.back())));
       continue;
     }
-    // The cut voxel: the thinnest inner voxel, nearest the middle on ties.
-    std::size_t m = p.size() / 2;
-    if (hull_) {
-      double best = kInfinity, best_off = kInfinity;
-      const double mid = 0.5 * static_cast<double>(last);
-      for (std::size_t i = 1; i < last; ++i) {
-        const double d = dt2(p[i]);
-        const double off = std::abs(static_cast<double>(i) - mid);
-        if (d < best || (d == best && off < best_off)) {
-          best = d;
-          best_off = off;
-          m = i;
-        }
-      }
-    }
+    const std::size_t m = hull_ ? thinnestCut(p) : p.size() / 2;
     tree_.cycle_cuts.push_back(skel_.toWorld(p[m]));
     if (m >= 2) {
       Node end;
@@ -514,42 +537,119 @@ void Builder::mergeDegreeTwo() {
   }
 }
 
-std::optional<Eigen::Vector3d> Builder::tipOf(int n) const {
-  const Node& node = nodes_[static_cast<std::size_t>(n)];
-  const Eigen::Vector3d end_world = skel_.toWorld(node.voxels.front());
-  if (!hull_) return end_world;
-  const auto& l = inc_[static_cast<std::size_t>(n)];
-  if (l.size() != 1) return end_world;
-  const std::vector<std::size_t> p = pathFrom(l[0], n);
-  const Eigen::Vector3d e = skel_.coords(p.front()).cast<double>();
-  Eigen::Vector3d back;
-  const std::size_t k = static_cast<std::size_t>(std::max(1, opt_.tip_direction_voxels));
-  if (p.size() - 1 > k) {
-    back = skel_.coords(p[k]).cast<double>();
-  } else {
-    const Arc& arc = arcs_[static_cast<std::size_t>(l[0])];
-    const Node& far = nodes_[static_cast<std::size_t>(arc.a == n ? arc.b : arc.a)];
-    back = (nodePosition(far) - skel_.origin()) / skel_.voxelSize();
-  }
-  Eigen::Vector3d d = e - back;
-  if (d.norm() < 1e-9) return end_world;
-  d.normalize();
-  const Eigen::Vector3d q0 = e + offset_.cast<double>();  // hull lattice coordinates
-  auto inside = [&](const Eigen::Vector3d& q) {
-    const Eigen::Vector3i v(static_cast<int>(std::lround(q.x())), static_cast<int>(std::lround(q.y())),
-                            static_cast<int>(std::lround(q.z())));
-    return hull_->contains(v) && hull_->at(v) != 0;
+// Limb tips: each ending's limb end is the part of the hull nearest (26-
+// geodesically, through the hull) to the last voxels of its branch; its tip
+// is the voxel of that part farthest from the branch point `back` voxels
+// before the end (the apex of the limb's cap), half a voxel outwards.
+void Builder::computeTips() {
+  tips_.assign(nodes_.size(), std::nullopt);
+  if (!hull_) return;
+  const std::size_t nh = hull_->size();
+  std::vector<int> owner(nh, -2);  // -2 unreached, -1 reached from another voxel
+  std::vector<std::size_t> frontier, next;
+  struct EndInfo {
+    int node;
+    Eigen::Vector3d back;  // hull lattice coordinates
   };
-  if (!inside(q0)) return end_world;
-  const double step = 0.1;
-  const double t_max = static_cast<double>(hull_->dims().sum());
-  double t = 0.0;
-  while (t < t_max && inside(q0 + (t + step) * d)) t += step;
-  const Eigen::Vector3d q = q0 + (t + 0.5 * step) * d;
-  return hull_->origin() + hull_->voxelSize() * q;
+  std::vector<EndInfo> ends;
+  // Owners: the last voxels of each free ending's branch; every other
+  // skeleton voxel is a source too, owned by nobody (-1).
+  std::vector<int> skel_owner(skel_.size(), -1);
+  for (std::size_t n = 0; n < nodes_.size(); ++n) {
+    const Node& node = nodes_[n];
+    if (!node.alive || node.kind != VertexKind::Ending || node.anchor) continue;
+    const auto& l = inc_[n];
+    if (l.size() != 1) continue;
+    const std::vector<std::size_t> p = pathFrom(l[0], static_cast<int>(n));
+    const double r = std::sqrt(dt2(p.front()));
+    const std::size_t k = static_cast<std::size_t>(
+        std::max<double>(opt_.tip_direction_voxels, std::ceil(2.0 * r)));
+    const int id = static_cast<int>(ends.size());
+    Eigen::Vector3d back;
+    if (p.size() - 1 > k) {
+      back = skel_.coords(p[k]).cast<double>();
+    } else {
+      const Arc& arc = arcs_[static_cast<std::size_t>(l[0])];
+      const Node& far = nodes_[static_cast<std::size_t>(arc.a == static_cast<int>(n) ? arc.b : arc.a)];
+      back = (nodePosition(far) - skel_.origin()) / skel_.voxelSize();
+    }
+    ends.push_back({static_cast<int>(n), back + offset_.cast<double>()});
+    // The end voxel and the run up to k voxels back (not the far vertex).
+    for (std::size_t i = 0; i < p.size() && i <= k; ++i)
+      if (i == 0 || node_of_[p[i]] < 0) skel_owner[p[i]] = id;
+  }
+  if (ends.empty()) return;
+  for (std::size_t v : comp_) {
+    const Eigen::Vector3i h = skel_.coords(v) + offset_;
+    if (!hull_->contains(h)) continue;
+    const std::size_t hi = hull_->index(h);
+    if (!hull_->at(h) || owner[hi] != -2) continue;
+    owner[hi] = skel_owner[v];
+    frontier.push_back(hi);
+  }
+  // Breadth-first through the hull, in index order within a layer, so that
+  // the result is deterministic.
+  while (!frontier.empty()) {
+    next.clear();
+    for (std::size_t c : frontier) {
+      const Eigen::Vector3i p = hull_->coords(c);
+      for (const auto& o : offsets26()) {
+        const Eigen::Vector3i q = p + o;
+        if (!hull_->contains(q)) continue;
+        const std::size_t qi = hull_->index(q);
+        if (!hull_->at(q) || owner[qi] != -2) continue;
+        owner[qi] = owner[c];
+        next.push_back(qi);
+      }
+    }
+    frontier.swap(next);
+  }
+  // Per end: the farthest distance from its branch point, then the mean
+  // direction of the voxels within a band of it (a cap's apex region is
+  // symmetric about the limb's axis, one voxel alone is not).
+  std::vector<double> best(ends.size(), -1.0);
+  for (std::size_t i = 0; i < nh; ++i) {
+    if (owner[i] < 0) continue;
+    const std::size_t e = static_cast<std::size_t>(owner[i]);
+    best[e] = std::max(best[e], (hull_->coords(i).cast<double>() - ends[e].back).norm());
+  }
+  std::vector<Eigen::Vector3d> dir(ends.size(), Eigen::Vector3d::Zero());
+  for (std::size_t i = 0; i < nh; ++i) {
+    if (owner[i] < 0) continue;
+    const std::size_t e = static_cast<std::size_t>(owner[i]);
+    const Eigen::Vector3d d = hull_->coords(i).cast<double>() - ends[e].back;
+    const double len = d.norm();
+    if (len >= best[e] - opt_.tip_band && len > 1e-9) dir[e] += d / len;
+  }
+  // Where a ray from `from` along u leaves the hull's voxels (their cubes:
+  // the surface lies between the last centre inside and the first outside),
+  // searched from t0 on; nothing when t0 is already outside.
+  auto exitAlong = [&](const Eigen::Vector3d& from, const Eigen::Vector3d& u, double t0,
+                       double t_max) -> std::optional<double> {
+    auto inside = [&](double t) {
+      const Eigen::Vector3d x = from + t * u;
+      const Eigen::Vector3i v(static_cast<int>(std::lround(x.x())), static_cast<int>(std::lround(x.y())),
+                              static_cast<int>(std::lround(x.z())));
+      return hull_->contains(v) && hull_->at(v) != 0;
+    };
+    if (!inside(t0)) return std::nullopt;
+    const double step = 0.05;
+    double t = t0;
+    while (t < t_max && inside(t + step)) t += step;
+    return t + 0.5 * step;
+  };
+  for (std::size_t e = 0; e < ends.size(); ++e) {
+    if (best[e] < 0.0 || dir[e].norm() < 1e-9) continue;
+    const Eigen::Vector3d u = dir[e].normalized();
+    const auto t = exitAlong(ends[e].back, u, best[e] - 1.0, best[e] + 2.0);
+    // A concave cap (the ray left earlier): half a voxel beyond the farthest centre.
+    const Eigen::Vector3d q = ends[e].back + (t ? *t : best[e] + 0.5) * u;
+    tips_[static_cast<std::size_t>(ends[e].node)] = hull_->origin() + hull_->voxelSize() * q;
+  }
 }
 
 SkeletonTree Builder::output() const {
+  // tips_ has one entry per node (computeTips ran last).
   SkeletonTree out;
   out.cycles_broken = tree_.cycles_broken;
   out.cycle_cuts = tree_.cycle_cuts;
@@ -564,7 +664,9 @@ SkeletonTree Builder::output() const {
     v.position = nodePosition(node);
     v.kind = node.kind;
     v.anchor = node.anchor;
-    if (node.kind == VertexKind::Ending && !node.anchor) v.tip = tipOf(static_cast<int>(n));
+    if (node.kind == VertexKind::Ending && !node.anchor) {
+      v.tip = tips_[n] ? tips_[n] : std::optional<Eigen::Vector3d>(skel_.toWorld(node.voxels.front()));
+    }
     out.vertices.push_back(v);
   }
   for (const Arc& arc : arcs_) {
@@ -600,6 +702,7 @@ SkeletonTree Builder::run() {
   makeClosedCurves();
   breakCycles();
   mergeDegreeTwo();
+  computeTips();
   return output();
 }
 

@@ -38,8 +38,14 @@
  *   the cut edges are those left out of a maximum spanning tree keyed by the
  *   edge's thickness (the smallest distance to the background of its inner
  *   voxels, from the hull's Euclidean distance transform), so each cut edge is
- *   the thinnest of the cycle it closes; it is cut at its thinnest inner voxel
- *   (ties: the one nearest the middle of the run). Without a hull, the key is
+ *   the thinnest of the cycle it closes. It is cut in its thin stretch: the
+ *   inner voxels around the thinnest one (ties: nearest the middle of the
+ *   run) that are at most one voxel thicker. When one side of that stretch is
+ *   thinner on average (by `taper_margin`), the cut is at that side's end:
+ *   limbs taper towards their free end, so the thinner side is where a limb
+ *   rests on the body (a visual hull is thick where a hand lies on the hip,
+ *   thin along the forearm), and the cut there leaves the limb whole on its
+ *   own junction; otherwise at the thinnest voxel. Without a hull, the key is
  *   the edge length (each cycle loses its longest edge) and the cut is at the
  *   middle voxel. The cut voxel is removed; each half that keeps an inner
  *   voxel ends in a new Ending vertex at the voxel next to the cut, weighted
@@ -53,11 +59,21 @@
  *   from (the hip side of a hand resting on the hip): it is removed, and the
  *   junction, left with two edges, is merged away.
  * - Limb tips (with a hull): for every ending vertex that is not an anchor,
- *   from the ending voxel along the branch's last direction (from the run
- *   voxel `tip_direction_voxels` back, or the far vertex when the run is
- *   shorter, to the ending voxel) to where that ray leaves the hull (the
- *   middle of the last step inside and the first step outside, steps of 0.1
- *   voxel). Without a hull the tip is the skeleton end itself.
+ *   the limb's end is the part of the hull nearest (breadth-first through the
+ *   hull, 26-connected, from every skeleton voxel at once) to the last k
+ *   voxels of its branch, k = max(`tip_direction_voxels`, 2 x the distance to
+ *   the background at the ending point): about the limb's last two radii.
+ *   From the branch point k voxels back (the far vertex when the branch is
+ *   shorter), in the mean direction of the voxels of that part whose distance
+ *   is within `tip_band` voxels of the farthest one (the apex of the limb's
+ *   cap; less sensitive to the lattice than one voxel), the tip is where that
+ *   ray leaves the hull's voxel cubes (the surface lies between the last
+ *   centre inside and the first outside). Measured on synthetic humans
+ *   (exact solids, grids 64 and 100, 5 poses): 0.57 voxel from the true limb
+ *   end on average, 1.35 at worst (a foot at a right angle to its shin at
+ *   grid 64, where the foot is one voxel thick), against 2.5-5.5 voxels for
+ *   the skeleton end.
+ *   Without a hull the tip is the skeleton end itself.
  */
 #pragma once
 
@@ -115,8 +131,15 @@ struct TreeOptions {
   /** \brief Remove the short stump a cut leaves on a thick junction (hull only). */
   bool prune_cut_stumps = true;
   double stump_factor = 1.5;
-  /** \brief How far back along a branch its last direction is taken from. */
+  /** \brief Voxels of mean thickness by which one side of a cycle's thin
+   * stretch must be thinner than the other for the cut to move to its end. */
+  double taper_margin = 0.2;
+  /** \brief Least number of voxels of a branch's end that make its limb end
+   * (limb tips, see above). */
   int tip_direction_voxels = 4;
+  /** \brief Voxels: the band below the farthest distance whose voxels give
+   * the direction of a limb tip (see above). */
+  double tip_band = 0.6;
 };
 
 /** \brief The data tree of a skeleton; see the file comment for the rules.

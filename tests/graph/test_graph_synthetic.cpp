@@ -1,0 +1,282 @@
+// End to end on synthetic subjects: voxelised solid or visual hull ->
+// ACK3a skeleton -> data tree. The human gives 5 ends and a tree
+// homeomorphic to the human model; a hand resting on the hip (a tunnel in
+// the visual hull) gives, after tunnel closing or cycle breaking, the hand on
+// the arm's end; limb tips are on the subject's true limb ends.
+#include "topopose/graph/skeleton_graph.h"
+#include "topopose/hull/postprocess.h"
+#include "topopose/hull/visual_hull.h"
+#include "topopose/synth/render.h"
+#include "topopose/synth/subject.h"
+#include "topopose/synth/virtual_rig.h"
+#include "topopose/thinning/thinning.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <limits>
+#include <map>
+#include <set>
+#include <string>
+#include <vector>
+
+namespace {
+
+using topopose::SkeletonTree;
+using topopose::VertexKind;
+using topopose::VoxelGrid;
+using namespace topopose::graph;
+namespace synth = topopose::synth;
+namespace hull = topopose::hull;
+namespace thinning = topopose::thinning;
+
+const std::vector<std::string> kHumanEnds = {"head", "hand_l", "hand_r", "foot_l", "foot_r"};
+
+// The exact solid: voxels whose centre is inside the subject, on the grid
+// of N voxels along the longest side of the default volume.
+VoxelGrid solidHull(const synth::Subject& s, int n) {
+  const auto box = synth::defaultVolume(s.kind);
+  VoxelGrid g = VoxelGrid::fromBox(box.min(), box.max(), n);
+  const auto b = s.bounds();
+  const Eigen::Vector3i lo = g.toVoxel(b.min()).cwiseMax(Eigen::Vector3i::Zero());
+  const Eigen::Vector3i hi = g.toVoxel(b.max()).cwiseMin(g.dims() - Eigen::Vector3i::Ones());
+  for (int z = lo.z(); z <= hi.z(); ++z)
+    for (int y = lo.y(); y <= hi.y(); ++y)
+      for (int x = lo.x(); x <= hi.x(); ++x)
+        if (s.contains(g.toWorld(Eigen::Vector3i(x, y, z)))) g.set(x, y, z, 1);
+  return g;
+}
+
+// The visual hull of 9 ring cameras (exact silhouettes).
+VoxelGrid visualHull(const synth::Subject& s, int n) {
+  const auto box = synth::defaultVolume(s.kind);
+  const topopose::Rig rig = synth::makeRingRig(9, 640, 480, box.min(), box.max(), false);
+  std::vector<cv::Mat> sil;
+  for (const auto& cam : rig.cameras) sil.push_back(synth::renderSilhouette(s, cam));
+  hull::VisualHullSource src;
+  src.setRig(rig);
+  src.setGridSize(n);
+  src.setSilhouettes(sil);
+  VoxelGrid g;
+  src.compute(g);
+  return g;
+}
+
+struct Stages {
+  VoxelGrid hull;
+  VoxelGrid skeleton;
+};
+
+Stages skeletonOf(VoxelGrid grid, int closing) {
+  hull::PostprocessOptions po;
+  po.closing = closing;
+  const auto report = hull::postprocessHull(grid, po);
+  EXPECT_FALSE(report.empty);
+  thinning::ThinningOptions to;
+  to.selection = thinning::SelectionRule::MaxDistance;
+  Stages st;
+  st.hull = grid;
+  st.skeleton = thinning::skeletonize(grid, to);
+  return st;
+}
+
+// Each ending vertex labelled by the nearest true extremity (by its tip);
+// fails unless that is a bijection onto `names`.
+std::map<std::string, int> labelEnds(const SkeletonTree& t, const synth::Subject& s,
+                                     const std::vector<std::string>& names) {
+  std::map<std::string, int> label;
+  for (const auto& v : t.vertices) {
+    if (v.kind != VertexKind::Ending) continue;
+    const Eigen::Vector3d p = v.tip ? *v.tip : v.position;
+    std::string best;
+    double bd = std::numeric_limits<double>::infinity();
+    for (const auto& n : names) {
+      const double d = (s.truth.at(n) - p).norm();
+      if (d < bd) {
+        bd = d;
+        best = n;
+      }
+    }
+    EXPECT_EQ(label.count(best), 0u) << "two ends nearest to " << best;
+    label[best] = v.id;
+  }
+  EXPECT_EQ(label.size(), names.size());
+  return label;
+}
+
+// The leaves on each side of every edge: true when some edge separates
+// exactly `side` from the other leaves (a split of the model tree).
+bool hasSplit(const SkeletonTree& t, const std::set<int>& side, const std::set<int>& leaves) {
+  const auto inc = t.incidentEdges();
+  for (std::size_t e = 0; e < t.edges.size(); ++e) {
+    // Leaves reachable from edge e's end a without crossing e.
+    std::set<int> reach;
+    std::vector<int> stack{t.edges[e].a};
+    std::vector<bool> seen(t.vertices.size(), false);
+    seen[std::size_t(t.edges[e].a)] = true;
+    while (!stack.empty()) {
+      const int v = stack.back();
+      stack.pop_back();
+      if (leaves.count(v)) reach.insert(v);
+      for (int f : inc[std::size_t(v)]) {
+        if (f == int(e)) continue;
+        const int w = t.edges[std::size_t(f)].a == v ? t.edges[std::size_t(f)].b : t.edges[std::size_t(f)].a;
+        if (!seen[std::size_t(w)]) {
+          seen[std::size_t(w)] = true;
+          stack.push_back(w);
+        }
+      }
+    }
+    std::set<int> other;
+    std::set_difference(leaves.begin(), leaves.end(), reach.begin(), reach.end(),
+                        std::inserter(other, other.begin()));
+    if (reach == side || other == side) return true;
+  }
+  return false;
+}
+
+// 5 ends, one per extremity, and an edge separating {head, hands} from
+// {feet}: the human model's only split, so the data tree is homeomorphic to
+// the model up to contracting internal edges (the data may split the neck).
+void expectHumanTree(const SkeletonTree& t, const synth::Subject& s) {
+  ASSERT_TRUE(t.isTree());
+  int ends = 0;
+  for (const auto& v : t.vertices) ends += v.kind == VertexKind::Ending ? 1 : 0;
+  ASSERT_EQ(ends, 5);
+  const auto label = labelEnds(t, s, kHumanEnds);
+  if (label.size() != 5) return;
+  std::set<int> leaves, feet;
+  for (const auto& [n, id] : label) leaves.insert(id);
+  feet = {label.at("foot_l"), label.at("foot_r")};
+  EXPECT_TRUE(hasSplit(t, feet, leaves));
+  for (const auto& v : t.vertices) {
+    if (v.kind != VertexKind::Ending) {
+      EXPECT_GE(t.incidentEdges()[std::size_t(v.id)].size(), 3u);
+    }
+  }
+}
+
+#ifdef TOPOPOSE_SANITIZED
+const std::vector<int> kGrids = {64};
+#else
+const std::vector<int> kGrids = {64, 100};
+#endif
+
+TEST(GraphSynthetic, HumanSolidGivesFiveEndsAndTheHumanTree) {
+  for (int n : kGrids)
+    for (const std::string preset : {"rest", "random"}) {
+      SCOPED_TRACE("grid " + std::to_string(n) + ", " + preset);
+      synth::PoseOptions pose;
+      pose.preset = preset;
+      const synth::Subject s = synth::makeSubject(synth::SubjectKind::Human, pose, 3);
+      const Stages st = skeletonOf(solidHull(s, n), 0);
+      TreeOptions o;
+      o.hull = &st.hull;
+      const SkeletonTree t = buildTree(st.skeleton, o);
+      EXPECT_EQ(t.cycles_broken, 0);
+      expectHumanTree(t, s);
+    }
+}
+
+// The tip of every extremity against the subject's true limb end (the top
+// of the head, the tip of the hand or foot). Within one voxel on average and
+// 1.5 voxels at worst (the worst measured: 1.35, a foot at a right angle to
+// its shin at grid 64, where the foot is one voxel thick); and always nearer
+// than the skeleton end, which sits about a limb radius inside.
+TEST(GraphSynthetic, LimbTipsAreOnTheTrueLimbEnds) {
+  double sum = 0.0;
+  int count = 0;
+  for (int n : kGrids)
+    for (unsigned seed : {3u, 11u, 12u}) {
+      SCOPED_TRACE("grid " + std::to_string(n) + ", seed " + std::to_string(seed));
+      synth::PoseOptions pose;
+      pose.preset = seed == 3 ? "rest" : "random";
+      const synth::Subject s = synth::makeSubject(synth::SubjectKind::Human, pose, seed);
+      const Stages st = skeletonOf(solidHull(s, n), 0);
+      TreeOptions o;
+      o.hull = &st.hull;
+      const SkeletonTree t = buildTree(st.skeleton, o);
+      const auto label = labelEnds(t, s, kHumanEnds);
+      const double voxel = st.hull.voxelSize();
+      for (const auto& [name, id] : label) {
+        const auto& v = t.vertices[std::size_t(id)];
+        ASSERT_TRUE(v.tip.has_value());
+        const double tip_err = (*v.tip - s.truth.at(name)).norm() / voxel;
+        const double end_err = (v.position - s.truth.at(name)).norm() / voxel;
+        EXPECT_LE(tip_err, 1.5) << name << ": tip " << tip_err << " voxels from the truth";
+        EXPECT_LT(tip_err, end_err) << name << ": skeleton end " << end_err << " voxels";
+        sum += tip_err;
+        ++count;
+      }
+    }
+  ASSERT_GT(count, 0);
+  EXPECT_LE(sum / count, 1.0) << "mean tip error, voxels";
+}
+
+// The hand on the hip through 9 ring cameras: the visual hull has a
+// tunnel there. After the default tunnel closing (1 voxel) the arm's loop
+// is still there: with --on-cycle abort it is reported.
+TEST(GraphSynthetic, HandOnHipIsACycleWithAbort) {
+  synth::PoseOptions pose;
+  pose.preset = "hand_on_hip";
+  const synth::Subject s = synth::makeSubject(synth::SubjectKind::Human, pose, 1);
+  for (int closing : {0, 1}) {
+    SCOPED_TRACE("closing " + std::to_string(closing));
+    const Stages st = skeletonOf(visualHull(s, kGrids.back()), closing);
+    TreeOptions o;
+    o.hull = &st.hull;
+    o.on_cycle = CyclePolicy::Abort;
+    const SkeletonTree t = buildTree(st.skeleton, o);
+    EXPECT_TRUE(t.has_cycle);
+    EXPECT_FALSE(t.isTree());
+    EXPECT_EQ(t.cycles_broken, 0);
+  }
+}
+
+// Default pipeline (closing, then cycle breaking): the human tree, with the
+// left hand's end on the arm (its edge goes up to the shoulders' junction,
+// not to the hip's) and near the true hand; no end left on the hip.
+TEST(GraphSynthetic, HandOnHipGivesTheHandOnTheArmsEnd) {
+  synth::PoseOptions pose;
+  pose.preset = "hand_on_hip";
+  const synth::Subject s = synth::makeSubject(synth::SubjectKind::Human, pose, 1);
+  const Stages st = skeletonOf(visualHull(s, kGrids.back()), 1);
+  TreeOptions o;
+  o.hull = &st.hull;
+  const SkeletonTree t = buildTree(st.skeleton, o);
+  EXPECT_GE(t.cycles_broken, 1);
+  expectHumanTree(t, s);
+  const auto label = labelEnds(t, s, kHumanEnds);
+  ASSERT_EQ(label.count("hand_l"), 1u);
+  const auto& hand = t.vertices[std::size_t(label.at("hand_l"))];
+  // The visual hull merges the hand with the hip: its tip is at the wrist's
+  // height at worst, within the evaluation's default tolerance (10% of the
+  // body's height).
+  EXPECT_LE((*hand.tip - s.truth.at("hand_l")).norm(), 0.18);
+  const auto inc = t.incidentEdges();
+  ASSERT_EQ(inc[std::size_t(hand.id)].size(), 1u);
+  const auto& e = t.edges[std::size_t(inc[std::size_t(hand.id)][0])];
+  const auto& up = t.vertices[std::size_t(e.a == hand.id ? e.b : e.a)];
+  EXPECT_GT(up.position.z(), 0.5 * (s.truth.at("neck").z() + s.truth.at("pelvis").z()))
+      << "the hand hangs from a junction at height " << up.position.z();
+}
+
+// Without tunnel closing the visual hull has more handles (arms against the
+// torso): cycle breaking still gives a tree.
+TEST(GraphSynthetic, HandOnHipWithoutClosingStillGivesATree) {
+  synth::PoseOptions pose;
+  pose.preset = "hand_on_hip";
+  const synth::Subject s = synth::makeSubject(synth::SubjectKind::Human, pose, 1);
+  const Stages st = skeletonOf(visualHull(s, kGrids.back()), 0);
+  TreeOptions o;
+  o.hull = &st.hull;
+  const SkeletonTree t = buildTree(st.skeleton, o);
+  EXPECT_TRUE(t.isTree());
+  EXPECT_FALSE(t.has_cycle);
+  EXPECT_GE(t.cycles_broken, 1);
+  EXPECT_EQ(std::size_t(t.cycles_broken), t.cycle_cuts.size());
+}
+
+}  // namespace
+
