@@ -8,7 +8,6 @@
 #include "topopose/render/snapshot.h"
 
 #include <cmath>
-#include <cstdio>
 #include <iostream>
 #include <optional>
 #include <sstream>
@@ -38,26 +37,6 @@ std::pair<int, int> parseSize(const std::string& text) {
     throw topopose::InputError("--size: expected WIDTHxHEIGHT between 16 and 8192, e.g. 800x800, "
                                "got '" + text + "'");
   return {w, h};
-}
-
-std::string titleOf(const topopose::FrameResult& r) {
-  std::ostringstream t;
-  t << "frame " << r.frame;
-  if (!r.model.empty()) t << "  |  " << r.model;
-  if (r.matched) {
-    t << "  |  matched";
-  } else {
-    t << "  |  aborted";
-    const std::string reason = topopose::toString(r.reason);
-    if (!reason.empty()) t << ": " << reason;
-  }
-  if (r.distance) {
-    char buf[96];
-    std::snprintf(buf, sizeof buf, "  |  distance %.3g (threshold %.3g)", *r.distance, r.threshold);
-    t << buf;
-  }
-  if (!r.matched && !r.message.empty()) t << "\n" << r.message;
-  return t.str();
 }
 
 }  // namespace
@@ -99,7 +78,8 @@ TOPOPOSE_COMMAND(
                      "else the points' minimum corner)");
       sub.add_option("--view", o->view,
                      "front, side, top, back, a comma list of them (side by side / 2x2), or all "
-                     "(the four in a 2x2 mosaic)")
+                     "(the four in a 2x2 mosaic); front looks horizontally with world x to the "
+                     "right, side from +x, top down the up axis")
           ->capture_default_str();
       sub.add_option("--size", o->size, "picture size WIDTHxHEIGHT in pixels")->capture_default_str();
       sub.add_option("--up", o->up, "X,Y,Z world up direction, up in the picture")
@@ -123,12 +103,9 @@ TOPOPOSE_COMMAND(
         opt.hull_as_voxels = o->voxels;
         opt.labels = !o->no_labels;
 
-        tr::Scene scene;
-        scene.up = parseVector("--up", o->up);
-        if (scene.up.norm() < 1e-12) throw topopose::InputError("--up: must not be zero");
-        scene.title = titleOf(result);
-        scene.parts = result.parts;
-        if (result.tree) scene.tree = &*result.tree;
+        const Eigen::Vector3d up = parseVector("--up", o->up);
+        if (up.norm() < 1e-12) throw topopose::InputError("--up: must not be zero");
+        tr::Scene scene = tr::sceneOf(result, up);
 
         std::optional<topopose::VoxelGrid> hull, skeleton;
         if (!o->hull.empty() || !o->skeleton.empty()) {

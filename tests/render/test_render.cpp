@@ -195,3 +195,27 @@ TEST(PartColour, BuiltinModelsNeverShareAColourAndColoursAreStable) {
 
 }  // namespace
 }  // namespace topopose
+
+namespace topopose {
+namespace {
+
+TEST(FrameTitle, SaysFrameModelStatusAndDistance) {
+  FrameResult r;
+  r.frame = 12;
+  r.model = "human";
+  r.matched = true;
+  r.distance = 0.183;
+  r.threshold = 2.0;
+  EXPECT_EQ(render::frameTitle(r), "frame 12  |  human  |  matched  |  distance 0.183 (threshold 2)");
+  r.abort(AbortReason::HullTouchesBorder, "the hull touches the volume's border");
+  r.distance.reset();
+  EXPECT_EQ(render::frameTitle(r),
+            "frame 12  |  human  |  aborted: hull_touches_border\nthe hull touches the volume's border");
+  const render::Scene s = render::sceneOf(r, Eigen::Vector3d::UnitY());
+  EXPECT_TRUE(s.parts.empty());
+  EXPECT_EQ(s.tree, nullptr);
+  EXPECT_EQ(s.up, Eigen::Vector3d::UnitY());
+}
+
+}  // namespace
+}  // namespace topopose

@@ -44,6 +44,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <map>
 #include <mutex>
 #include <sstream>
@@ -143,7 +144,7 @@ Box sceneBox(const Scene& s) {
 // when there is a grid, kept within a sensible fraction of the subject.
 double detailScale(const Scene& s, const Box& box) {
   const double d = box.diagonal();
-  double v = d / 150.0;
+  double v = d / 110.0;
   if (s.hull && s.hull->count())
     v = s.hull->voxelSize();
   else if (s.skeleton && s.skeleton->count())
@@ -520,6 +521,36 @@ Eigen::Vector3d partColour(const std::string& name) {
   std::uint32_t hash = 2166136261u;  // FNV-1a
   for (unsigned char ch : name) hash = (hash ^ ch) * 16777619u;
   return kPalette[hash % kPalette.size()];
+}
+
+std::string frameTitle(const FrameResult& r) {
+  std::ostringstream t;
+  t << "frame " << r.frame;
+  if (!r.model.empty()) t << "  |  " << r.model;
+  if (r.matched) {
+    t << "  |  matched";
+  } else {
+    t << "  |  aborted";
+    const std::string reason = toString(r.reason);
+    if (!reason.empty()) t << ": " << reason;
+  }
+  if (r.distance) {
+    char buf[96];
+    std::snprintf(buf, sizeof buf, "  |  distance %.3g (threshold %.3g)", *r.distance,
+                  r.threshold);
+    t << buf;
+  }
+  if (!r.matched && !r.message.empty()) t << "\n" << r.message;
+  return t.str();
+}
+
+Scene sceneOf(const FrameResult& result, const Eigen::Vector3d& up) {
+  Scene s;
+  s.parts = result.parts;
+  if (result.tree) s.tree = &*result.tree;
+  s.title = frameTitle(result);
+  s.up = up;
+  return s;
 }
 
 void renderSnapshot(const Scene& scene, const SnapshotOptions& options,

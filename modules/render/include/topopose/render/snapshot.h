@@ -59,6 +59,15 @@ std::vector<std::string> parseViews(const std::string& spec);
  * stable across frames and pictures. */
 Eigen::Vector3d partColour(const std::string& name);
 
+/** \brief The title of a frame's picture: "frame 12  |  human  |  matched  |
+ * distance 0.183 (threshold 2)", or for an aborted frame its reason and, on a
+ * second line, its message. */
+std::string frameTitle(const FrameResult& result);
+
+/** \brief A scene of a frame's result: its parts, its tree (pointing into
+ * `result`, which must outlive the scene) and its title; add the volumes. */
+Scene sceneOf(const FrameResult& result, const Eigen::Vector3d& up = Eigen::Vector3d::UnitZ());
+
 /** \brief Renders the scene offscreen and writes the PNG atomically.
  * Starts a private Xvfb when the process has no usable display. Throws
  * InputError when it cannot render (the message says what to install), for
