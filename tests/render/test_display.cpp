@@ -12,6 +12,8 @@
 #include <signal.h>
 
 #include <cerrno>
+#include <chrono>
+#include <thread>
 #include <cstdlib>
 #include <optional>
 
@@ -144,6 +146,30 @@ TEST_F(DisplayGuardChild, WithAWorkingDisplayUsesIt) {
   const std::string png = test::scratchDir("png") + "/working.png";
   EXPECT_EXIT(renderInChild(png, server.display().c_str(), false), ::testing::ExitedWithCode(0),
               "");
+  test::expectShowsCapsule(png, 240, 240);
+}
+
+TEST_F(DisplayGuardChild, StartsAnotherXvfbWhenItsServerDied) {
+  const std::string png = test::scratchDir("png") + "/again.png";
+  EXPECT_EXIT(
+      {
+        ::unsetenv("DISPLAY");
+        const CapsuleScene capsule;
+        render::SnapshotOptions opt;
+        opt.width = opt.height = 240;
+        render::renderSnapshot(capsule.scene(), opt, png);
+        const int first = render::DisplayGuard().privateServerPid();
+        if (first <= 0) std::exit(21);
+        ::kill(first, SIGKILL);
+        // Until its socket is gone the old server may still look alive.
+        for (int i = 0; i < 200 && render::displayWorks(std::getenv("DISPLAY")); ++i)
+          std::this_thread::sleep_for(std::chrono::milliseconds(10));
+        std::filesystem::remove(png);
+        render::renderSnapshot(capsule.scene(), opt, png);
+        const render::DisplayGuard again;
+        std::exit(again.privateServer() && again.privateServerPid() != first ? 0 : 22);
+      },
+      ::testing::ExitedWithCode(0), "");
   test::expectShowsCapsule(png, 240, 240);
 }
 

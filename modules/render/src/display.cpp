@@ -363,9 +363,16 @@ DisplayGuard::DisplayGuard() {
     // Someone may have changed the environment since: point it back.
     ::setenv("DISPLAY", s.server->display().c_str(), 1);
     ::setenv("XAUTHORITY", s.server->xauthority().c_str(), 1);
-    display_ = s.server->display();
-    private_ = true;
-    return;
+    if (displayWorks(s.server->display())) {
+      display_ = s.server->display();
+      private_ = true;
+      pid_ = s.server->pid();
+      return;
+    }
+    // The server died (killed from outside): VTK would abort on it.
+    s.server.reset();
+    ::unsetenv("DISPLAY");
+    ::unsetenv("XAUTHORITY");
   }
   const char* env_display = std::getenv("DISPLAY");
   const std::string current = env_display ? env_display : "";
@@ -396,6 +403,7 @@ DisplayGuard::DisplayGuard() {
     }
     display_ = server->display();
     private_ = true;
+    pid_ = server->pid();
     s.server = std::move(server);
     return;
   }

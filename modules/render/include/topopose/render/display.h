@@ -66,7 +66,7 @@ class PrivateXServer {
  * empty, or a dead server, which would make VTK abort the process) starts
  * one private Xvfb for the whole process, points DISPLAY and XAUTHORITY at
  * it, and kills it at process exit. Idempotent and thread-safe: every
- * guard of a process shares the same server. Throws InputError when no
+ * guard of a process shares the same server (started again if it died). Throws InputError when no
  * display can be had (the message says what to install). */
 class DisplayGuard {
  public:
@@ -75,10 +75,13 @@ class DisplayGuard {
   const std::string& display() const { return display_; }
   /** \brief True when the display is the process's private Xvfb. */
   bool privateServer() const { return private_; }
+  /** \brief Process id of the private Xvfb, -1 when the display is not ours. */
+  int privateServerPid() const { return pid_; }
 
  private:
   std::string display_;
   bool private_ = false;
+  int pid_ = -1;
 };
 
 }  // namespace topopose::render
