@@ -38,6 +38,7 @@ struct CommandRegistrar {
 #define TOPOPOSE_CONCAT_INNER(a, b) a##b
 #define TOPOPOSE_CONCAT(a, b) TOPOPOSE_CONCAT_INNER(a, b)
 /** \brief TOPOPOSE_COMMAND("synth", "one line of help", [](CLI::App& sub) {...}) */
-#define TOPOPOSE_COMMAND(name, description, setup)                                            \
-  static ::topopose::app::CommandRegistrar TOPOPOSE_CONCAT(topopose_command_, __LINE__)(name, \
-                                                                                      description, setup)
+// Variadic, so that commas inside the lambda's braces do not split it.
+#define TOPOPOSE_COMMAND(name, description, ...)                         \
+  static ::topopose::app::CommandRegistrar TOPOPOSE_CONCAT(topopose_command_, \
+                                                           __LINE__)(name, description, __VA_ARGS__)

@@ -1,0 +1,44 @@
+/** \file cli_util.h
+ * \brief Small parsers for option values shared by the subcommands.
+ */
+#pragma once
+
+#include "topopose/common/error.h"
+
+#include <Eigen/Core>
+
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace topopose::app {
+
+/** \brief "x,y,z" (or n comma-separated numbers) -> numbers; InputError
+ * naming the option when malformed. */
+inline std::vector<double> parseNumbers(const std::string& text, std::size_t n,
+                                        const std::string& option) {
+  std::vector<double> v;
+  std::stringstream ss(text);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    try {
+      std::size_t used = 0;
+      v.push_back(std::stod(item, &used));
+      if (used != item.size()) throw std::invalid_argument(item);
+    } catch (const std::logic_error&) {
+      v.clear();
+      break;
+    }
+  }
+  if (v.size() != n)
+    throw InputError(option + ": expected " + std::to_string(n) +
+                     " comma-separated numbers, got \"" + text + "\"");
+  return v;
+}
+
+inline Eigen::Vector3d parseVec3(const std::string& text, const std::string& option) {
+  const auto v = parseNumbers(text, 3, option);
+  return Eigen::Vector3d(v[0], v[1], v[2]);
+}
+
+}  // namespace topopose::app

@@ -1,0 +1,111 @@
+// topopose run: the whole pipeline over every frame of a capture.
+#include "batch.h"
+#include "cli_util.h"
+#include "command.h"
+#include "pipeline.h"
+#include "run_job.h"
+
+#include <filesystem>
+#include <iostream>
+#include <sstream>
+
+namespace fs = std::filesystem;
+
+namespace topopose::app {
+namespace {
+
+std::vector<std::vector<std::string>> splitCloudFrames(const std::vector<std::string>& args) {
+  std::vector<std::vector<std::string>> frames;
+  for (const std::string& a : args) {
+    std::vector<std::string> files;
+    std::stringstream ss(a);
+    std::string f;
+    while (std::getline(ss, f, ','))
+      if (!f.empty()) files.push_back(f);
+    if (files.empty()) throw InputError("--cloud: empty file list");
+    frames.push_back(files);
+  }
+  return frames;
+}
+
+TOPOPOSE_COMMAND("run", "the whole pipeline over every frame of a capture", [](CLI::App& sub) {
+  struct Opts {
+    PipelineInput input;
+    PipelineOptions pipe;
+    std::vector<std::string> clouds;
+    std::string frames, up, shard, on_cycle = "break";
+    BatchOptions batch;
+  };
+  auto o = std::make_shared<Opts>();
+  sub.description(
+      "Runs every stage on every frame of a capture: hull, tunnel closing, ACK3a thinning,\n"
+      "data tree (cycles broken at their thinnest point), alignment with the model tree,\n"
+      "labelled parts. Writes OUT/frames/<frame>.json (FORMATS.md section 3) as each frame\n"
+      "is done, and OUT/summary.json. Frames run in parallel; the results do not depend on\n"
+      "the thread count. A frame that already has a result is skipped (resume), unless\n"
+      "--force; --shard K/N takes every N-th frame, for clusters (see the README).\n\n"
+      "Examples:\n"
+      "  topopose run --rig capture/rig.yaml --model human --out out\n"
+      "  topopose run --depth-rig hand/depth_rig.yaml --model hand --grid 64 --out out\n"
+      "  topopose run --cloud a.pcd --cloud b0.pcd,b1.pcd --model human --out out --snapshots");
+  auto* in = sub.add_option_group("input", "exactly one of these");
+  in->add_option("--rig", o->input.rig, "multi-view capture: rig.yaml (FORMATS.md section 1)");
+  in->add_option("--depth-rig", o->input.depth_rig, "depth capture: depth_rig.yaml (section 2)");
+  in->add_option("--cloud", o->clouds,
+                 "point cloud frames (.pcd/.ply), one per --cloud; a,b,c merges files into one "
+                 "frame; frames are numbered 0, 1, ... in the order given");
+  in->require_option(1);
+  sub.add_option("--model", o->pipe.model,
+                 "model tree: human, hand, quadruped or a model .json file")
+      ->capture_default_str();
+  sub.add_option("--out", o->batch.out_dir, "output folder")->required();
+  sub.add_option("--grid", o->pipe.grid, "voxels along the longest side of the volume")
+      ->capture_default_str();
+  sub.add_option("--threshold", o->pipe.threshold,
+                 "T_d: frames whose alignment distance exceeds it are aborted (the paper uses "
+                 "0.4 and 2.0)")
+      ->capture_default_str();
+  sub.add_option("--frames", o->frames, "only frames A..B (inclusive), e.g. 0:99");
+  sub.add_option("--up", o->up, "world up X,Y,Z (default: the rig's; 0,0,1 for clouds)");
+  sub.add_option("--threads", o->batch.threads, "frames in parallel (default: all cores)");
+  sub.add_flag("--force", o->batch.force, "recompute frames that already have a result");
+  sub.add_option("--shard", o->shard, "K/N: only every N-th frame, starting at the K-th (1-based)");
+  sub.add_flag("--quiet", o->batch.quiet, "no progress on stderr");
+  sub.add_flag("--snapshots", o->pipe.snapshots, "draw OUT/snapshots/<frame>.png");
+  sub.add_flag("--save-stages", o->pipe.save_stages,
+               "write OUT/stages/<frame>/{hull,skeleton}.pcd");
+  sub.add_option("--closing", o->pipe.closing,
+                 "tunnel closing radius in voxels before thinning (default 1 for silhouette and "
+                 "depth hulls, 0 for clouds)");
+  sub.add_option("--persistence", o->pipe.persistence,
+                 "ACK3p persistence: fewer spurious branches on noisy hulls (0 = ACK3a)")
+      ->capture_default_str();
+  sub.add_option("--on-cycle", o->on_cycle,
+                 "break: cut skeleton cycles at their thinnest point; abort: the paper's "
+                 "behaviour (skeleton_has_cycle)")
+      ->check(CLI::IsMember({"break", "abort"}))
+      ->capture_default_str();
+  sub.add_option("--chirality", o->pipe.chirality, "left|right: which hand the capture shows")
+      ->check(CLI::IsMember({"left", "right"}));
+  sub.add_option("--thickness", o->pipe.thickness,
+                 "depth input: how far behind the surface a voxel is inside (world units; "
+                 "default 0.04 for the hand, 0.3 otherwise)");
+  return [o]() {
+    o->input.clouds = splitCloudFrames(o->clouds);
+    if (!o->up.empty()) o->pipe.up = parseVec3(o->up, "--up");
+    o->pipe.abort_on_cycle = o->on_cycle == "abort";
+    o->pipe.out_dir = o->batch.out_dir;
+    if (!o->shard.empty()) std::tie(o->batch.shard_index, o->batch.shard_count) = parseShard(o->shard);
+    const BatchReport rep = runJob(o->input, o->pipe, o->batch, o->frames);
+    if (!o->batch.quiet) {
+      std::cerr << rep.done << " frame(s) computed (" << rep.matched << " matched), "
+                << rep.skipped << " skipped; results in "
+                << (fs::path(o->batch.out_dir) / "frames").string() << ", summary in "
+                << (fs::path(o->batch.out_dir) / "summary.json").string() << "\n";
+    }
+    return rep.interrupted ? 130 : 0;
+  };
+});
+
+}  // namespace
+}  // namespace topopose::app

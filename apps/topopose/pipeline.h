@@ -1,0 +1,74 @@
+/** \file pipeline.h
+ * \brief The whole method on one frame: hull -> post-processing (tunnel
+ * closing, largest component, cavities, anchors) -> ACK3a thinning -> data
+ * tree (cycles broken, limb tips) -> alignment with the model -> labelled
+ * parts. One Pipeline serves every frame of a capture and may be called
+ * from several threads at once; each frame's result does not depend on the
+ * thread that computed it.
+ */
+#pragma once
+
+#include "topopose/common/model.h"
+#include "topopose/common/result.h"
+#include "topopose/common/voxel_grid.h"
+
+#include <Eigen/Core>
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace topopose::app {
+
+struct PipelineOptions {
+  std::string model = "human";  ///< built-in name or model file
+  int grid = 100;               ///< voxels along the longest side of the volume
+  double threshold = 2.0;       ///< T_d: a larger alignment distance aborts the frame
+  std::optional<Eigen::Vector3d> up;  ///< world up (default: the rig's, or +z for clouds)
+  int closing = -1;             ///< tunnel closing radius in voxels (-1: the input's default)
+  int persistence = 0;          ///< ACK3p persistence (0: ACK3a)
+  bool abort_on_cycle = false;  ///< the paper's behaviour: a cyclic skeleton aborts the frame
+  std::string chirality;        ///< "left"/"right": overrides the model's
+  double thickness = -1.0;      ///< depth input: inside thickness (-1: from the model)
+  std::string out_dir;          ///< for --save-stages and --snapshots
+  bool save_stages = false;     ///< OUT/stages/<frame>/{hull,skeleton}.pcd
+  bool snapshots = false;       ///< OUT/snapshots/<frame>.png
+};
+
+/** \brief Where the frames come from. */
+struct PipelineInput {
+  std::string rig;                               ///< rig.yaml (silhouettes or raw footage)
+  std::string depth_rig;                         ///< depth_rig.yaml
+  std::vector<std::vector<std::string>> clouds;  ///< one list of files per frame
+};
+
+/** \brief What one frame's stages produced (kept only when asked for). */
+struct FrameStages {
+  VoxelGrid hull;
+  VoxelGrid skeleton;
+};
+
+class Pipeline {
+ public:
+  /** \brief Reads the rig / model once; InputError for a bad file. */
+  Pipeline(const PipelineInput& input, const PipelineOptions& options);
+  ~Pipeline();
+  Pipeline(const Pipeline&) = delete;
+  Pipeline& operator=(const Pipeline&) = delete;
+
+  /** \brief Every frame of the input (rig frames, or 0..n-1 for clouds). */
+  std::vector<int> frames() const;
+  const ModelTree& model() const;
+
+  /** \brief Runs every stage on a frame. Never throws for a bad frame: a
+   * frame that cannot be read is aborted with input_error. `stages`, when
+   * given, receives the hull and the skeleton. */
+  FrameResult process(int frame, FrameStages* stages = nullptr) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace topopose::app

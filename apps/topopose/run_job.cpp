@@ -1,0 +1,73 @@
+#include "run_job.h"
+
+#include "topopose/common/error.h"
+#include "topopose/io/rig_io.h"
+#include "topopose/io/volume_io.h"
+#include "topopose/render/snapshot.h"
+
+#include <atomic>
+#include <filesystem>
+#include <iostream>
+#include <sstream>
+
+namespace fs = std::filesystem;
+
+namespace topopose::app {
+
+std::string frameTitle(const FrameResult& r) {
+  std::ostringstream t;
+  t << "frame " << r.frame << " - " << (r.matched ? "matched" : "aborted");
+  if (!r.matched) t << " (" << toString(r.reason) << ")";
+  if (r.distance) t << " - distance " << *r.distance;
+  return t.str();
+}
+
+BatchReport runJob(const PipelineInput& input, const PipelineOptions& options,
+                   const BatchOptions& batch, const std::string& frame_range) {
+    const Pipeline pipeline(input, options);
+    std::vector<int> frames = pipeline.frames();
+    if (!frame_range.empty()) {
+      const auto [a, b] = io::parseFrameRange(frame_range, "--frames");
+      std::vector<int> kept;
+      for (int f : frames)
+        if (f >= a && f <= b) kept.push_back(f);
+      frames = kept;
+    }
+    if (frames.empty())
+      throw InputError("no frame to run (check the silhouette patterns of the rig, or --frames)");
+
+    std::atomic<bool> render_ok{options.snapshots};
+    const auto process = [&](int frame) {
+      FrameStages stages;
+      const bool keep = options.save_stages || options.snapshots;
+      FrameResult r = pipeline.process(frame, keep ? &stages : nullptr);
+      const fs::path out(batch.out_dir);
+      if (options.save_stages && stages.hull.size() > 0) {
+        const fs::path dir = out / "stages" / std::to_string(frame);
+        io::writeVolume(stages.hull, (dir / "hull.pcd").string());
+        io::writeVolume(stages.skeleton, (dir / "skeleton.pcd").string());
+      }
+      if (render_ok) {
+        render::Scene scene;
+        if (stages.hull.size() > 0) scene.hull = &stages.hull;
+        if (stages.skeleton.size() > 0) scene.skeleton = &stages.skeleton;
+        if (r.tree) scene.tree = &*r.tree;
+        scene.parts = r.parts;
+        scene.title = frameTitle(r);
+        render::SnapshotOptions so;
+        so.views = {"front", "side"};
+        so.width = 1200;
+        so.height = 700;
+        try {
+          render::renderSnapshot(scene, so, (out / "snapshots" / (std::to_string(frame) + ".png")).string());
+        } catch (const InputError& e) {
+          if (render_ok.exchange(false))
+            std::cerr << "topopose run: no snapshots: " << e.what() << "\n";
+        }
+      }
+      return r;
+    };
+    return runBatch(frames, process, batch);
+}
+
+}  // namespace topopose::app
