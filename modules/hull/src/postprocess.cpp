@@ -45,6 +45,65 @@ void filterAxis(VoxelGrid& grid, int axis, int k, bool dilation) {
 }
 
 
+std::size_t closeWhole(VoxelGrid& grid, int k);
+std::pair<std::size_t, std::size_t> keepLargestWhole(VoxelGrid& grid);
+std::pair<std::size_t, std::size_t> fillWhole(VoxelGrid& grid);
+
+// The bounding box of the occupied voxels; false when there is none.
+bool objectBox(const VoxelGrid& g, Eigen::Vector3i& lo, Eigen::Vector3i& hi) {
+  lo = g.dims();
+  hi = Eigen::Vector3i::Constant(-1);
+  for (int z = 0; z < g.nz(); ++z)
+    for (int y = 0; y < g.ny(); ++y) {
+      const std::uint8_t* row = g.data().data() + g.index(0, y, z);
+      int first = -1, last = -1;
+      for (int x = 0; x < g.nx(); ++x)
+        if (row[x]) {
+          if (first < 0) first = x;
+          last = x;
+        }
+      if (first < 0) continue;
+      lo = lo.cwiseMin(Eigen::Vector3i(first, y, z));
+      hi = hi.cwiseMax(Eigen::Vector3i(last, y, z));
+    }
+  return hi.x() >= 0;
+}
+
+// The part [lo, hi] of a grid (same lattice), and its way back.
+VoxelGrid extract(const VoxelGrid& g, const Eigen::Vector3i& lo, const Eigen::Vector3i& hi) {
+  VoxelGrid sub(hi - lo + Eigen::Vector3i::Ones(), g.toWorld(lo), g.voxelSize());
+  for (int z = 0; z < sub.nz(); ++z)
+    for (int y = 0; y < sub.ny(); ++y) {
+      const std::uint8_t* src = g.data().data() + g.index(lo.x(), lo.y() + y, lo.z() + z);
+      std::copy(src, src + sub.nx(), sub.data().data() + sub.index(0, y, z));
+    }
+  return sub;
+}
+
+void paste(VoxelGrid& g, const VoxelGrid& sub, const Eigen::Vector3i& lo) {
+  for (int z = 0; z < sub.nz(); ++z)
+    for (int y = 0; y < sub.ny(); ++y) {
+      const std::uint8_t* src = sub.data().data() + sub.index(0, y, z);
+      std::copy(src, src + sub.nx(), g.data().data() + g.index(lo.x(), lo.y() + y, lo.z() + z));
+    }
+}
+
+// Runs `op` on the part of the grid around its object (the bounding box
+// grown by `margin`, clipped): everything outside is empty and stays so for
+// the operations here, which then cost the object's size, not the grid's.
+template <typename Op>
+auto onObjectBox(VoxelGrid& g, int margin, Op op) -> decltype(op(g)) {
+  Eigen::Vector3i lo, hi;
+  if (!objectBox(g, lo, hi)) return op(g);
+  lo = (lo - Eigen::Vector3i::Constant(margin)).cwiseMax(Eigen::Vector3i::Zero());
+  hi = (hi + Eigen::Vector3i::Constant(margin)).cwiseMin(g.dims() - Eigen::Vector3i::Ones());
+  if (lo == Eigen::Vector3i::Zero() && hi == g.dims() - Eigen::Vector3i::Ones()) return op(g);
+  VoxelGrid sub = extract(g, lo, hi);
+  auto result = op(sub);
+  paste(g, sub, lo);
+  return result;
+}
+
 }  // namespace
 
 void dilate(VoxelGrid& grid, int k) {
@@ -59,8 +118,15 @@ void erode(VoxelGrid& grid, int k) {
 
 std::size_t closeHull(VoxelGrid& grid, int k) {
   if (k <= 0 || grid.size() == 0) return 0;
+  // A closing stays inside the object's bounding box.
+  return onObjectBox(grid, 1, [k](VoxelGrid& g) { return closeWhole(g, k); });
+}
+
+namespace {
+std::size_t closeWhole(VoxelGrid& grid, int k) {
   const std::size_t before = grid.count();
-  VoxelGrid work = grid.padded(k);
+  VoxelGrid work(grid.dims() + Eigen::Vector3i::Constant(2 * k), grid.origin(), grid.voxelSize());
+  paste(work, grid, Eigen::Vector3i::Constant(k));
   dilate(work, k);
   erode(work, k);
   for (int z = 0; z < grid.nz(); ++z)
@@ -68,6 +134,7 @@ std::size_t closeHull(VoxelGrid& grid, int k) {
       for (int x = 0; x < grid.nx(); ++x) grid.set(x, y, z, work.at(x + k, y + k, z + k) ? 1 : 0);
   return grid.count() - before;
 }
+}  // namespace
 
 std::size_t closeAndFill(VoxelGrid& grid, int k) {
   if (grid.size() == 0) return 0;
@@ -76,7 +143,9 @@ std::size_t closeAndFill(VoxelGrid& grid, int k) {
     fillCavities(grid);
     return grid.count() - before;
   }
-  VoxelGrid work = grid.padded(k + 1);
+  VoxelGrid work(grid.dims() + Eigen::Vector3i::Constant(2 * k + 2), grid.origin(),
+                 grid.voxelSize());
+  paste(work, grid, Eigen::Vector3i::Constant(k + 1));
   dilate(work, k);
   fillCavities(work);
   erode(work, k);
@@ -128,6 +197,11 @@ int label26(const VoxelGrid& grid, std::vector<int>& labels, std::vector<std::si
 }
 
 std::pair<std::size_t, std::size_t> keepLargestComponent(VoxelGrid& grid) {
+  return onObjectBox(grid, 0, [](VoxelGrid& g) { return keepLargestWhole(g); });
+}
+
+namespace {
+std::pair<std::size_t, std::size_t> keepLargestWhole(VoxelGrid& grid) {
   std::vector<int> labels;
   std::vector<std::size_t> sizes;
   const int n = label26(grid, labels, sizes);
@@ -143,8 +217,16 @@ std::pair<std::size_t, std::size_t> keepLargestComponent(VoxelGrid& grid) {
     }
   return {static_cast<std::size_t>(n - 1), dropped};
 }
+}  // namespace
 
 std::pair<std::size_t, std::size_t> fillCavities(VoxelGrid& grid) {
+  // Background outside the bounding box (grown by one) is connected to the
+  // grid border, so the flood can start at the border of that box.
+  return onObjectBox(grid, 1, [](VoxelGrid& g) { return fillWhole(g); });
+}
+
+namespace {
+std::pair<std::size_t, std::size_t> fillWhole(VoxelGrid& grid) {
   // 0 = background not yet reached, 1 = object, 2 = background reached from outside.
   const int nx = grid.nx(), ny = grid.ny(), nz = grid.nz();
   std::vector<std::uint8_t> state(grid.size());
@@ -194,6 +276,7 @@ std::pair<std::size_t, std::size_t> fillCavities(VoxelGrid& grid) {
     }
   return {pockets, voxels};
 }
+}  // namespace
 
 std::vector<Eigen::Vector3i> borderAnchors(const VoxelGrid& grid) {
   const int nx = grid.nx(), ny = grid.ny(), nz = grid.nz();
@@ -267,7 +350,14 @@ HullReport postprocessHull(VoxelGrid& grid, const PostprocessOptions& options) {
     report.anchors = borderAnchors(grid);
     for (auto& a : report.anchors) a += Eigen::Vector3i::Constant(std::max(0, options.pad));
   }
-  if (options.pad > 0) grid = grid.padded(options.pad);
+  if (options.pad > 0) {
+    // VoxelGrid::padded, row by row.
+    const int k = options.pad;
+    VoxelGrid out(grid.dims() + Eigen::Vector3i::Constant(2 * k),
+                  grid.origin() - Eigen::Vector3d::Constant(k * grid.voxelSize()), grid.voxelSize());
+    paste(out, grid, Eigen::Vector3i::Constant(k));
+    grid = std::move(out);
+  }
   return report;
 }
 

@@ -27,6 +27,8 @@ constexpr int kLeafVoxels = 64;
 // Pixel rectangles are widened by this much so that rounding in the corner
 // projections can never make a block test disagree with the voxel test.
 constexpr double kRectEps = 1e-6;
+// Pixel block of the summed-area tables (see buildSat).
+constexpr int kSatBlock = 4;
 
 struct CameraTable {
   // h(x, y, z) = ((h0 + z bz) + y by) + x bx: homogeneous image point of the
@@ -50,6 +52,7 @@ struct VisualHullSource::Tables {
   std::vector<CameraTable> cams;
   // Per frame: summed-area table (width+1) x (height+1) of the foreground.
   std::vector<std::vector<std::int32_t>> sat;
+  std::vector<std::vector<std::uint16_t>> acc;  // scratch rows of buildSat
   std::vector<const std::uint8_t*> pixels;
   std::vector<std::size_t> steps;
   std::vector<std::uint8_t> thresholds;
@@ -182,6 +185,7 @@ void VisualHullSource::prepare() {
     for (std::size_t i = 0; i < t->cams.size(); ++i)
       if (t->cams[i].linear == (pass == 0)) t->order.push_back(static_cast<int>(i));
   t->sat.resize(t->cams.size());
+  t->acc.resize(t->cams.size());
   t->pixels.resize(t->cams.size());
   t->steps.resize(t->cams.size());
   t->thresholds.resize(t->cams.size());
@@ -260,17 +264,22 @@ struct Carver {
     const int b0 = static_cast<int>(std::max(iv0, 0.0));
     const int a1 = static_cast<int>(std::min(iu1, t.width - 1.0));
     const int b1 = static_cast<int>(std::min(iv1, t.height - 1.0));
+    // The blocks covering the pixel rectangle [a0, a1] x [b0, b1].
+    const int ba0 = a0 / kSatBlock, ba1 = a1 / kSatBlock, bb0 = b0 / kSatBlock,
+              bb1 = b1 / kSatBlock;
     const std::vector<std::int32_t>& S = sat[static_cast<std::size_t>(c)];
-    const std::size_t w1 = static_cast<std::size_t>(t.width) + 1;
+    const std::size_t w1 = static_cast<std::size_t>((t.width + kSatBlock - 1) / kSatBlock) + 1;
     auto at = [&](int u, int v) {
       return S[static_cast<std::size_t>(v) * w1 + static_cast<std::size_t>(u)];
     };
-    const std::int64_t sum = static_cast<std::int64_t>(at(a1 + 1, b1 + 1)) - at(a0, b1 + 1) -
-                             at(a1 + 1, b0) + at(a0, b0);
+    const std::int64_t sum = static_cast<std::int64_t>(at(ba1 + 1, bb1 + 1)) - at(ba0, bb1 + 1) -
+                             at(ba1 + 1, bb0) + at(ba0, bb0);
     if (sum == 0) return 0;
-    const std::int64_t area = static_cast<std::int64_t>(a1 - a0 + 1) * (b1 - b0 + 1);
-    if (inside_image && sum == area) return 2;
-    return 1;
+    if (!inside_image) return 1;
+    const std::int64_t area =
+        static_cast<std::int64_t>(std::min(t.width, (ba1 + 1) * kSatBlock) - ba0 * kSatBlock) *
+        (std::min(t.height, (bb1 + 1) * kSatBlock) - bb0 * kSatBlock);
+    return sum == area ? 2 : 1;
   }
 
   void fill(int x0, int y0, int z0, int x1, int y1, int z1) const {
@@ -333,18 +342,34 @@ struct Carver {
   }
 };
 
-void buildSat(const cv::Mat& img, std::uint8_t thr, std::vector<std::int32_t>& S) {
+// Summed-area table of the foreground count per kSatBlock x kSatBlock
+// block of pixels (blocks at the right and bottom edges may be partial).
+// Block sums make the rejection and acceptance tests of a rectangle
+// conservative (they look at a slightly larger rectangle) and cost a
+// sixteenth of a per-pixel table to build.
+void buildSat(const cv::Mat& img, std::uint8_t thr, std::vector<std::int32_t>& S,
+              std::vector<std::uint16_t>& acc) {
   const int w = img.cols, h = img.rows;
-  const std::size_t w1 = static_cast<std::size_t>(w) + 1;
-  S.assign(w1 * (static_cast<std::size_t>(h) + 1), 0);
-  for (int v = 0; v < h; ++v) {
-    const std::uint8_t* p = img.ptr<std::uint8_t>(v);
-    const std::int32_t* above = S.data() + static_cast<std::size_t>(v) * w1;
-    std::int32_t* cur = S.data() + (static_cast<std::size_t>(v) + 1) * w1;
+  const int wb = (w + kSatBlock - 1) / kSatBlock, hb = (h + kSatBlock - 1) / kSatBlock;
+  const std::size_t w1 = static_cast<std::size_t>(wb) + 1;
+  S.resize(w1 * (static_cast<std::size_t>(hb) + 1));
+  std::fill(S.begin(), S.begin() + static_cast<std::ptrdiff_t>(w1), 0);
+  acc.resize(static_cast<std::size_t>(w));
+  for (int bv = 0; bv < hb; ++bv) {
+    std::fill(acc.begin(), acc.end(), std::uint16_t{0});
+    const int v1 = std::min(h, (bv + 1) * kSatBlock);
+    for (int v = bv * kSatBlock; v < v1; ++v) {
+      const std::uint8_t* p = img.ptr<std::uint8_t>(v);
+      for (int u = 0; u < w; ++u) acc[static_cast<std::size_t>(u)] += p[u] > thr ? 1 : 0;
+    }
+    const std::int32_t* above = S.data() + static_cast<std::size_t>(bv) * w1;
+    std::int32_t* cur = S.data() + (static_cast<std::size_t>(bv) + 1) * w1;
     std::int32_t run = 0;
-    for (int u = 0; u < w; ++u) {
-      run += p[u] > thr ? 1 : 0;
-      cur[u + 1] = above[u + 1] + run;
+    cur[0] = 0;
+    for (int bu = 0; bu < wb; ++bu) {
+      const int u1 = std::min(w, (bu + 1) * kSatBlock);
+      for (int u = bu * kSatBlock; u < u1; ++u) run += acc[static_cast<std::size_t>(u)];
+      cur[bu + 1] = above[bu + 1] + run;
     }
   }
 }
@@ -394,7 +419,7 @@ void VisualHullSource::compute(VoxelGrid& output) {
     std::atomic<std::size_t> next{0};
     auto work = [&]() {
       for (std::size_t c; (c = next.fetch_add(1)) < nc;)
-        buildSat(silhouettes_[c], t.thresholds[c], t.sat[c]);
+        buildSat(silhouettes_[c], t.thresholds[c], t.sat[c], t.acc[c]);
     };
     std::vector<std::thread> pool;
     for (int i = 1; i < std::min<int>(nthreads, static_cast<int>(nc)); ++i) pool.emplace_back(work);
