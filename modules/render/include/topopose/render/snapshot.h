@@ -4,6 +4,13 @@
  * seen from one or more viewpoints, written to a PNG. Works without a
  * display (see display.h). VTK stays inside the module's sources.
  *
+ * The picture: a light background, orthographic views fitted to the
+ * subject; the hull in translucent steel blue, the skeleton's voxels as
+ * small dark cubes, the data tree's edges as blue tubes (grey for infinite
+ * edges to border anchors) with a ball per vertex (larger at junctions), and
+ * each part as a ball in its own colour (fixed per part name) with its name
+ * in a framed label; the title top left, the view's name bottom centre.
+ *
  * \code
  * topopose::render::Scene scene;
  * scene.hull = &hull; scene.skeleton = &skeleton; scene.tree = &tree;
