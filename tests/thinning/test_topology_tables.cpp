@@ -4,9 +4,12 @@
 #include "topopose/thinning/topology_tables.h"
 
 #include "test_support.h"
+#include "topology_check.h"
 
 #include <array>
 #include <cstdint>
+#include <cstdlib>
+#include <string>
 #include <filesystem>
 #include <fstream>
 #include <random>
@@ -15,78 +18,20 @@ namespace {
 
 using topopose::thinning::TopologyTables;
 
-struct Cube {
-  std::array<bool, 27> v{};  // (x, y, z) in {0,1,2}^3 at x + 3y + 9z; centre 13
-  static Cube fromMask(std::uint32_t mask) {
-    Cube c;
-    int bit = 0;
-    for (int k = 0; k < 27; ++k) {
-      if (k == 13) continue;
-      c.v[k] = (mask >> bit) & 1u;
-      ++bit;
-    }
-    return c;
-  }
-};
-
-int cx(int k) { return k % 3; }
-int cy(int k) { return (k / 3) % 3; }
-int cz(int k) { return k / 9; }
-int nonCentral(int k) { return (cx(k) != 1) + (cy(k) != 1) + (cz(k) != 1); }
-
-// Components of the points `in` of the cube (centre excluded by the caller)
-// under 26- (adj26) or 6-adjacency; returns a label per point (-1: not in).
-std::array<int, 27> label(const std::array<bool, 27>& in, bool adj26, int& count) {
-  std::array<int, 27> lab;
-  lab.fill(-1);
-  count = 0;
-  for (int s = 0; s < 27; ++s) {
-    if (!in[s] || lab[s] >= 0) continue;
-    std::array<int, 27> queue{};
-    int head = 0, tail = 0;
-    queue[tail++] = s;
-    lab[s] = count;
-    while (head < tail) {
-      const int p = queue[head++];
-      for (int q = 0; q < 27; ++q) {
-        if (!in[q] || lab[q] >= 0) continue;
-        const int dx = std::abs(cx(p) - cx(q)), dy = std::abs(cy(p) - cy(q)),
-                  dz = std::abs(cz(p) - cz(q));
-        const bool adjacent = adj26 ? std::max({dx, dy, dz}) == 1 : dx + dy + dz == 1;
-        if (adjacent) {
-          lab[q] = count;
-          queue[tail++] = q;
-        }
-      }
-    }
-    ++count;
-  }
-  return lab;
-}
-
-int bfsT26(std::uint32_t mask) {
-  Cube c = Cube::fromMask(mask);
-  int n = 0;
-  label(c.v, true, n);
-  return n;
-}
-
-int bfsT6b(std::uint32_t mask) {
-  Cube c = Cube::fromMask(mask);
-  std::array<bool, 27> bg{};
-  for (int k = 0; k < 27; ++k) bg[k] = k != 13 && nonCentral(k) <= 2 && !c.v[k];
-  int n = 0;
-  const auto lab = label(bg, false, n);
-  std::array<bool, 27> seen{};
-  int touching = 0;
+// The cube of a 26-bit mask, in the layout of topology_tables.h.
+std::array<bool, 27> cubeOfMask(std::uint32_t mask) {
+  std::array<bool, 27> c{};
+  int bit = 0;
   for (int k = 0; k < 27; ++k) {
-    if (nonCentral(k) == 1 && lab[k] >= 0 && !seen[lab[k]]) {
-      seen[lab[k]] = true;
-      ++touching;
-    }
+    if (k == 13) continue;
+    c[k] = (mask >> bit) & 1u;
+    ++bit;
   }
-  return touching;
+  return c;
 }
+
+int bfsT26(std::uint32_t mask) { return topopose::test::bfsT26(cubeOfMask(mask)); }
+int bfsT6b(std::uint32_t mask) { return topopose::test::bfsT6b(cubeOfMask(mask)); }
 
 void checkOne(const TopologyTables& t, std::uint32_t m) {
   const int a = bfsT26(m), b = bfsT6b(m);
@@ -203,6 +148,62 @@ TEST(TopologyTables, CacheRoundTripAndCorruptionRefused) {
   std::filesystem::resize_file(path, 1000);
   EXPECT_FALSE(v.load(path));
   EXPECT_FALSE(v.load(dir + "/missing.bin"));
+}
+
+// Sets an environment variable for the scope of a test, then restores it.
+class ScopedEnv {
+ public:
+  ScopedEnv(const char* name, const char* value) : name_(name) {
+    const char* old = std::getenv(name);
+    had_ = old != nullptr;
+    if (had_) old_ = old;
+    if (value) {
+      setenv(name, value, 1);
+    } else {
+      unsetenv(name);
+    }
+  }
+  ~ScopedEnv() {
+    if (had_) {
+      setenv(name_.c_str(), old_.c_str(), 1);
+    } else {
+      unsetenv(name_.c_str());
+    }
+  }
+
+ private:
+  std::string name_, old_;
+  bool had_ = false;
+};
+
+TEST(TopologyTables, CacheFolderFromTheEnvironment) {
+  {
+    ScopedEnv off("TOPOPOSE_NO_LUT_CACHE", nullptr), xdg("XDG_CACHE_HOME", "/some/cache");
+    EXPECT_EQ(TopologyTables::cachePath(), "/some/cache/topopose/topology_lut_v1.bin");
+  }
+  {
+    ScopedEnv off("TOPOPOSE_NO_LUT_CACHE", nullptr), xdg("XDG_CACHE_HOME", "relative/ignored"),
+        home("HOME", "/home/someone");
+    EXPECT_EQ(TopologyTables::cachePath(), "/home/someone/.cache/topopose/topology_lut_v1.bin");
+  }
+  {  // no HOME at all: no cache, the tables are computed
+    ScopedEnv off("TOPOPOSE_NO_LUT_CACHE", nullptr), xdg("XDG_CACHE_HOME", nullptr),
+        home("HOME", nullptr);
+    EXPECT_EQ(TopologyTables::cachePath(), "");
+  }
+  {
+    ScopedEnv off("TOPOPOSE_NO_LUT_CACHE", "1"), xdg("XDG_CACHE_HOME", "/some/cache");
+    EXPECT_EQ(TopologyTables::cachePath(), "");
+  }
+}
+
+TEST(TopologyTables, ComputedTablesEqualTheProcessTables) {
+  // The tables of instance() may come from a cache file: they must be the
+  // ones computed now (a stale or foreign cache would differ).
+  const auto& t = TopologyTables::instance();
+  const TopologyTables fresh = TopologyTables::compute(2);
+  EXPECT_EQ(fresh.source(), "computed");
+  EXPECT_EQ(fresh.checksum(), t.checksum());
 }
 
 TEST(TopologyTables, UnwritableCacheFolderFallsBackToComputing) {
