@@ -14,6 +14,7 @@ namespace {
 
 struct Options {
   std::string show, bvh, name, out;
+  std::vector<std::string> drop;
 };
 
 std::function<int()> setup(CLI::App& sub) {
@@ -36,13 +37,17 @@ std::function<int()> setup(CLI::App& sub) {
   sub.add_option("--show", o->show, "a built-in name or a model file: validate and print it");
   sub.add_option("--from-bvh", o->bvh, "derive a model tree from this BVH file")
       ->check(CLI::ExistingFile);
+  sub.add_option("--drop", o->drop,
+                 "with --from-bvh: remove the ends whose name contains one of these words, with\n"
+                 "their branch (e.g. --drop Eye,Toe: parts a skeleton of the hull never shows)")
+      ->delimiter(',');
   sub.add_option("--name", o->name, "name of the derived model (default: the BVH file's stem)");
   sub.add_option("--out", o->out, "write the derived or shown model here instead of stdout");
   sub.footer(
       "Examples:\n"
       "  topopose models\n"
       "  topopose models --show hand\n"
-      "  topopose models --from-bvh dancer.bvh --out dancer_model.json\n"
+      "  topopose models --from-bvh dancer.bvh --drop Eye --out dancer_model.json\n"
       "  topopose match --model dancer_model.json --tree tree.json --out result.json");
   return std::function<int()>([o] {
     const auto dirs = topopose::io::modelSearchDirs(TOPOPOSE_DATA_DIR);
@@ -61,7 +66,7 @@ std::function<int()> setup(CLI::App& sub) {
     if (!o->bvh.empty()) {
       const std::string name =
           o->name.empty() ? std::filesystem::path(o->bvh).stem().string() : o->name;
-      return emit(topopose::io::modelFromBvh(topopose::io::readBvh(o->bvh), name));
+      return emit(topopose::io::modelFromBvh(topopose::io::readBvh(o->bvh), name, o->drop));
     }
     if (!o->show.empty()) return emit(topopose::io::readModel(o->show, dirs));
     for (const std::string& n : topopose::io::builtinModelNames()) {

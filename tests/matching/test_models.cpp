@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <set>
 
 using topopose::InputError;
 using topopose::ModelTree;
@@ -175,4 +176,138 @@ TEST(ModelFiles, ResolvesNamesAndPaths) {
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("bad.json"), std::string::npos) << e.what();
   }
+}
+
+namespace {
+
+const char* kSmallBvh = R"(HIERARCHY
+ROOT Hips
+{
+  OFFSET 0 0 0
+  CHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation
+  JOINT Spine
+  {
+    OFFSET 0 3 0
+    CHANNELS 3 Zrotation Xrotation Yrotation
+    JOINT Head
+    {
+      OFFSET 0 4 0
+      CHANNELS 3 Zrotation Xrotation Yrotation
+      End Site
+      {
+        OFFSET 0 2 0
+      }
+    }
+    JOINT LeftArm
+    {
+      OFFSET 3 0 0
+      CHANNELS 3 Zrotation Xrotation Yrotation
+      End Site
+      {
+        OFFSET 4 0 0
+      }
+    }
+    JOINT RightArm
+    {
+      OFFSET -3 0 0
+      CHANNELS 3 Zrotation Xrotation Yrotation
+      End Site
+      {
+        OFFSET -4 0 0
+      }
+    }
+  }
+  JOINT LeftLeg
+  {
+    OFFSET 1 0 0
+    CHANNELS 3 Zrotation Xrotation Yrotation
+    JOINT LeftKnee
+    {
+      OFFSET 0 -4 0
+      CHANNELS 3 Zrotation Xrotation Yrotation
+      End Site
+      {
+        OFFSET 0 -4 0
+      }
+    }
+  }
+  JOINT RightLeg
+  {
+    OFFSET -1 0 0
+    CHANNELS 3 Zrotation Xrotation Yrotation
+    JOINT RightKnee
+    {
+      OFFSET 0 -4 0
+      CHANNELS 3 Zrotation Xrotation Yrotation
+      End Site
+      {
+        OFFSET 0 -4 0
+      }
+    }
+  }
+}
+MOTION
+Frames: 1
+Frame Time: 0.033333
+0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0
+)";
+
+double edgeLength(const ModelTree& m, const std::string& a, const std::string& b) {
+  const int ia = m.partIndex(a), ib = m.partIndex(b);
+  for (const auto& e : m.edges)
+    if ((e.a == ia && e.b == ib) || (e.a == ib && e.b == ia)) return e.length;
+  return -1;
+}
+
+}  // namespace
+
+TEST(ModelFromBvh, ChainsBecomeEdgesWithSummedLengths) {
+  const auto bvh = topopose::io::parseBvh(kSmallBvh, "small.bvh");
+  const ModelTree m = topopose::io::modelFromBvh(bvh, "small");
+  EXPECT_EQ(m.check(), "");
+  std::set<std::string> parts(m.parts.begin(), m.parts.end());
+  EXPECT_EQ(parts, (std::set<std::string>{"Hips", "Spine", "Head", "LeftArm", "RightArm",
+                                          "LeftKnee", "RightKnee"}));
+  EXPECT_DOUBLE_EQ(edgeLength(m, "Hips", "Spine"), 3.0);
+  EXPECT_DOUBLE_EQ(edgeLength(m, "Spine", "Head"), 6.0);
+  EXPECT_DOUBLE_EQ(edgeLength(m, "Spine", "LeftArm"), 7.0);
+  EXPECT_DOUBLE_EQ(edgeLength(m, "Hips", "RightKnee"), 9.0);
+  ASSERT_EQ(m.symmetric.size(), 2u);
+  std::set<std::set<std::string>> groups;
+  for (const auto& g : m.symmetric) {
+    std::set<std::string> s;
+    for (int p : g) s.insert(m.parts[static_cast<std::size_t>(p)]);
+    groups.insert(s);
+  }
+  EXPECT_TRUE(groups.count({"LeftArm", "RightArm"}));
+  EXPECT_TRUE(groups.count({"LeftKnee", "RightKnee"}));
+  // Dropping the head: Spine keeps two arms and its parent, Head disappears.
+  const ModelTree d = topopose::io::modelFromBvh(bvh, "small", {"Head"});
+  EXPECT_EQ(d.partIndex("Head"), -1);
+  EXPECT_EQ(d.parts.size(), 6u);
+  EXPECT_EQ(d.check(), "");
+}
+
+TEST(ModelFromBvh, MixamoSkeleton) {
+  TOPOPOSE_REQUIRE_SHARED_DATA("bvh/mixamo_fingers.bvh");
+  const auto bvh = topopose::io::readBvh(topopose::test::sharedData("bvh/mixamo_fingers.bvh"));
+  const ModelTree m = topopose::io::modelFromBvh(bvh, "mixamo");
+  EXPECT_EQ(m.check(), "");
+  int ends = 0;
+  for (const auto& j : bvh.joints) ends += j.end_site;
+  int leaves = 0;
+  for (int d : m.degrees()) leaves += d == 1;
+  EXPECT_EQ(leaves, ends);
+  // Total length is kept: the sum of every joint offset.
+  double offsets = 0, lengths = 0;
+  for (const auto& j : bvh.joints) offsets += j.offset.norm();
+  for (const auto& e : m.edges) lengths += e.length;
+  EXPECT_NEAR(lengths, offsets, 1e-9 * offsets);
+  EXPECT_GE(m.symmetric.size(), 6u);  // hands, feet, five fingers a side at least
+  const ModelTree noeyes = topopose::io::modelFromBvh(bvh, "mixamo", {"Eye"});
+  int leaves2 = 0;
+  for (int d : noeyes.degrees()) leaves2 += d == 1;
+  EXPECT_EQ(leaves2, ends - 2);
+  // A model this size is within the alignment's limits.
+  EXPECT_LE(static_cast<int>(noeyes.parts.size()), 32);
 }

@@ -275,7 +275,8 @@ void writeModel(const ModelTree& model, const std::string& path) {
   writeJsonFile(modelToJson(model), path);
 }
 
-ModelTree modelFromBvh(const Bvh& bvh, const std::string& name) {
+ModelTree modelFromBvh(const Bvh& bvh, const std::string& name,
+                       const std::vector<std::string>& drop) {
   const std::size_t n = bvh.joints.size();
   if (n == 0) throw InputError("BVH skeleton \"" + name + "\": it has no joints");
   std::vector<std::vector<int>> children(n);
@@ -291,36 +292,53 @@ ModelTree modelFromBvh(const Bvh& bvh, const std::string& name) {
       children[static_cast<std::size_t>(p)].push_back(static_cast<int>(i));
     }
   }
-  // Parts: the root, every end (joint without children), every branching joint.
-  auto isPart = [&](int j) {
-    const std::size_t c = children[static_cast<std::size_t>(j)].size();
-    return j == root || c != 1;
-  };
-  ModelTree m;
-  m.name = name;
-  m.source = "bvh:" + name;
-  std::map<int, int> part_of_joint;
-  auto partName = [&](int j) {
+  auto endName = [&](int j) {
     const BvhJoint& jt = bvh.joints[static_cast<std::size_t>(j)];
     std::string s = jt.name;
     // End sites carry "<parent>_end": name the part after the limb instead.
     if (jt.end_site && s.size() > 4 && s.compare(s.size() - 4, 4, "_end") == 0)
       s = s.substr(0, s.size() - 4);
-    while (m.partIndex(s) >= 0) s += "_";
     return s;
   };
+  // Dropped ends: the branch from the end up to the nearest branching joint goes.
+  std::vector<bool> alive(n, true);
+  for (std::size_t j = 0; j < n; ++j) {
+    if (!children[j].empty() || static_cast<int>(j) == root) continue;
+    const std::string nm = endName(static_cast<int>(j));
+    bool hit = false;
+    for (const std::string& d : drop) hit |= !d.empty() && nm.find(d) != std::string::npos;
+    if (!hit) continue;
+    int x = static_cast<int>(j);
+    while (x != root && children[static_cast<std::size_t>(bvh.joints[static_cast<std::size_t>(x)].parent)].size() == 1) {
+      alive[static_cast<std::size_t>(x)] = false;
+      x = bvh.joints[static_cast<std::size_t>(x)].parent;
+    }
+    if (x != root) alive[static_cast<std::size_t>(x)] = false;
+  }
+  std::vector<std::vector<int>> kids(n);
+  for (std::size_t j = 0; j < n; ++j)
+    for (int c : children[j])
+      if (alive[static_cast<std::size_t>(c)]) kids[j].push_back(c);
+  // Parts: the root, every end (joint without children), every branching joint.
+  auto isPart = [&](int j) { return j == root || kids[static_cast<std::size_t>(j)].size() != 1; };
+  ModelTree m;
+  m.name = name;
+  m.source = "bvh:" + name;
+  std::map<int, int> part_of_joint;
   for (std::size_t i = 0; i < n; ++i)
-    if (isPart(static_cast<int>(i))) {
+    if (alive[i] && isPart(static_cast<int>(i))) {
+      std::string s = endName(static_cast<int>(i));
+      while (m.partIndex(s) >= 0) s += "_";
       part_of_joint[static_cast<int>(i)] = static_cast<int>(m.parts.size());
-      m.parts.push_back(partName(static_cast<int>(i)));
+      m.parts.push_back(s);
     }
   // From each part, walk down each child chain to the next part, summing offsets.
   for (const auto& [joint, part] : part_of_joint) {
-    for (int c : children[static_cast<std::size_t>(joint)]) {
+    for (int c : kids[static_cast<std::size_t>(joint)]) {
       double length = bvh.joints[static_cast<std::size_t>(c)].offset.norm();
       int j = c;
       while (!isPart(j)) {
-        j = children[static_cast<std::size_t>(j)].front();
+        j = kids[static_cast<std::size_t>(j)].front();
         length += bvh.joints[static_cast<std::size_t>(j)].offset.norm();
       }
       m.edges.push_back({part, part_of_joint.at(j), length, false});

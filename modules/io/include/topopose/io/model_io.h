@@ -43,9 +43,13 @@ void writeModel(const ModelTree& model, const std::string& path);
 
 /** \brief A model tree from a BVH skeleton: every end site becomes a part
  * (named after the joint it ends), every joint with two or more children
- * (or a root with one) a junction part, and each chain of single-child
- * joints between them one edge whose length is the sum of the joint offsets
- * along it. Throws InputError when the skeleton has no joints or several roots. */
-ModelTree modelFromBvh(const Bvh& bvh, const std::string& name);
+ * and the root a junction part, and each chain of single-child joints
+ * between them one edge whose length is the sum of the joint offsets along
+ * it. Ends whose name contains one of `drop` (e.g. "Eye") are removed with
+ * their branch first. Parts whose names differ only by Left/Right, left/right,
+ * _l/_r, L_/R_ or .L/.R form symmetric groups. Throws InputError when the
+ * skeleton has no joints or several roots. */
+ModelTree modelFromBvh(const Bvh& bvh, const std::string& name,
+                       const std::vector<std::string>& drop = {});
 
 }  // namespace topopose::io
