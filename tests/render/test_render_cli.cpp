@@ -51,14 +51,28 @@ TEST_F(RenderCli, RendersAResultWithItsHullAndSkeleton) {
   io::writeVolume(capsule.hull, dir + "/hull.pcd");
   io::writeVolume(capsule.skeleton, dir + "/skeleton.pcd");
 
-  const std::string png = dir + "/seven.png";
-  ASSERT_EQ(test::runTopopose("render --result \"" + dir + "/7.json\" --hull \"" + dir +
-                                  "/hull.pcd\" --skeleton \"" + dir +
-                                  "/skeleton.pcd\" --size 320x240 --out \"" + png + "\"",
-                              dir),
-            0)
-      << stderrOf(dir);
-  test::expectShowsCapsule(png, 320, 240);
+  // Without a display, and with one that does not answer (the tool must
+  // not let VTK abort on it).
+  for (const char* display : {static_cast<const char*>(nullptr), ":987"}) {
+    SCOPED_TRACE(display ? display : "DISPLAY unset");
+    const std::string old = std::getenv("DISPLAY") ? std::getenv("DISPLAY") : "";
+    const bool had = std::getenv("DISPLAY") != nullptr;
+    if (display)
+      ::setenv("DISPLAY", display, 1);
+    else
+      ::unsetenv("DISPLAY");
+    const std::string png = dir + "/seven" + (display ? "_dead" : "_unset") + ".png";
+    const int rc = test::runTopopose("render --result \"" + dir + "/7.json\" --hull \"" + dir +
+                                         "/hull.pcd\" --skeleton \"" + dir +
+                                         "/skeleton.pcd\" --size 320x240 --out \"" + png + "\"",
+                                     dir);
+    if (had)
+      ::setenv("DISPLAY", old.c_str(), 1);
+    else
+      ::unsetenv("DISPLAY");
+    ASSERT_EQ(rc, 0) << stderrOf(dir);
+    test::expectShowsCapsule(png, 320, 240);
+  }
 }
 
 TEST_F(RenderCli, RefusesBadOptionsWithOneClearLine) {
