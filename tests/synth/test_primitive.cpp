@@ -11,6 +11,12 @@ using topopose::synth::Subject;
 
 namespace {
 
+#if defined(TOPOPOSE_SANITIZED)
+constexpr int kRays = 80;
+#else
+constexpr int kRays = 300;
+#endif
+
 std::vector<Primitive> samplePrimitives() {
   const Eigen::Matrix3d R =
       Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
@@ -49,7 +55,7 @@ TEST(Primitive, RayEntryMatchesBruteForceMarch) {
   std::uniform_real_distribution<double> U(-1.0, 1.0);
   for (const Primitive& p : samplePrimitives()) {
     int hits = 0;
-    for (int k = 0; k < 300; ++k) {
+    for (int k = 0; k < kRays; ++k) {
       const Eigen::Vector3d o = 1.5 * Eigen::Vector3d(U(gen), U(gen), U(gen)).normalized();
       // Aim near the primitive so that about half of the rays hit.
       const Eigen::Vector3d target = 0.35 * Eigen::Vector3d(U(gen), U(gen), U(gen));
@@ -71,8 +77,8 @@ TEST(Primitive, RayEntryMatchesBruteForceMarch) {
         ++hits;
       }
     }
-    EXPECT_GT(hits, 50) << p.part;
-    EXPECT_LT(hits, 290) << p.part;
+    EXPECT_GT(hits, kRays / 6) << p.part;
+    EXPECT_LT(hits, kRays - kRays / 30) << p.part;
   }
 }
 
@@ -100,7 +106,6 @@ TEST(Primitive, BoundsAreTightAndContainTheShape) {
       if (p.contains(x)) seen.extend(x);
     }
     // Outside the bounds nothing is inside.
-    const Eigen::Vector3d pad = Eigen::Vector3d::Constant(1e-3);
     for (int k = 0; k < 2000; ++k) {
       const Eigen::Vector3d x = b.min() - 0.5 * (b.max() - b.min()) +
                                 2.0 * (b.max() - b.min()).cwiseProduct(Eigen::Vector3d(U(gen), U(gen), U(gen)));
@@ -110,7 +115,6 @@ TEST(Primitive, BoundsAreTightAndContainTheShape) {
     }
     EXPECT_TRUE(((seen.min() - b.min()).array() < 0.02).all()) << p.part;
     EXPECT_TRUE(((b.max() - seen.max()).array() < 0.02).all()) << p.part;
-    (void)pad;
   }
 }
 

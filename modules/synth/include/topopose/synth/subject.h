@@ -98,7 +98,7 @@ struct PoseOptions {
   std::string side = "right";
   /** \brief Hand, "random": finger flexion as a fraction of a full fist, drawn in [min, max]. */
   double flexion_min = 0.05;
-  double flexion_max = 0.5;
+  double flexion_max = 0.45;
   /** \brief "random": also turn the whole subject about the up axis. */
   bool random_turn = true;
 };
