@@ -287,3 +287,27 @@ TEST(TreeMatchingRegistration, PartInsideAMergedPathIsInterpolated) {
     }
   EXPECT_TRUE(found);
 }
+
+TEST(TreeMatchingRegistration, LabelsAStandingQuadruped) {
+  // A dog facing +x, z up: the head-and-neck and the tail are told apart by
+  // where they hang (shoulders vs hips) and by length; feet are below.
+  TreeBuilder b;
+  const int shoulders = b.vertex({0.5, 0, 0.6}), hips = b.vertex({-0.5, 0, 0.6});
+  const int head = b.leaf({1.0, 0, 0.9}), tail = b.leaf({-1.0, 0, 0.8});
+  const int fl = b.leaf({0.5, 0.15, 0}), fr = b.leaf({0.5, -0.15, 0});
+  const int hl = b.leaf({-0.5, 0.15, 0}), hr = b.leaf({-0.5, -0.15, 0});
+  b.edge(shoulders, hips);
+  b.edge(shoulders, head, 0.62);
+  b.edge(hips, tail, 0.55);
+  for (int f : {fl, fr}) b.edge(shoulders, f, 0.62);
+  for (int f : {hl, hr}) b.edge(hips, f, 0.62);
+  const FrameResult r = match(builtin("quadruped"), b.tree);
+  ASSERT_TRUE(r.matched) << r.message;
+  auto l = labels(r);
+  EXPECT_EQ(l["head"], head);
+  EXPECT_EQ(l["tail"], tail);
+  EXPECT_EQ(l["shoulders"], shoulders);
+  EXPECT_EQ(l["hips"], hips);
+  EXPECT_EQ(std::set<int>({l["foot_fl"], l["foot_fr"]}), std::set<int>({fl, fr}));
+  EXPECT_EQ(std::set<int>({l["foot_hl"], l["foot_hr"]}), std::set<int>({hl, hr}));
+}
