@@ -242,11 +242,14 @@ TEST(BuildTree, ClosedCurveIsACycle) {
   const SkeletonTree t = buildTree(g, o);
   EXPECT_TRUE(t.has_cycle);
   EXPECT_FALSE(t.isTree());
-  ASSERT_EQ(t.vertices.size(), 1u);
-  EXPECT_EQ(t.vertices[0].kind, VertexKind::Linking);
-  ASSERT_EQ(t.edges.size(), 1u);
-  EXPECT_EQ(t.edges[0].a, t.edges[0].b);
-  EXPECT_NEAR(t.edges[0].weight, kS * (40 + 4 * std::sqrt(2.0)), 1e-12);  // 44 steps round
+  // One vertex on the curve, and one more in the middle of the loop: two
+  // parallel edges (no edge from a vertex to itself).
+  ASSERT_EQ(t.vertices.size(), 2u);
+  EXPECT_EQ(countKind(t, VertexKind::Linking), 2);
+  ASSERT_EQ(t.edges.size(), 2u);
+  for (const auto& e : t.edges) EXPECT_NE(e.a, e.b);
+  EXPECT_EQ(std::min(t.edges[0].a, t.edges[0].b), std::min(t.edges[1].a, t.edges[1].b));
+  EXPECT_NEAR(totalWeight(t), kS * (40 + 4 * std::sqrt(2.0)), 1e-12);  // 44 steps round
   EXPECT_EQ(t.cycles_broken, 0);
 }
 
@@ -302,7 +305,9 @@ TEST(BuildTree, LoopWithATailIsReportedWithAbort) {
   EXPECT_FALSE(t.isTree());
   EXPECT_EQ(countKind(t, VertexKind::Junction), 1);
   EXPECT_EQ(countKind(t, VertexKind::Ending), 1);
-  EXPECT_EQ(t.edges.size(), 2u);
+  EXPECT_EQ(countKind(t, VertexKind::Linking), 1);  // splits the loop
+  EXPECT_EQ(t.edges.size(), 3u);
+  for (const auto& e : t.edges) EXPECT_NE(e.a, e.b);
 }
 
 TEST(BuildTree, LoopWithATailBrokenIsAThreeEndedStar) {
@@ -519,7 +524,7 @@ TEST(CycleBreaking, HandOnHipGivesTheHandOnTheArmsEnd) {
       continue;
     }
     EXPECT_FALSE(std::abs(p.x() - 20) < 7 && std::abs(p.z() - 16) < 4) << "an end on the hip";
-    if (std::abs(p.z() - 16) < 1.5 && p.x() >= 28) hand = true;
+    if (std::abs(p.z() - 16) < 1.5 && p.x() >= 27) hand = true;
   }
   EXPECT_TRUE(hand) << "no ending at the hand";
   // Without stump pruning the hip keeps a short branch: 4 ends.

@@ -127,6 +127,7 @@ class Builder {
   void breakCycles();
   std::size_t thinnestCut(const std::vector<std::size_t>& path) const;
   void mergeDegreeTwo();
+  void splitLoops();
   SkeletonTree output() const;
   void computeTips();
 
@@ -503,6 +504,26 @@ void Builder::breakCycles() {
   }
 }
 
+// A loop edge (a cycle through one vertex, left by CyclePolicy::Abort) is
+// split at its middle voxel by a Linking vertex: trees never carry loops, and
+// readers refuse an edge from a vertex to itself.
+void Builder::splitLoops() {
+  const std::size_t count = arcs_.size();
+  for (std::size_t e = 0; e < count; ++e) {
+    if (!arcs_[e].alive || arcs_[e].a != arcs_[e].b) continue;
+    const Arc arc = arcs_[e];
+    if (arc.path.size() < 3) continue;
+    killArc(static_cast<int>(e));
+    const std::size_t m = arc.path.size() / 2;
+    Node mid;
+    mid.kind = VertexKind::Linking;
+    mid.voxels = {arc.path[m]};
+    const int id = addNode(std::move(mid));
+    addArc(arc.a, id, std::vector<std::size_t>(arc.path.begin(), arc.path.begin() + static_cast<long>(m) + 1));
+    addArc(id, arc.b, std::vector<std::size_t>(arc.path.begin() + static_cast<long>(m), arc.path.end()));
+  }
+}
+
 void Builder::mergeDegreeTwo() {
   bool changed = true;
   while (changed) {
@@ -702,6 +723,7 @@ SkeletonTree Builder::run() {
   makeClosedCurves();
   breakCycles();
   mergeDegreeTwo();
+  splitLoops();
   computeTips();
   return output();
 }

@@ -33,7 +33,10 @@
  *   met the vertex).
  * - Cycles (the edges minus the vertices plus one is the number of
  *   independent cycles): with CyclePolicy::Abort the graph is returned as it
- *   is with `has_cycle` set (the caller reports `skeleton_has_cycle`). With
+ *   is with `has_cycle` set (the caller reports `skeleton_has_cycle`); a
+ *   cycle through a single vertex is split at its middle voxel by a vertex of
+ *   kind Linking, so that no edge joins a vertex to itself (two parallel
+ *   edges instead). With
  *   CyclePolicy::Break (default) each independent cycle is cut once:
  *   the cut edges are those left out of a maximum spanning tree keyed by the
  *   edge's thickness (the smallest distance to the background of its inner
