@@ -421,7 +421,12 @@ class Engine {
           }
         } else {
           // 0-cliques: X ∩ a 2x2x2 cube whose voxels meet only in its centre
-          // vertex (both layers occupied along every axis); always critical.
+          // vertex (both layers occupied along every axis); always critical
+          // (the core of an essential vertex is empty). This is wider than
+          // "contains an antipodal pair": three voxels pairwise sharing an
+          // edge, e.g. (1,0,0), (0,1,0), (0,0,1), also meet in one vertex
+          // only, and with the antipodal rule alone such a set (and some
+          // balls) vanishes in one iteration.
           for (int iz = 0; iz <= 1; ++iz)
             for (int iy = 0; iy <= 1; ++iy)
               for (int ix = 0; ix <= 1; ++ix) {
