@@ -19,6 +19,7 @@ struct Options {
   std::string model, tree, out, up = "0,0,1", chirality;
   double threshold = 2.0, tolerance = 0.3;
   int frame = 0;
+  int max_vertices = 40, max_degree = 6;
   bool no_coordinate = false, no_between = false, keep_best = false;
 };
 
@@ -41,7 +42,8 @@ std::function<int()> setup(CLI::App& sub) {
       "    constraints_unsatisfiable (or, with --keep-best, the optimum, said so).\n"
       "  - Left and right limbs (symmetric groups) cannot be told apart by shape: they are\n"
       "    assigned in increasing data vertex id; evaluation compares them as a set.\n"
-      "  - Data trees beyond 40 vertices or degree 6 are refused (tree_too_large).\n"
+      "  - Data trees beyond 40 vertices or degree 6 are refused (tree_too_large; see\n"
+      "    --max-tree-vertices and --max-tree-degree).\n"
       "The result is written whole or not at all; an aborted frame is still a result\n"
       "(exit status 0).");
   sub.add_option("--model", o->model,
@@ -63,6 +65,10 @@ std::function<int()> setup(CLI::App& sub) {
   sub.add_flag("--no-between", o->no_between, "ignore between constraints and chirality");
   sub.add_flag("--keep-best", o->keep_best,
                "when no labelling satisfies the between constraints, keep the optimum");
+  sub.add_option("--max-tree-vertices", o->max_vertices,
+                 "refuse larger data trees (tree_too_large; default 40; time grows as its square)");
+  sub.add_option("--max-tree-degree", o->max_degree,
+                 "refuse data trees with a vertex of higher degree (default 6, at most 8)");
   sub.add_option("--frame", o->frame, "frame number written in the result (default 0)");
   sub.add_option("--out", o->out, "result JSON to write")->required();
   sub.footer(
@@ -89,6 +95,12 @@ std::function<int()> setup(CLI::App& sub) {
     p.between_constraints = !o->no_between;
     p.keep_best_when_unsatisfiable = o->keep_best;
     p.between_tolerance = o->tolerance;
+    if (o->max_vertices < 1) throw InputError("--max-tree-vertices: expected a number >= 1");
+    if (o->max_degree < 1 || o->max_degree > 8)
+      throw InputError("--max-tree-degree: expected a number in 1..8, got " +
+                       std::to_string(o->max_degree));
+    p.limits.max_data_vertices = o->max_vertices;
+    p.limits.max_data_degree = o->max_degree;
     topopose::matching::TreeMatchingRegistration reg;
     reg.setModel(model);
     reg.setInputTree(tree);
