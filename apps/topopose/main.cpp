@@ -69,6 +69,14 @@ int main(int argc, char** argv) {
     sub->callback([&action, run] { action = *run; });
   }
 
+  if (argc > 1 && argv[1][0] != '-' && !defs.count(argv[1]) &&
+      std::none_of(kAllCommands.begin(), kAllCommands.end(),
+                   [&](const auto& c) { return c.first == argv[1]; })) {
+    std::cerr << "topopose: unknown command \"" << argv[1] << "\"; the commands are:";
+    for (const auto& c : kAllCommands) std::cerr << " " << c.first;
+    std::cerr << " (topopose --help tells more)\n";
+    return 1;
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

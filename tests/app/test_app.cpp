@@ -1,0 +1,146 @@
+// End to end: `topopose synth` writes captures, `topopose run` labels them,
+// `topopose eval` scores them against the ground truth the synth wrote.
+#include "topopose/io/result_io.h"
+
+#include "test_support.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <set>
+
+namespace fs = std::filesystem;
+using topopose::test::runTopopose;
+
+namespace {
+
+std::string stderrOf(const std::string& dir) {
+  std::ifstream in(dir + "/stderr.txt");
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+// One synthetic capture per model, made once for the whole suite.
+class EndToEnd : public ::testing::Test {
+ protected:
+  static std::string root() {
+    return (fs::temp_directory_path() / "topopose-tests" / "e2e").string();
+  }
+  static std::string capture(const std::string& model) {
+    const std::string dir = root() + "/" + model;
+    if (!fs::exists(dir + "/rig.yaml")) {
+      fs::create_directories(root());
+      const int rc = runTopopose("synth --model " + model + " --poses 4 --cameras 8 --seed 5 --out " + dir,
+                                 root());
+      EXPECT_EQ(rc, 0) << stderrOf(root());
+    }
+    return dir;
+  }
+  static void SetUpTestSuite() { fs::remove_all(root()); }
+};
+
+nlohmann::ordered_json readJson(const std::string& path) { return topopose::io::readJsonFile(path); }
+
+// A result file without its timings, for byte comparisons across runs.
+std::string withoutTimings(const std::string& path) {
+  auto j = readJson(path);
+  j.erase("timings_ms");
+  return j.dump();
+}
+
+}  // namespace
+
+TEST_F(EndToEnd, HumanCaptureIsLabelledWithinTolerance) {
+  const std::string cap = capture("human");
+  const std::string out = topopose::test::scratchDir("human");
+  ASSERT_EQ(runTopopose("run --rig " + cap + "/rig.yaml --model human --grid 64 --out " + out, out), 0)
+      << stderrOf(out);
+  ASSERT_EQ(runTopopose("eval --results " + out + " --truth " + cap + "/truth", out), 0)
+      << stderrOf(out);
+  const auto eval = readJson(out + "/eval.json");
+  EXPECT_EQ(eval["frames"], 4);
+  EXPECT_GE(eval["matched"].get<int>(), 3) << eval.dump(2);
+  EXPECT_EQ(eval["false_positives"], 0) << eval.dump(2);
+  // Every matched frame names the seven parts of the model.
+  for (int f = 0; f < 4; ++f) {
+    const auto r = topopose::io::readResult(out + "/frames/" + std::to_string(f) + ".json");
+    if (!r.matched) continue;
+    std::set<std::string> names;
+    for (const auto& p : r.parts) names.insert(p.name);
+    EXPECT_EQ(names, (std::set<std::string>{"head", "neck", "pelvis", "hand_l", "hand_r", "foot_l",
+                                            "foot_r"}));
+  }
+  const auto summary = readJson(out + "/summary.json");
+  EXPECT_EQ(summary["frames"], 4);
+}
+
+TEST_F(EndToEnd, HandFingersComeInTheRightOrder) {
+  const std::string cap = capture("hand");
+  const std::string out = topopose::test::scratchDir("hand");
+  ASSERT_EQ(runTopopose("run --rig " + cap + "/rig.yaml --model hand --grid 64 --out " + out, out), 0)
+      << stderrOf(out);
+  ASSERT_EQ(runTopopose("eval --results " + out + " --truth " + cap + "/truth", out), 0);
+  const auto eval = readJson(out + "/eval.json");
+  EXPECT_GE(eval["matched"].get<int>(), 2) << eval.dump(2);
+  // A mirror labelling (thumb <-> little) would put two fingers out of place.
+  EXPECT_LE(eval["false_positives"].get<int>(), eval["matched"].get<int>() / 2) << eval.dump(2);
+}
+
+TEST_F(EndToEnd, ThreadCountDoesNotChangeResultsAndRunsResume) {
+  const std::string cap = capture("human");
+  const std::string one = topopose::test::scratchDir("t1"), two = topopose::test::scratchDir("t2");
+  const std::string args = "run --rig " + cap + "/rig.yaml --model human --grid 48 --quiet --out ";
+  ASSERT_EQ(runTopopose(args + one + " --threads 1", one), 0) << stderrOf(one);
+  ASSERT_EQ(runTopopose(args + two + " --threads 2", two), 0) << stderrOf(two);
+  for (int f = 0; f < 4; ++f) {
+    const std::string name = "/frames/" + std::to_string(f) + ".json";
+    EXPECT_EQ(withoutTimings(one + name), withoutTimings(two + name)) << "frame " << f;
+  }
+  // Resume: existing results are kept (same bytes, timings included) unless --force.
+  const std::string before = topopose::io::readJsonFile(one + "/frames/2.json").dump();
+  fs::remove(one + "/frames/1.json");
+  ASSERT_EQ(runTopopose("run --rig " + cap + "/rig.yaml --model human --grid 48 --out " + one, one), 0);
+  EXPECT_NE(stderrOf(one).find("3 frame(s) already have a result"), std::string::npos) << stderrOf(one);
+  EXPECT_TRUE(fs::exists(one + "/frames/1.json"));
+  EXPECT_EQ(topopose::io::readJsonFile(one + "/frames/2.json").dump(), before);
+}
+
+TEST_F(EndToEnd, ShardsRunWithGnuParallelUnionToASingleRun) {
+  if (std::system("parallel --version >/dev/null 2>&1") != 0)
+    GTEST_SKIP() << "GNU parallel is not installed (scripts/install-deps installs it)";
+  const std::string cap = capture("human");
+  const std::string single = topopose::test::scratchDir("single"), sharded = topopose::test::scratchDir("sharded");
+  const std::string args = "run --rig " + cap + "/rig.yaml --model human --grid 40 --quiet --threads 1 --out ";
+  ASSERT_EQ(runTopopose(args + single, single), 0);
+  const std::string cmd = "parallel -j2 --halt now,fail=1 '" + std::string(TOPOPOSE_BINARY) + "' " + args +
+                          sharded + " --shard {}/3 ::: 1 2 3 >" + sharded + "/parallel.txt 2>&1";
+  ASSERT_EQ(std::system(cmd.c_str()), 0);
+  std::set<std::string> a, b;
+  for (const auto& e : fs::directory_iterator(single + "/frames")) a.insert(e.path().filename());
+  for (const auto& e : fs::directory_iterator(sharded + "/frames")) b.insert(e.path().filename());
+  EXPECT_EQ(a, b);
+  EXPECT_EQ(a.size(), 4u);
+  for (const auto& name : a)
+    EXPECT_EQ(withoutTimings(single + "/frames/" + name), withoutTimings(sharded + "/frames/" + name));
+}
+
+TEST(Cli, BadInputGivesExitOneAndNamesTheFault) {
+  const std::string dir = topopose::test::scratchDir("bad");
+  struct Case {
+    std::string args, needle;
+  };
+  const std::vector<Case> cases = {
+      {"run --rig " + dir + "/absent.yaml --model human --out " + dir + "/o", "absent.yaml"},
+      {"run --rig " + dir + "/absent.yaml --model nosuchmodel --out " + dir + "/o", "nosuchmodel"},
+      {"run --model human --out " + dir + "/o", "rig"},
+      {"run --cloud " + dir + "/x.pcd --model human --grid 3 --out " + dir + "/o", "--grid"},
+      {"eval --results " + dir + "/none --truth " + dir, "none"},
+      {"run --rig a.yaml --shard 5/2 --out " + dir + "/o", "shard"},
+      {"frobnicate", "frobnicate"},
+  };
+  for (const auto& c : cases) {
+    EXPECT_EQ(runTopopose(c.args, dir), 1) << c.args;
+    const std::string err = stderrOf(dir);
+    EXPECT_NE(err.find(c.needle), std::string::npos) << c.args << "\n" << err;
+  }
+}

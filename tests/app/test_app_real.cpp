@@ -1,0 +1,113 @@
+// End to end on the real captures of ../shared/data (skipped when absent):
+// the David statue, the SR305 hand depth frames, and PCL's sampled scans of
+// a man and a horse.
+#include "topopose/io/result_io.h"
+
+#include "test_support.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+namespace fs = std::filesystem;
+using topopose::test::runTopopose;
+using topopose::test::sharedData;
+
+namespace {
+
+std::string stderrOf(const std::string& dir) {
+  std::ifstream in(dir + "/stderr.txt");
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+const topopose::LabelledPart* part(const topopose::FrameResult& r, const std::string& name) {
+  for (const auto& p : r.parts)
+    if (p.name == name) return &p;
+  return nullptr;
+}
+
+}  // namespace
+
+TEST(RealData, DavidStatueRunsToAResult) {
+  TOPOPOSE_REQUIRE_SHARED_DATA("david/rig.yaml");
+  const std::string out = topopose::test::scratchDir("david");
+  ASSERT_EQ(runTopopose("run --rig " + sharedData("david/rig.yaml") +
+                            " --model human --grid 64 --save-stages --out " + out,
+                        out),
+            0)
+      << stderrOf(out);
+  const auto r = topopose::io::readResult(out + "/frames/0.json");
+  EXPECT_EQ(r.frame, 0);
+  ASSERT_TRUE(r.grid.has_value());
+  EXPECT_EQ(r.grid->dims.maxCoeff(), 64);
+  // The statue is one solid: the stages exist and the hull is not empty.
+  EXPECT_GT(fs::file_size(out + "/stages/0/hull.pcd"), 1000u);
+  std::cerr << "david: " << (r.matched ? "matched" : "aborted (" + std::string(topopose::toString(r.reason)) + ")")
+            << "\n";
+}
+
+TEST(RealData, HandDepthFramesRunWithTheHandModel) {
+  TOPOPOSE_REQUIRE_SHARED_DATA("hand_depth/20210326-230536/depth_rig.yaml");
+  const std::string out = topopose::test::scratchDir("hand_depth");
+  ASSERT_EQ(runTopopose("run --depth-rig " + sharedData("hand_depth/20210326-230536/depth_rig.yaml") +
+                            " --model hand --grid 64 --out " + out,
+                        out),
+            0)
+      << stderrOf(out);
+  int files = 0, matched = 0;
+  for (const auto& e : fs::directory_iterator(out + "/frames")) {
+    const auto r = topopose::io::readResult(e.path().string());
+    ++files;
+    matched += r.matched;
+    // A depth hull of a hand held towards the sensor is never empty.
+    EXPECT_NE(r.reason, topopose::AbortReason::EmptyHull) << e.path();
+    EXPECT_NE(r.reason, topopose::AbortReason::InputError) << e.path() << ": " << r.message;
+  }
+  EXPECT_EQ(files, 8);
+  std::cerr << "hand depth: " << matched << " of 8 frames matched\n";
+}
+
+TEST(RealData, MichaelScanMatchesTheHumanModelWithHeadUpAndFeetDown) {
+  TOPOPOSE_REQUIRE_SHARED_DATA("pcl/ism_train_michael.pcd");
+  const std::string out = topopose::test::scratchDir("michael");
+  ASSERT_EQ(runTopopose("run --cloud " + sharedData("pcl/ism_train_michael.pcd") +
+                            " --model human --grid 64 --up 0,0,1 --out " + out,
+                        out),
+            0)
+      << stderrOf(out);
+  const auto r = topopose::io::readResult(out + "/frames/0.json");
+  ASSERT_TRUE(r.matched) << topopose::toString(r.reason) << ": " << r.message;
+  const auto *head = part(r, "head"), *foot_l = part(r, "foot_l"), *foot_r = part(r, "foot_r"),
+             *hand_l = part(r, "hand_l"), *hand_r = part(r, "hand_r");
+  ASSERT_TRUE(head && foot_l && foot_r && hand_l && hand_r);
+  // The scan stands on z = 0 and is about 136 units tall.
+  EXPECT_GT(head->position.z(), 110.0);
+  EXPECT_LT(foot_l->position.z(), 25.0);
+  EXPECT_LT(foot_r->position.z(), 25.0);
+  EXPECT_GT(hand_l->position.z(), 40.0);
+  EXPECT_GT(hand_r->position.z(), 40.0);
+}
+
+TEST(RealData, HorseScanMatchesTheQuadrupedModel) {
+  TOPOPOSE_REQUIRE_SHARED_DATA("pcl/ism_train_horse.pcd");
+  const std::string out = topopose::test::scratchDir("horse");
+  ASSERT_EQ(runTopopose("run --cloud " + sharedData("pcl/ism_train_horse.pcd") +
+                            " --model quadruped --grid 64 --up 0,0,1 --out " + out,
+                        out),
+            0)
+      << stderrOf(out);
+  const auto r = topopose::io::readResult(out + "/frames/0.json");
+  ASSERT_TRUE(r.matched) << topopose::toString(r.reason) << ": " << r.message;
+  // Feet on the ground (z ~ 0, the horse is ~205 units tall), head high.
+  for (const char* f : {"foot_fl", "foot_fr", "foot_hl", "foot_hr"}) {
+    const auto* p = part(r, f);
+    ASSERT_TRUE(p) << f;
+    EXPECT_LT(p->position.z(), 40.0) << f;
+  }
+  const auto *head = part(r, "head"), *tail = part(r, "tail");
+  ASSERT_TRUE(head && tail);
+  EXPECT_GT(head->position.z(), 120.0);
+  // Head and tail at opposite ends of the body (along y).
+  EXPECT_GT(std::abs(head->position.y() - tail->position.y()), 150.0);
+}
