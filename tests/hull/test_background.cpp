@@ -1,6 +1,11 @@
+#include "topopose/common/error.h"
 #include "topopose/hull/background.h"
+#include "topopose/io/image_io.h"
 
 #include <opencv2/imgproc.hpp>
+#include <opencv2/videoio.hpp>
+
+#include <filesystem>
 
 #include <gtest/gtest.h>
 
@@ -51,4 +56,30 @@ TEST(Background, ObjectKeptShadowSpeckleAndSmallBlobsDropped) {
 
   // The empty scene itself gives nothing.
   EXPECT_EQ(cv::countNonZero(seg.segment(frames[2])), 0);
+}
+
+TEST(Background, AVideoOfTheEmptySceneIsABackground) {
+  const std::string dir = ::testing::TempDir() + "/topopose_bg_video";
+  std::filesystem::create_directories(dir);
+  const std::string path = dir + "/empty.avi";
+  cv::Mat bg(120, 160, CV_8UC3);
+  cv::randu(bg, cv::Scalar(40, 40, 40), cv::Scalar(200, 200, 200));
+  cv::GaussianBlur(bg, bg, cv::Size(9, 9), 3);
+  {
+    cv::VideoWriter w(path, cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), 10, bg.size());
+    if (!w.isOpened()) GTEST_SKIP() << "no MJPG video writer in this OpenCV build";
+    for (int i = 0; i < 8; ++i) w.write(bg);
+  }
+  const auto frames = topopose::io::readBackgroundFrames(path, 160, 120, "camera test", 5);
+  ASSERT_EQ(frames.size(), 5u);
+  EXPECT_THROW(topopose::io::readBackgroundFrames(path, 320, 240, "camera test"),
+               topopose::InputError);
+  BackgroundSegmenter seg;
+  seg.setBackground(frames);
+  cv::Mat img = bg.clone();
+  cv::rectangle(img, cv::Rect(50, 30, 40, 60), cv::Scalar(250, 20, 20), -1);
+  const cv::Mat m = seg.segment(img);
+  cv::Mat truth(bg.size(), CV_8U, cv::Scalar(0));
+  cv::rectangle(truth, cv::Rect(50, 30, 40, 60), cv::Scalar(255), -1);
+  EXPECT_GT(iou(m, truth), 0.95);
 }

@@ -57,7 +57,8 @@ class VisualHullSource {
   int getGridSize() const { return grid_size_; }
   /** \brief Worker threads (default 1; 0 = one per hardware thread). */
   void setThreads(int n) { threads_ = n; }
-  /** \brief Foreground = gray > threshold; default: the rig's silhouette_threshold. */
+  /** \brief Foreground = gray > threshold; default: the rig's silhouette_threshold.
+   * Applies from the next setSilhouettes / setFrame. */
   void setThreshold(int t) { threshold_override_ = t; }
   /** \brief false: test every voxel against every camera (the slow reference). */
   void setAccelerated(bool on) { accelerated_ = on; }
