@@ -13,6 +13,15 @@
  * With normalisation (the default) the finite weights of each tree are
  * scaled to sum to 1, so the distance of two finite trees lies in [0, 2].
  *
+ * Memoisation: FD(u,S | v,R) lives in a table over the pairs (u, S subset of
+ * N(u)) x (v, R subset of N(v)), i.e. sum 2^deg(u) x sum 2^deg(v) entries (a
+ * few thousand for a human), filled on demand; TD(a->c | b->d) in a flat
+ * table when n_model^2 n_data^2 <= 2^20 entries, else in a hash map of the
+ * entries visited. Each FD state branches on the fate of one branch (see the
+ * source), which enumerates the same alignments as the recurrence of
+ * ALGORITHMS.md without its redundant orders; the tests check equality with
+ * an exhaustive search on thousands of random pairs.
+ *
  * Limits: the cost grows as S^2 (D 2^(3D) + S^2 D) for S vertices and
  * maximal degree D, so trees beyond AlignmentLimits are refused (status
  * TooLarge) rather than run for minutes. Defaults: data tree <= 40 vertices
