@@ -4,8 +4,6 @@
 #include "topopose/common/error.h"
 #include "topopose/io/result_io.h"
 
-#include <unistd.h>
-
 #include <cstdlib>
 #include <filesystem>
 #include <map>
