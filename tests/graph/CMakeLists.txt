@@ -4,7 +4,7 @@ topopose_add_test(test_skeleton_graph
   DEPS topopose::graph)
 
 # The `topopose tree` command on small volumes.
-if(TARGET topopose_io AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/test_cmd_tree.cpp)
+if(TARGET topopose_io)
   topopose_add_test(test_cmd_tree
     SOURCES test_cmd_tree.cpp
     DEPS topopose::graph topopose::io)
@@ -12,9 +12,9 @@ if(TARGET topopose_io AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/test_cmd_tree.cpp)
 endif()
 
 # End to end on synthetic subjects: needs the synth, hull and thinning stages.
-if(TARGET topopose_synth AND TARGET topopose_hull AND TARGET topopose_thinning
-   AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/test_graph_synthetic.cpp)
+if(TARGET topopose_synth AND TARGET topopose_hull AND TARGET topopose_thinning)
   topopose_add_test(test_graph_synthetic
     SOURCES test_graph_synthetic.cpp
-    DEPS topopose::graph topopose::synth topopose::hull topopose::thinning)
+    DEPS topopose::graph topopose::synth topopose::hull topopose::thinning
+    LABELS unit synthetic)
 endif()

@@ -1,0 +1,135 @@
+// topopose tree: stage 3, the data tree of a skeleton (FORMATS.md section 6,
+// the "tree" object of section 3).
+#include "command.h"
+
+#include "cli_util.h"
+#include "topopose/common/error.h"
+#include "topopose/graph/skeleton_graph.h"
+#include "topopose/io/tree_io.h"
+#include "topopose/io/volume_io.h"
+
+#include <cmath>
+#include <iostream>
+#include <memory>
+#include <optional>
+#include <sstream>
+#include <stdexcept>
+
+namespace {
+
+// "border" or "X,Y,Z;X,Y,Z;..." (world points, snapped to the lattice).
+std::vector<Eigen::Vector3d> parseAnchorPoints(const std::string& text) {
+  std::vector<Eigen::Vector3d> points;
+  std::stringstream ss(text);
+  std::string item;
+  while (std::getline(ss, item, ';'))
+    if (!item.empty()) points.push_back(topopose::app::parseVec3(item, "--anchors"));
+  if (points.empty())
+    throw topopose::InputError("--anchors: expected \"border\" or X,Y,Z[;X,Y,Z...], got \"" +
+                               text + "\"");
+  return points;
+}
+
+}  // namespace
+
+TOPOPOSE_COMMAND(
+    "tree", "stage 3: the data tree of a skeleton", [](CLI::App& sub) {
+      struct Options {
+        std::string in, out, hull, origin, anchors, on_cycle = "break";
+        double voxel_size = 0.0;
+        bool keep_stumps = false;
+      };
+      auto o = std::make_shared<Options>();
+      sub.description(
+          "Builds the edge-weighted data tree of a curvilinear skeleton (ALGORITHMS.md\n"
+          "section 3) and writes it as JSON: one vertex per ending point and per 26-connected\n"
+          "cluster of intersection points (at the cluster mean), one edge per run of linking\n"
+          "points, weight = its length in world units (Euclidean along the voxels, + 1 voxel\n"
+          "per ending end), edges to border anchors infinite.\n"
+          "Cycles (a hand touching the hip makes one): by default each cycle is cut where the\n"
+          "shape is thinnest (smallest distance to the background of --hull; without --hull,\n"
+          "in the middle of the cycle's longest edge) and the tree says how many were cut\n"
+          "(cycles_broken) and where (cycle_cuts); `--on-cycle abort` keeps the paper's\n"
+          "behaviour: the cycle is left in and has_cycle is set (skeleton_has_cycle).\n"
+          "With --hull each ending vertex also gets its limb tip on the hull (\"tip\": where\n"
+          "the branch's last direction leaves the hull), about a limb radius beyond the\n"
+          "skeleton end; without it the tip is the skeleton end.\n"
+          "Volumes are PCD (or PLY) files of voxel centres on the lattice of --voxel-size\n"
+          "through --origin (default: the minimum corner of the hull's points, else of the\n"
+          "skeleton's); the hull and the skeleton must lie on one lattice.");
+      sub.add_option("--in", o->in, "skeleton volume (PCD/PLY of voxel centres)")
+          ->required()
+          ->check(CLI::ExistingFile);
+      sub.add_option("--voxel-size", o->voxel_size, "lattice spacing, world units")->required();
+      sub.add_option("--origin", o->origin,
+                     "X,Y,Z: a lattice point (default: minimum corner of the points)");
+      sub.add_option("--hull", o->hull,
+                     "hull volume the skeleton was thinned from: limb tips, thinnest cuts")
+          ->check(CLI::ExistingFile);
+      sub.add_option("--anchors", o->anchors,
+                     "border: skeleton ends on a flat cut of the hull's box (needs --hull;\n"
+                     "incomplete models, e.g. a forearm leaving the volume), or explicit\n"
+                     "X,Y,Z[;X,Y,Z...] points; their edges become infinite");
+      sub.add_option("--on-cycle", o->on_cycle, "break (default) or abort")
+          ->check(CLI::IsMember({"break", "abort"}));
+      sub.add_flag("--keep-stumps", o->keep_stumps,
+                   "keep the short branch a cut leaves on a thick junction (default: remove)");
+      sub.add_option("--out", o->out, "tree JSON to write")->required();
+      sub.footer(
+          "Example:\n"
+          "  topopose skeletonize --in hull.pcd --voxel-size 0.024 --out skeleton.pcd\n"
+          "  topopose tree --in skeleton.pcd --voxel-size 0.024 --hull hull.pcd --out tree.json\n"
+          "Prints one line: vertices, ends, junctions, edges and cycles cut. Exit status 0\n"
+          "(also when a cycle is kept with --on-cycle abort), 1 for bad input.");
+
+      return std::function<int()>([o] {
+        using namespace topopose;
+        if (!(o->voxel_size > 0.0) || !std::isfinite(o->voxel_size))
+          throw InputError("--voxel-size: expected a positive number, got " +
+                           std::to_string(o->voxel_size));
+        std::optional<Eigen::Vector3d> origin;
+        if (!o->origin.empty()) origin = app::parseVec3(o->origin, "--origin");
+
+        std::optional<VoxelGrid> hull;
+        if (!o->hull.empty()) {
+          hull = io::readVolume(o->hull, o->voxel_size, origin);
+          origin = hull->origin();  // the skeleton on the hull's lattice
+        }
+        const VoxelGrid skeleton = io::readVolume(o->in, o->voxel_size, origin);
+
+        graph::TreeOptions opt;
+        opt.on_cycle = o->on_cycle == "abort" ? graph::CyclePolicy::Abort
+                                              : graph::CyclePolicy::Break;
+        opt.prune_cut_stumps = !o->keep_stumps;
+        if (hull) opt.hull = &*hull;
+        try {
+          if (o->anchors == "border") {
+            if (!hull)
+              throw InputError(
+                  "--anchors border needs --hull: the border is where the hull is cut flat by "
+                  "the acquisition box");
+            opt.anchors = graph::anchorsOnHullBox(skeleton, *hull);
+          } else if (!o->anchors.empty()) {
+            for (const auto& p : parseAnchorPoints(o->anchors))
+              opt.anchors.push_back(skeleton.toVoxel(p));
+          }
+          const SkeletonTree tree = graph::buildTree(skeleton, opt);
+          io::writeTree(tree, o->out);
+          int ends = 0, junctions = 0, anchors = 0;
+          for (const auto& v : tree.vertices) {
+            ends += v.kind == VertexKind::Ending ? 1 : 0;
+            junctions += v.kind == VertexKind::Junction ? 1 : 0;
+            anchors += v.anchor ? 1 : 0;
+          }
+          std::cout << "tree: " << tree.vertices.size() << " vertices (" << ends << " ends, "
+                    << junctions << " junctions, " << anchors << " anchors), "
+                    << tree.edges.size() << " edges, " << tree.cycles_broken
+                    << " cycles broken";
+          if (tree.has_cycle) std::cout << "; the skeleton has a cycle (skeleton_has_cycle)";
+          std::cout << " -> " << o->out << "\n";
+        } catch (const std::invalid_argument& e) {
+          throw InputError(o->in + " and " + o->hull + ": " + e.what());
+        }
+        return 0;
+      });
+    });
