@@ -180,6 +180,7 @@ Pipeline::~Pipeline() = default;
 
 std::vector<int> Pipeline::frames() const { return impl_->frames; }
 const ModelTree& Pipeline::model() const { return impl_->model; }
+const Eigen::Vector3d& Pipeline::up() const { return impl_->up; }
 
 FrameResult Pipeline::process(int frame, FrameStages* stages) const {
   Impl& m = *impl_;

@@ -60,6 +60,8 @@ class Pipeline {
   /** \brief Every frame of the input (rig frames, or 0..n-1 for clouds). */
   std::vector<int> frames() const;
   const ModelTree& model() const;
+  /** \brief The world up direction in use (rig, --up, or +z). */
+  const Eigen::Vector3d& up() const;
 
   /** \brief Runs every stage on a frame. Never throws for a bad frame: a
    * frame that cannot be read is aborted with input_error. `stages`, when

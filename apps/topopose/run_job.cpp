@@ -14,14 +14,6 @@ namespace fs = std::filesystem;
 
 namespace topopose::app {
 
-std::string frameTitle(const FrameResult& r) {
-  std::ostringstream t;
-  t << "frame " << r.frame << " - " << (r.matched ? "matched" : "aborted");
-  if (!r.matched) t << " (" << toString(r.reason) << ")";
-  if (r.distance) t << " - distance " << *r.distance;
-  return t.str();
-}
-
 BatchReport runJob(const PipelineInput& input, const PipelineOptions& options,
                    const BatchOptions& batch, const std::string& frame_range) {
     const Pipeline pipeline(input, options);
@@ -48,12 +40,9 @@ BatchReport runJob(const PipelineInput& input, const PipelineOptions& options,
         io::writeVolume(stages.skeleton, (dir / "skeleton.pcd").string());
       }
       if (render_ok) {
-        render::Scene scene;
+        render::Scene scene = render::sceneOf(r, pipeline.up());
         if (stages.hull.size() > 0) scene.hull = &stages.hull;
         if (stages.skeleton.size() > 0) scene.skeleton = &stages.skeleton;
-        if (r.tree) scene.tree = &*r.tree;
-        scene.parts = r.parts;
-        scene.title = frameTitle(r);
         render::SnapshotOptions so;
         so.views = {"front", "side"};
         so.width = 1200;

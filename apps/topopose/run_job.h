@@ -17,7 +17,4 @@ namespace topopose::app {
 BatchReport runJob(const PipelineInput& input, const PipelineOptions& options,
                    const BatchOptions& batch, const std::string& frame_range = "");
 
-/** \brief "frame 12 - matched - distance 0.18", the title of a snapshot. */
-std::string frameTitle(const FrameResult& result);
-
 }  // namespace topopose::app
