@@ -346,7 +346,28 @@ namespace {
 struct GuardState {
   std::mutex mutex;
   std::unique_ptr<PrivateXServer> server;  // stopped at exit by the registry
+  Display* connection = nullptr;           // open on connection_name
+  std::string connection_name;
+  // Connections to servers that died: closing them would make Xlib exit the
+  // process (its I/O error handler), so they are kept, unused.
+  std::vector<Display*> dead_connections;
 };
+
+// The shared connection for `name`, opened on first use and kept.
+Display* connectionFor(GuardState& s, const std::string& name) {
+  if (s.connection && s.connection_name == name) return s.connection;
+  if (s.connection) {
+    if (displayWorks(s.connection_name))
+      XCloseDisplay(s.connection);
+    else
+      s.dead_connections.push_back(s.connection);
+    s.connection = nullptr;
+  }
+  s.connection = XOpenDisplay(name.c_str());
+  s.connection_name = name;
+  if (!s.connection) throw InputError("cannot render: cannot connect to display " + name);
+  return s.connection;
+}
 
 // Never destroyed: the exit hook may run after static destructors.
 GuardState& guardState() {
@@ -367,9 +388,14 @@ DisplayGuard::DisplayGuard() {
       display_ = s.server->display();
       private_ = true;
       pid_ = s.server->pid();
+      connection_ = connectionFor(s, display_);
       return;
     }
     // The server died (killed from outside): VTK would abort on it.
+    if (s.connection && s.connection_name == s.server->display()) {
+      s.dead_connections.push_back(s.connection);
+      s.connection = nullptr;
+    }
     s.server.reset();
     ::unsetenv("DISPLAY");
     ::unsetenv("XAUTHORITY");
@@ -378,6 +404,7 @@ DisplayGuard::DisplayGuard() {
   const std::string current = env_display ? env_display : "";
   if (displayWorks(current)) {
     display_ = current;
+    connection_ = connectionFor(s, display_);
     return;
   }
 
@@ -405,6 +432,7 @@ DisplayGuard::DisplayGuard() {
     private_ = true;
     pid_ = server->pid();
     s.server = std::move(server);
+    connection_ = connectionFor(s, display_);
     return;
   }
   throw InputError("cannot render: " + last_error +

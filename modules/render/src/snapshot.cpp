@@ -573,6 +573,9 @@ void renderSnapshot(const Scene& scene, const SnapshotOptions& options,
   const Props props = buildProps(scene, options, scale);
 
   auto window = make<vtkRenderWindow>();
+  // The process's shared connection: VTK would otherwise open and close
+  // its own, loading and unloading the GL driver for every picture.
+  window->SetDisplayId(display.connection());
   window->SetOffScreenRendering(1);
   window->SetSize(options.width, options.height);
   window->SetNumberOfLayers(2);

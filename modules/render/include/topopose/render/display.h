@@ -77,11 +77,16 @@ class DisplayGuard {
   bool privateServer() const { return private_; }
   /** \brief Process id of the private Xvfb, -1 when the display is not ours. */
   int privateServerPid() const { return pid_; }
+  /** \brief An Xlib `Display*` open on display(), shared by the process and
+   * kept open (so that the GL driver is loaded once, not once a picture);
+   * give it to VTK with vtkRenderWindow::SetDisplayId. Never close it. */
+  void* connection() const { return connection_; }
 
  private:
   std::string display_;
   bool private_ = false;
   int pid_ = -1;
+  void* connection_ = nullptr;
 };
 
 }  // namespace topopose::render
