@@ -194,4 +194,38 @@ Components components(const Hull& h, Keep keep) {
   return out;
 }
 
+// Euler characteristic of the union of the closed unit cubes of the occupied
+// voxels (26-connected object): components - tunnels + cavities.
+inline long euler(const Hull& h) {
+  const int X = h.dims[0] + 1, Y = h.dims[1] + 1, Z = h.dims[2] + 1;
+  const std::size_t n = static_cast<std::size_t>(X) * Y * Z;
+  // Cells of the lattice by their lower corner: vertex, 3 edges, 3 faces.
+  std::vector<unsigned char> vert(n, 0), edge(3 * n, 0), face(3 * n, 0);
+  auto id = [&](int x, int y, int z) { return static_cast<std::size_t>(x + X * (y + Y * z)); };
+  long cubes = 0;
+  for (int z = 0; z < h.dims[2]; ++z)
+    for (int y = 0; y < h.dims[1]; ++y)
+      for (int x = 0; x < h.dims[0]; ++x) {
+        if (!h.at(x, y, z)) continue;
+        ++cubes;
+        for (int c = 0; c < 8; ++c) vert[id(x + (c & 1), y + ((c >> 1) & 1), z + (c >> 2))] = 1;
+        for (int a = 0; a < 2; ++a)
+          for (int b = 0; b < 2; ++b) {
+            edge[3 * id(x, y + a, z + b) + 0] = 1;  // along x
+            edge[3 * id(x + a, y, z + b) + 1] = 1;  // along y
+            edge[3 * id(x + a, y + b, z) + 2] = 1;  // along z
+          }
+        for (int a = 0; a < 2; ++a) {
+          face[3 * id(x + a, y, z) + 0] = 1;  // normal x
+          face[3 * id(x, y + a, z) + 1] = 1;  // normal y
+          face[3 * id(x, y, z + a) + 2] = 1;  // normal z
+        }
+      }
+  long V = 0, E = 0, F = 0;
+  for (unsigned char v : vert) V += v;
+  for (unsigned char e : edge) E += e;
+  for (unsigned char f : face) F += f;
+  return V - E + F - cubes;
+}
+
 }  // namespace carve

@@ -115,12 +115,43 @@ TEST(Capture, IndependentReaderCarvesAHullContainingTheTruth) {
   }
 }
 
-TEST(Capture, HandOnHipHullContainsTheTruth) {
-  const std::string dir = writeTestCapture(SubjectKind::Human, "hand_on_hip", 1, "hip");
-  carve::Capture cap = carve::readCapture(dir);
-  const carve::Hull h = carve::carveFrame(cap, 0, 64);
-  for (const auto& [name, p] : plainTruth(dir + "/truth/0.json")) EXPECT_TRUE(h.nearOccupied(p)) << name;
-  EXPECT_FALSE(h.touchesBorder());
+TEST(Capture, EulerCharacteristicOfKnownShapes) {
+  carve::Hull h;
+  h.dims = {6, 6, 3};
+  h.vs = 1;
+  h.occ.assign(6 * 6 * 3, 0);
+  auto set = [&](int x, int y, int z) { h.occ[static_cast<std::size_t>(x + 6 * (y + 6 * z))] = 1; };
+  set(1, 1, 1);
+  EXPECT_EQ(carve::euler(h), 1);  // a cube
+  set(3, 3, 1);
+  EXPECT_EQ(carve::euler(h), 2);  // two cubes
+  h.occ.assign(h.occ.size(), 0);
+  for (int x = 1; x <= 4; ++x)
+    for (int y = 1; y <= 4; ++y)
+      if (x == 1 || x == 4 || y == 1 || y == 4) set(x, y, 1);
+  EXPECT_EQ(carve::euler(h), 0);  // a ring: one tunnel
+  set(2, 2, 1);
+  set(3, 3, 1);
+  EXPECT_EQ(carve::euler(h), -1);  // the diagonal splits the hole in two tunnels
+}
+
+TEST(Capture, HandOnHipMakesATunnelTheRestPoseHasNone) {
+  for (const std::string preset : {"hand_on_hip", "rest"}) {
+    const std::string dir = writeTestCapture(SubjectKind::Human, preset, 1, preset);
+    carve::Capture cap = carve::readCapture(dir);
+    const carve::Hull h = carve::carveFrame(cap, 0, 64);
+    for (const auto& [name, p] : plainTruth(dir + "/truth/0.json")) EXPECT_TRUE(h.nearOccupied(p)) << name;
+    EXPECT_FALSE(h.touchesBorder());
+    const carve::Components all = carve::components(h, [](const cv::Vec3d&) { return true; });
+    ASSERT_EQ(all.sizes.size(), 1u) << preset;
+    // One component, no cavity (a visual hull has none): tunnels = 1 - euler.
+    const long tunnels = 1 - carve::euler(h);
+    if (preset == "rest") {
+      EXPECT_EQ(tunnels, 0);
+    } else {
+      EXPECT_GE(tunnels, 1);
+    }
+  }
 }
 
 TEST(Capture, LimbsOfTheVisualHullAreApart) {
