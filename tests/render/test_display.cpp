@@ -10,6 +10,8 @@
 #include "topopose/render/snapshot.h"
 
 #include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <cerrno>
 #include <chrono>
@@ -79,6 +81,28 @@ TEST(PrivateXServer, TwoServersAtOnceHaveTheirOwnDisplayAndCookie) {
   ScopedEnv auth("XAUTHORITY", b.xauthority().c_str());
   EXPECT_FALSE(render::displayWorks(dpy));
   EXPECT_TRUE(render::displayWorks(b.display()));
+}
+
+TEST(PrivateXServer, RemovesTheFoldersOfDeadProcesses) {
+  if (render::findXvfb().empty()) GTEST_SKIP() << "Xvfb is not installed";
+  // A pid that is surely dead: a child that exited and was reaped.
+  const pid_t child = ::fork();
+  if (child == 0) ::_exit(0);
+  ASSERT_GT(child, 0);
+  ::waitpid(child, nullptr, 0);
+  const auto tmp = std::filesystem::temp_directory_path();
+  const auto stale = tmp / ("topopose-xvfb-" + std::to_string(child) + "-test00");
+  const auto live = tmp / ("topopose-xvfb-" + std::to_string(::getpid()) + "-test00");
+  std::filesystem::create_directories(stale);
+  std::filesystem::create_directories(live);
+  {
+    render::PrivateXServer server(320, 240);
+    EXPECT_NE(server.xauthority().find("topopose-xvfb-" + std::to_string(::getpid()) + "-"),
+              std::string::npos);
+  }
+  EXPECT_FALSE(std::filesystem::exists(stale));
+  EXPECT_TRUE(std::filesystem::exists(live)) << "a live process's folder was removed";
+  std::filesystem::remove_all(live);
 }
 
 TEST(DisplayWorks, FalseForEmptyDeadAndMalformedDisplays) {

@@ -97,6 +97,34 @@ std::string lastLines(const std::string& path, std::size_t max_lines) {
   return out;
 }
 
+// Private folders of processes that died without their exit hook (killed,
+// crashed): their server died with them (PR_SET_PDEATHSIG), their folder
+// did not. The folder's name carries the owner's pid.
+void removeStaleFolders() {
+  std::error_code ec;
+  const fs::path tmp = fs::temp_directory_path(ec);
+  if (ec) return;
+  const std::string prefix = "topopose-xvfb-";
+  for (fs::directory_iterator it(tmp, ec), end; !ec && it != end; it.increment(ec)) {
+    const std::string name = it->path().filename().string();
+    if (name.rfind(prefix, 0) != 0) continue;
+    const std::size_t dash = name.find('-', prefix.size());
+    if (dash == std::string::npos) continue;
+    int pid = 0;
+    try {
+      pid = std::stoi(name.substr(prefix.size(), dash - prefix.size()));
+    } catch (...) {
+      continue;
+    }
+    struct stat st {};
+    if (pid <= 0 || ::lstat(it->path().c_str(), &st) != 0 || st.st_uid != ::getuid()) continue;
+    if (::kill(pid, 0) != 0 && errno == ESRCH) {
+      std::error_code rm;
+      fs::remove_all(it->path(), rm);
+    }
+  }
+}
+
 int moveHigh(int fd) {
   // Keeps our descriptors clear of 0..3, which the child rewires.
   const int high = ::fcntl(fd, F_DUPFD_CLOEXEC, 10);
@@ -179,7 +207,10 @@ PrivateXServer::PrivateXServer(int width, int height) {
   const std::string xvfb = findXvfb();
   if (xvfb.empty()) throw InputError(missingXvfbMessage());
 
-  std::string tmpl = (fs::temp_directory_path() / "topopose-xvfb-XXXXXX").string();
+  removeStaleFolders();
+  std::string tmpl =
+      (fs::temp_directory_path() / ("topopose-xvfb-" + std::to_string(::getpid()) + "-XXXXXX"))
+          .string();
   std::vector<char> buf(tmpl.begin(), tmpl.end());
   buf.push_back('\0');
   if (!::mkdtemp(buf.data()))
