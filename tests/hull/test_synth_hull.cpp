@@ -91,7 +91,7 @@ TEST(SynthHull, NoFalseNegativesAndLessExtraVolumeWithMoreCameras) {
         if (truth.deep_inside[i] && !g[i]) ++fn_deep;
         if (g[i] && !truth.inside[i]) ++ex;
       }
-      ASSERT_GT(inside, 500u);
+      ASSERT_GT(inside, 200u);  // ~300 at grid 40, ~1170 at 64
       EXPECT_EQ(fn_deep, 0u) << preset << ", " << cams << " cameras";
       // At the surface a centre can fall in a pixel whose centre ray just misses.
       EXPECT_LT(fn, inside / 25) << preset << ", " << cams << " cameras";
