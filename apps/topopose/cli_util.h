@@ -13,8 +13,8 @@
 
 namespace topopose::app {
 
-/** \brief "x,y,z" (or n comma-separated numbers) -> numbers; InputError
- * naming the option when malformed. */
+/** \brief "x,y,z" (n comma-separated numbers; n = 0: any count but none)
+ * -> numbers; InputError naming the option when malformed. */
 inline std::vector<double> parseNumbers(const std::string& text, std::size_t n,
                                         const std::string& option) {
   std::vector<double> v;
@@ -30,9 +30,9 @@ inline std::vector<double> parseNumbers(const std::string& text, std::size_t n,
       break;
     }
   }
-  if (v.size() != n)
-    throw InputError(option + ": expected " + std::to_string(n) +
-                     " comma-separated numbers, got \"" + text + "\"");
+  if (n == 0 ? v.empty() : v.size() != n)
+    throw InputError(option + ": expected " + (n ? std::to_string(n) + " " : std::string()) +
+                     "comma-separated numbers, got \"" + text + "\"");
   return v;
 }
 

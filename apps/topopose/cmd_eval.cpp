@@ -1,15 +1,19 @@
 // topopose eval: score a run's results against ground truth (FORMATS.md 4).
 #include "batch.h"
+#include "cli_util.h"
 #include "command.h"
 #include "evaluation.h"
 #include "model_spec.h"
+#include "run_job.h"
 
 #include "topopose/common/error.h"
 #include "topopose/io/result_io.h"
 #include "topopose/io/truth_io.h"
 
 #include <filesystem>
+#include <cstdio>
 #include <iostream>
+#include <sstream>
 
 namespace fs = std::filesystem;
 
@@ -17,11 +21,77 @@ namespace topopose::app {
 
 namespace {
 
+// A result as it would be at a lower threshold: the alignment distance does
+// not depend on the threshold, so one run at an unbounded threshold serves
+// every threshold of a sweep.
+std::vector<FrameResult> atThreshold(std::vector<FrameResult> results, double threshold) {
+  for (FrameResult& r : results) {
+    r.threshold = threshold;
+    if (r.matched && r.distance && *r.distance > threshold)
+      r.abort(AbortReason::DistanceAboveThreshold, "distance above threshold");
+  }
+  return results;
+}
+
+struct SweepOptions {
+  PipelineInput input;
+  std::vector<std::string> clouds;
+  std::vector<int> grids = {40, 100};
+  std::vector<double> thresholds = {0.4, 2.0};
+  int threads = 0;
+};
+
+// The paper's Table 1: matching rate and false positives per grid size and threshold.
+nlohmann::ordered_json runSweep(const SweepOptions& sw, const std::string& model,
+                                const std::string& out_dir, const std::map<int, io::Truth>& truth,
+                                const EvalOptions& eval_options, std::ostream& table) {
+  const ScoringSpec spec = scoringSpec(loadModel(model));
+  nlohmann::ordered_json j = nlohmann::ordered_json::array();
+  char line[160];
+  std::snprintf(line, sizeof line, "%-8s", "grid");
+  table << line;
+  for (double t : sw.thresholds) {
+    std::snprintf(line, sizeof line, " | T=%-5g matched     FP", t);
+    table << line;
+  }
+  table << "\n";
+  for (int grid : sw.grids) {
+    PipelineOptions po;
+    po.model = model;
+    po.grid = grid;
+    po.threshold = 1e9;
+    BatchOptions bo;
+    bo.out_dir = (fs::path(out_dir) / "sweep" / ("grid" + std::to_string(grid))).string();
+    bo.threads = sw.threads;
+    bo.quiet = true;
+    std::cerr << "sweep: grid " << grid << " -> " << bo.out_dir << "\n";
+    runJob(sw.input, po, bo);
+    const std::vector<FrameResult> results = readResults(bo.out_dir);
+    std::snprintf(line, sizeof line, "%-8d", grid);
+    table << line;
+    for (double t : sw.thresholds) {
+      const EvalReport rep = evaluate(atThreshold(results, t), truth, spec, eval_options);
+      std::snprintf(line, sizeof line, " |   %6.1f%%      %6.1f%%", 100.0 * rep.matchingRate(),
+                    100.0 * rep.falsePositiveRate());
+      table << line;
+      auto e = reportToJson(rep, eval_options);
+      e["grid"] = grid;
+      e["threshold"] = t;
+      j.push_back(e);
+    }
+    table << "\n";
+  }
+  return j;
+}
+
 TOPOPOSE_COMMAND("eval", "score results against ground truth", [](CLI::App& sub) {
   struct Opts {
     std::string results, truth, model;
     double tolerance = -1.0;
     bool all_parts = false;
+    bool sweep = false;
+    SweepOptions sw;
+    std::string grids = "40,100", thresholds = "0.4,2.0";
   };
   auto o = std::make_shared<Opts>();
   sub.description(
@@ -31,7 +101,12 @@ TOPOPOSE_COMMAND("eval", "score results against ground truth", [](CLI::App& sub)
       "tolerance from its truth, or missing), and the error of every part. Parts of a\n"
       "symmetric group (left/right) are compared as a set. Prints a table and writes\n"
       "RESULTS/eval.json.\n\n"
-      "Example:\n  topopose eval --results out --truth capture/truth");
+      "With --sweep it first runs the pipeline on the capture (--rig, --depth-rig or --cloud)\n"
+      "at grid sizes 40 and 100, then scores thresholds 0.4 and 2.0 and prints the layout of\n"
+      "Table 1 of Raynal, Couprie and Nozick (matching rate and false positives).\n\n"
+      "Examples:\n  topopose eval --results out --truth capture/truth\n"
+      "  topopose eval --sweep --rig capture/rig.yaml --model human --truth capture/truth "
+      "--results sweep_out");
   sub.add_option("--results", o->results, "the --out folder of topopose run (holds frames/)")
       ->required();
   sub.add_option("--truth", o->truth, "folder of <frame>.json truth files")->required();
@@ -43,9 +118,34 @@ TOPOPOSE_COMMAND("eval", "score results against ground truth", [](CLI::App& sub)
                  "the largest distance between two truth parts of the frame");
   sub.add_flag("--all-parts", o->all_parts,
                "internal parts (neck, pelvis, palm...) decide false positives too");
+  sub.add_flag("--sweep", o->sweep,
+               "run the pipeline at several grids and score several thresholds (Table 1)");
+  sub.add_option("--rig", o->sw.input.rig, "--sweep: the multi-view capture");
+  sub.add_option("--depth-rig", o->sw.input.depth_rig, "--sweep: the depth capture");
+  sub.add_option("--cloud", o->sw.clouds, "--sweep: point cloud frames");
+  sub.add_option("--grids", o->grids, "--sweep: grid sizes")->capture_default_str();
+  sub.add_option("--thresholds", o->thresholds, "--sweep: thresholds")->capture_default_str();
+  sub.add_option("--threads", o->sw.threads, "--sweep: frames in parallel (default: all cores)");
   return [o]() {
-    const std::vector<FrameResult> results = readResults(o->results);
     const std::map<int, io::Truth> truth = io::readTruthDir(o->truth);
+    if (o->sweep) {
+      if (o->model.empty()) throw InputError("--sweep needs --model");
+      for (const std::string& c : o->sw.clouds) o->sw.input.clouds.push_back({c});
+      o->sw.grids.clear();
+      for (double g : parseNumbers(o->grids, 0, "--grids")) o->sw.grids.push_back(static_cast<int>(g));
+      o->sw.thresholds = parseNumbers(o->thresholds, 0, "--thresholds");
+      EvalOptions opts;
+      if (o->tolerance >= 0) opts.tolerance = o->tolerance;
+      opts.all_parts = o->all_parts;
+      std::ostringstream table;
+      auto j = runSweep(o->sw, o->model, o->results, truth, opts, table);
+      std::cout << table.str();
+      const std::string path = (fs::path(o->results) / "eval.json").string();
+      io::writeJsonFile(nlohmann::ordered_json{{"model", o->model}, {"sweep", j}}, path);
+      std::cout << "written: " << path << "\n";
+      return 0;
+    }
+    const std::vector<FrameResult> results = readResults(o->results);
     std::string model_name = o->model;
     if (model_name.empty()) {
       for (const auto& r : results)
