@@ -395,6 +395,12 @@ TEST(DistanceTransform, MatchesBruteForce) {
     VoxelGrid g(V3i(9 + trial, 7, 8 - trial), V3d::Zero(), 1.0);
     std::bernoulli_distribution occ(0.75);
     for (std::size_t i = 0; i < g.size(); ++i) g[i] = occ(rng) ? 1 : 0;
+    if (trial == 3) {  // a blob away from the grid's faces
+      g.clear();
+      for (int z = 2; z < 5; ++z)
+        for (int y = 1; y < 5; ++y)
+          for (int x = 3; x < 9; ++x) g.set(x, y, z, occ(rng) ? 1 : 0);
+    }
     const auto d = squaredDistanceToBackground(g);
     // Brute force: nearest empty voxel, the layer outside the grid included.
     for (std::size_t i = 0; i < g.size(); ++i) {

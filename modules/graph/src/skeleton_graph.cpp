@@ -764,16 +764,29 @@ std::vector<VoxelKind> classifySkeleton(const VoxelGrid& skeleton) {
 }
 
 std::vector<float> squaredDistanceToBackground(const VoxelGrid& grid) {
-  // Work on the grid padded by one empty layer, so that outside is background.
-  const int nx = grid.nx() + 2, ny = grid.ny() + 2, nz = grid.nz() + 2;
+  // Only the bounding box of the occupied voxels matters (everything outside
+  // it is background): a body fills a few percent of its acquisition grid.
+  Eigen::Vector3i lo = grid.dims(), hi = Eigen::Vector3i::Constant(-1);
+  for (std::size_t i = 0; i < grid.size(); ++i)
+    if (grid[i]) {
+      const Eigen::Vector3i c = grid.coords(i);
+      lo = lo.cwiseMin(c);
+      hi = hi.cwiseMax(c);
+    }
+  std::vector<float> out(grid.size(), 0.0f);
+  if (hi.x() < 0) return out;
+  // Work on that box padded by one empty layer, so that outside is background.
+  const Eigen::Vector3i box = hi - lo + Eigen::Vector3i::Ones();
+  const int nx = box.x() + 2, ny = box.y() + 2, nz = box.z() + 2;
   const std::size_t sx = 1, sy = static_cast<std::size_t>(nx),
                     sz = static_cast<std::size_t>(nx) * static_cast<std::size_t>(ny);
   std::vector<double> g(sz * static_cast<std::size_t>(nz), 0.0);
-  for (int z = 0; z < grid.nz(); ++z)
-    for (int y = 0; y < grid.ny(); ++y)
-      for (int x = 0; x < grid.nx(); ++x)
-        if (grid.at(x, y, z))
-          g[(x + 1) * sx + (y + 1) * sy + (z + 1) * sz] = kInfinity;
+  for (int z = 0; z < box.z(); ++z)
+    for (int y = 0; y < box.y(); ++y)
+      for (int x = 0; x < box.x(); ++x)
+        if (grid.at(x + lo.x(), y + lo.y(), z + lo.z()))
+          g[static_cast<std::size_t>(x + 1) * sx + static_cast<std::size_t>(y + 1) * sy +
+            static_cast<std::size_t>(z + 1) * sz] = kInfinity;
   const int nmax = std::max({nx, ny, nz});
   std::vector<double> f, d;
   std::vector<int> v(static_cast<std::size_t>(nmax));
@@ -792,11 +805,13 @@ std::vector<float> squaredDistanceToBackground(const VoxelGrid& grid) {
   pass(nx, sx, ny, sy, nz, sz);
   pass(ny, sy, nx, sx, nz, sz);
   pass(nz, sz, nx, sx, ny, sy);
-  std::vector<float> out(grid.size(), 0.0f);
-  for (int z = 0; z < grid.nz(); ++z)
-    for (int y = 0; y < grid.ny(); ++y)
-      for (int x = 0; x < grid.nx(); ++x)
-        out[grid.index(x, y, z)] = static_cast<float>(g[(x + 1) * sx + (y + 1) * sy + (z + 1) * sz]);
+  for (int z = 0; z < box.z(); ++z)
+    for (int y = 0; y < box.y(); ++y)
+      for (int x = 0; x < box.x(); ++x)
+        out[grid.index(x + lo.x(), y + lo.y(), z + lo.z())] =
+            static_cast<float>(g[static_cast<std::size_t>(x + 1) * sx +
+                                 static_cast<std::size_t>(y + 1) * sy +
+                                 static_cast<std::size_t>(z + 1) * sz]);
   return out;
 }
 
