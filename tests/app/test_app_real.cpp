@@ -71,8 +71,10 @@ TEST(RealData, HandDepthFramesRunWithTheHandModel) {
 TEST(RealData, MichaelScanMatchesTheHumanModelWithHeadUpAndFeetDown) {
   TOPOPOSE_REQUIRE_SHARED_DATA("pcl/ism_train_michael.pcd");
   const std::string out = topopose::test::scratchDir("michael");
+  // Default grid (100). At grid 64 the hull of these sparse samples keeps
+  // many small tunnels through the torso and the tree is too large.
   ASSERT_EQ(runTopopose("run --cloud " + sharedData("pcl/ism_train_michael.pcd") +
-                            " --model human --grid 64 --up 0,0,1 --out " + out,
+                            " --model human --up 0,0,1 --out " + out,
                         out),
             0)
       << stderrOf(out);
@@ -92,6 +94,7 @@ TEST(RealData, MichaelScanMatchesTheHumanModelWithHeadUpAndFeetDown) {
 TEST(RealData, HorseScanMatchesTheQuadrupedModel) {
   TOPOPOSE_REQUIRE_SHARED_DATA("pcl/ism_train_horse.pcd");
   const std::string out = topopose::test::scratchDir("horse");
+  // Grid 64: at grid 100 the hull of these sparse samples keeps tunnels.
   ASSERT_EQ(runTopopose("run --cloud " + sharedData("pcl/ism_train_horse.pcd") +
                             " --model quadruped --grid 64 --up 0,0,1 --out " + out,
                         out),
