@@ -214,6 +214,11 @@ TEST(GraphSynthetic, LimbTipsAreOnTheTrueLimbEnds) {
   EXPECT_LE(sum / count, 1.0) << "mean tip error, voxels";
 }
 
+// The hand-on-hip captures run at grid 100 (the measurements), also
+// in the sanitizer build: at grid 64 the hand is one voxel thick and the cut
+// lands on the forearm (the hand's end is 0.35 m off).
+constexpr int kHandOnHipGrid = 100;
+
 // The hand on the hip through 9 ring cameras: the visual hull has a
 // tunnel there. After the default tunnel closing (1 voxel) the arm's loop
 // is still there: with --on-cycle abort it is reported.
@@ -223,7 +228,7 @@ TEST(GraphSynthetic, HandOnHipIsACycleWithAbort) {
   const synth::Subject s = synth::makeSubject(synth::SubjectKind::Human, pose, 1);
   for (int closing : {0, 1}) {
     SCOPED_TRACE("closing " + std::to_string(closing));
-    const Stages st = skeletonOf(visualHull(s, kGrids.back()), closing);
+    const Stages st = skeletonOf(visualHull(s, kHandOnHipGrid), closing);
     TreeOptions o;
     o.hull = &st.hull;
     o.on_cycle = CyclePolicy::Abort;
@@ -241,7 +246,7 @@ TEST(GraphSynthetic, HandOnHipGivesTheHandOnTheArmsEnd) {
   synth::PoseOptions pose;
   pose.preset = "hand_on_hip";
   const synth::Subject s = synth::makeSubject(synth::SubjectKind::Human, pose, 1);
-  const Stages st = skeletonOf(visualHull(s, kGrids.back()), 1);
+  const Stages st = skeletonOf(visualHull(s, kHandOnHipGrid), 1);
   TreeOptions o;
   o.hull = &st.hull;
   const SkeletonTree t = buildTree(st.skeleton, o);
@@ -268,7 +273,7 @@ TEST(GraphSynthetic, HandOnHipWithoutClosingStillGivesATree) {
   synth::PoseOptions pose;
   pose.preset = "hand_on_hip";
   const synth::Subject s = synth::makeSubject(synth::SubjectKind::Human, pose, 1);
-  const Stages st = skeletonOf(visualHull(s, kGrids.back()), 0);
+  const Stages st = skeletonOf(visualHull(s, kHandOnHipGrid), 0);
   TreeOptions o;
   o.hull = &st.hull;
   const SkeletonTree t = buildTree(st.skeleton, o);
