@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 #include <set>
+#include <unistd.h>
 
 namespace fs = std::filesystem;
 using topopose::test::runTopopose;
@@ -20,11 +21,13 @@ std::string stderrOf(const std::string& dir) {
   return std::string(std::istreambuf_iterator<char>(in), {});
 }
 
-// One synthetic capture per model, made once for the whole suite.
+// One synthetic capture per model and test process (ctest runs every test
+// in its own process, several at once: they must not share a folder).
 class EndToEnd : public ::testing::Test {
  protected:
   static std::string root() {
-    return (fs::temp_directory_path() / "topopose-tests" / "e2e").string();
+    return (fs::temp_directory_path() / "topopose-tests" / ("e2e-" + std::to_string(::getpid())))
+        .string();
   }
   static std::string capture(const std::string& model) {
     const std::string dir = root() + "/" + model;
@@ -36,7 +39,7 @@ class EndToEnd : public ::testing::Test {
     }
     return dir;
   }
-  static void SetUpTestSuite() { fs::remove_all(root()); }
+  static void TearDownTestSuite() { fs::remove_all(root()); }
 };
 
 nlohmann::ordered_json readJson(const std::string& path) { return topopose::io::readJsonFile(path); }
