@@ -1,5 +1,7 @@
 #include "batch.h"
 
+#include "evaluation.h"
+
 #include "topopose/common/error.h"
 #include "topopose/io/result_io.h"
 
@@ -85,13 +87,6 @@ class Progress {
   std::mutex mutex_;
   std::chrono::steady_clock::time_point start_;
 };
-
-double median(std::vector<double> v) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
 
 }  // namespace
 

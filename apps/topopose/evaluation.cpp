@@ -58,14 +58,14 @@ void assignGroup(const std::vector<std::string>& group, const FrameResult& resul
   for (const auto& [k, v] : best) errors[k] = v;
 }
 
+}  // namespace
+
 double median(std::vector<double> v) {
   if (v.empty()) return 0.0;
   std::sort(v.begin(), v.end());
   const std::size_t n = v.size();
   return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
-
-}  // namespace
 
 std::map<std::string, double> partErrors(const FrameResult& result, const io::Truth& truth,
                                          const ScoringSpec& spec) {

@@ -51,6 +51,9 @@ struct EvalReport {
   std::vector<int> false_positive_frames;
 };
 
+/** \brief The median of some values (0 for none). */
+double median(std::vector<double> values);
+
 /** \brief Per-part errors of one matched frame after the best assignment
  * within each symmetric group; a part with a truth but no result is absent
  * from the map (missing). */

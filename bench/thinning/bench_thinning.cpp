@@ -1,5 +1,5 @@
 // Thinning benchmark: times ACK3a on a ball, a torus, a star and synthetic
-// human hulls at grid 64, 100 and 128 (1 and 2 threads), the look-up table
+// human hulls at grid 64, 100, 128 and 256 (1 and 2 threads), the look-up table
 // generation, and writes the volumes (.npy, uint8, shape (nz, ny, nx)) with
 // our timings and counts for the side-by-side run against scikit-image
 // (compare_skimage.sh). A benchmark prints figures; it asserts nothing.
@@ -143,7 +143,7 @@ int main(int argc, char** argv) {
   shapes.push_back({"ball_r20", test::ballShape(20.0)});
   shapes.push_back({"torus_R20_r7", test::torusShape(20.0, 7.0)});
   shapes.push_back({"star5", test::starShape(5, 8.0, 3.5, 24.0)});
-  for (int n : {64, 100, 128}) shapes.push_back({"human_rest_" + std::to_string(n), humanHull(n, 1, "rest")});
+  for (int n : {64, 100, 128, 256}) shapes.push_back({"human_rest_" + std::to_string(n), humanHull(n, 1, "rest")});
   shapes.push_back({"human_random_100", humanHull(100, 7, "random")});
 
   std::ofstream tsv;

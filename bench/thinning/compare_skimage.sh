@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Side-by-side thinning benchmark: topopose's ACK3a against scikit-image's
 # skeletonize_3d (Lee 1994) on the same volumes in one run: a ball, a torus,
-# a star and synthetic human hulls at grid 64, 100 and 128. Prints our own
+# a star and synthetic human hulls at grid 64, 100, 128 and 256. Prints our own
 # timing table, then: shape, voxels, our ms, skimage ms, ends/junctions of
 # both (and skeleton sizes).
 #

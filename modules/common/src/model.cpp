@@ -1,5 +1,7 @@
 #include "topopose/common/model.h"
 
+#include "topopose/common/tree.h"
+
 #include <cmath>
 #include <numeric>
 #include <set>
@@ -38,23 +40,9 @@ std::vector<int> ModelTree::degrees() const {
 }
 
 bool ModelTree::isTree() const {
-  const std::size_t n = parts.size();
-  if (n == 0 || edges.size() != n - 1) return false;
-  std::vector<int> parent(n);
-  std::iota(parent.begin(), parent.end(), 0);
-  auto find = [&](int x) {
-    while (parent[static_cast<std::size_t>(x)] != x) x = parent[static_cast<std::size_t>(x)];
-    return x;
-  };
-  for (const ModelEdge& e : edges) {
-    if (e.a < 0 || e.b < 0 || static_cast<std::size_t>(e.a) >= n ||
-        static_cast<std::size_t>(e.b) >= n)
-      return false;
-    const int ra = find(e.a), rb = find(e.b);
-    if (ra == rb) return false;
-    parent[static_cast<std::size_t>(ra)] = rb;
-  }
-  return true;
+  std::vector<std::pair<int, int>> e;
+  for (const ModelEdge& x : edges) e.emplace_back(x.a, x.b);
+  return edgesFormTree(parts.size(), e);
 }
 
 std::string ModelTree::check() const {

@@ -30,25 +30,30 @@ std::vector<std::vector<int>> SkeletonTree::incidentEdges() const {
   return inc;
 }
 
-bool SkeletonTree::isTree() const {
-  const std::size_t n = vertices.size();
+bool edgesFormTree(std::size_t n, const std::vector<std::pair<int, int>>& edges) {
   if (n == 0 || edges.size() != n - 1) return false;
   std::vector<int> parent(n);
   std::iota(parent.begin(), parent.end(), 0);
   auto find = [&](int x) {
     while (parent[static_cast<std::size_t>(x)] != x)
-      x = parent[static_cast<std::size_t>(x)] = parent[static_cast<std::size_t>(parent[static_cast<std::size_t>(x)])];
+      x = parent[static_cast<std::size_t>(x)] =
+          parent[static_cast<std::size_t>(parent[static_cast<std::size_t>(x)])];
     return x;
   };
-  for (const TreeEdge& e : edges) {
-    if (e.a < 0 || e.b < 0 || static_cast<std::size_t>(e.a) >= n ||
-        static_cast<std::size_t>(e.b) >= n)
+  for (const auto& [a, b] : edges) {
+    if (a < 0 || b < 0 || static_cast<std::size_t>(a) >= n || static_cast<std::size_t>(b) >= n)
       return false;
-    const int ra = find(e.a), rb = find(e.b);
+    const int ra = find(a), rb = find(b);
     if (ra == rb) return false;
     parent[static_cast<std::size_t>(ra)] = rb;
   }
   return true;
+}
+
+bool SkeletonTree::isTree() const {
+  std::vector<std::pair<int, int>> e;
+  for (const TreeEdge& x : edges) e.emplace_back(x.a, x.b);
+  return edgesFormTree(vertices.size(), e);
 }
 
 }  // namespace topopose

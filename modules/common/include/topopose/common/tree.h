@@ -10,6 +10,7 @@
 
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace topopose {
@@ -43,6 +44,10 @@ struct TreeEdge {
   double weight = 0.0;    ///< length in world units (see the graph module for the rule)
   bool infinite = false;  ///< an edge to a border anchor
 };
+
+/** \brief True when `edges` (vertex index pairs) join all of `vertex_count`
+ * vertices without a cycle (and every index is in range). */
+bool edgesFormTree(std::size_t vertex_count, const std::vector<std::pair<int, int>>& edges);
 
 /** \brief An edge-weighted free tree with 3D positions on its vertices.
  * Vertex ids are 0..n-1 and equal to their index in `vertices`. */
