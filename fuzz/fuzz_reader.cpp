@@ -3,13 +3,11 @@
 // Bad input must end in topopose::InputError, never in a crash or a hang.
 #include "topopose/common/error.h"
 #include "topopose/io/depth_rig_io.h"
+#include "topopose/io/model_io.h"
 #include "topopose/io/result_io.h"
 #include "topopose/io/rig_io.h"
 #include "topopose/io/tree_io.h"
 #include "topopose/io/truth_io.h"
-#if __has_include("topopose/io/model_io.h")
-#include "topopose/io/model_io.h"
-#endif
 
 #include <cstdint>
 #include <cstdio>
@@ -41,7 +39,7 @@ void parse(const std::string& path) {
 #elif TOPOPOSE_FUZZ_READER == 5
   (void)readResult(path);
 #elif TOPOPOSE_FUZZ_READER == 6
-  (void)readModel(path);
+  (void)readModelFile(path);
 #endif
 }
 

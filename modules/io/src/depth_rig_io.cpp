@@ -75,7 +75,21 @@ DepthCamera readDepthCamera(const YamlContext& ctx, const cv::FileNode& node, st
 
 }  // namespace
 
+namespace {
+DepthRig readDepthRigUnchecked(const std::string& path);
+}  // namespace
+
 DepthRig readDepthRig(const std::string& path) {
+  try {
+    return readDepthRigUnchecked(path);
+  } catch (const cv::Exception& e) {
+    // A node of the wrong kind (a list where a mapping belongs, ...).
+    throw InputError(path + ": malformed file (" + e.err + ")");
+  }
+}
+
+namespace {
+DepthRig readDepthRigUnchecked(const std::string& path) {
   const YamlContext ctx{path, ""};
   cv::FileStorage fs = openYaml(path);
   const cv::FileNode root = fs.root();
@@ -112,6 +126,7 @@ DepthRig readDepthRig(const std::string& path) {
     rig.cameras.push_back(readDepthCamera(ctx, cams[static_cast<int>(i)], i));
   return rig;
 }
+}  // namespace
 
 void writeDepthRig(const DepthRig& rig, const std::string& path) {
   writeAtomicWith(path, [&](const std::string& tmp) {

@@ -98,7 +98,21 @@ std::pair<int, int> parseFrameRange(const std::string& text, const std::string& 
   }
 }
 
+namespace {
+Rig readRigUnchecked(const std::string& path);
+}  // namespace
+
 Rig readRig(const std::string& path) {
+  try {
+    return readRigUnchecked(path);
+  } catch (const cv::Exception& e) {
+    // A node of the wrong kind (a list where a mapping belongs, ...).
+    throw InputError(path + ": malformed file (" + e.err + ")");
+  }
+}
+
+namespace {
+Rig readRigUnchecked(const std::string& path) {
   const YamlContext ctx{path, ""};
   cv::FileStorage fs = openYaml(path);
   const cv::FileNode root = fs.root();
@@ -128,6 +142,7 @@ Rig readRig(const std::string& path) {
     rig.cameras.push_back(readCamera(ctx, cams[static_cast<int>(i)], i));
   return rig;
 }
+}  // namespace
 
 void writeRig(const Rig& rig, const std::string& path) {
   writeAtomicWith(path, [&](const std::string& tmp) {

@@ -23,6 +23,11 @@ cv::FileStorage openYaml(const std::string& path) {
     return fs;
   } catch (const cv::Exception& e) {
     throw InputError(path + ": not a valid OpenCV YAML file (" + e.err + ")");
+  } catch (const InputError&) {
+    throw;
+  } catch (const std::exception& e) {
+    // OpenCV's parser throws more than cv::Exception on malformed files.
+    throw InputError(path + ": not a valid OpenCV YAML file (" + e.what() + ")");
   }
 }
 
