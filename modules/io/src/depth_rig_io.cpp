@@ -80,12 +80,7 @@ DepthRig readDepthRigUnchecked(const std::string& path);
 }  // namespace
 
 DepthRig readDepthRig(const std::string& path) {
-  try {
-    return readDepthRigUnchecked(path);
-  } catch (const cv::Exception& e) {
-    // A node of the wrong kind (a list where a mapping belongs, ...).
-    throw InputError(path + ": malformed file (" + e.err + ")");
-  }
+  return withYamlErrors(path, [&] { return readDepthRigUnchecked(path); });
 }
 
 namespace {
@@ -95,9 +90,7 @@ DepthRig readDepthRigUnchecked(const std::string& path) {
   const cv::FileNode root = fs.root();
   DepthRig rig;
   rig.base_dir = parentDir(path);
-  if (!root["up"].empty()) rig.up = readVector(ctx, root, "up", 3);
-  if (!(rig.up.norm() > 0)) throw ctx.error("up", "expected a non-zero direction [x, y, z]");
-  rig.up.normalize();
+  rig.up = readUp(ctx, root);
   const cv::FileNode vol = root["volume"];
   if (vol.empty() || !vol.isMap())
     throw ctx.error("volume", "missing (expected {min: [x,y,z], max: [x,y,z]} or "

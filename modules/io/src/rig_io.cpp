@@ -103,12 +103,7 @@ Rig readRigUnchecked(const std::string& path);
 }  // namespace
 
 Rig readRig(const std::string& path) {
-  try {
-    return readRigUnchecked(path);
-  } catch (const cv::Exception& e) {
-    // A node of the wrong kind (a list where a mapping belongs, ...).
-    throw InputError(path + ": malformed file (" + e.err + ")");
-  }
+  return withYamlErrors(path, [&] { return readRigUnchecked(path); });
 }
 
 namespace {
@@ -118,9 +113,7 @@ Rig readRigUnchecked(const std::string& path) {
   const cv::FileNode root = fs.root();
   Rig rig;
   rig.base_dir = parentDir(path);
-  if (!root["up"].empty()) rig.up = readVector(ctx, root, "up", 3);
-  if (!(rig.up.norm() > 0)) throw ctx.error("up", "expected a non-zero direction [x, y, z]");
-  rig.up.normalize();
+  rig.up = readUp(ctx, root);
   const cv::FileNode vol = root["volume"];
   if (vol.empty()) throw ctx.error("volume", "missing (expected {min: [x,y,z], max: [x,y,z]})");
   const YamlContext vctx = ctx.child("volume");

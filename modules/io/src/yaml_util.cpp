@@ -109,6 +109,13 @@ Eigen::MatrixXd readMatrix(const YamlContext& ctx, const cv::FileNode& parent,
   return m;
 }
 
+Eigen::Vector3d readUp(const YamlContext& ctx, const cv::FileNode& root) {
+  Eigen::Vector3d up = Eigen::Vector3d::UnitZ();
+  if (!root["up"].empty()) up = readVector(ctx, root, "up", 3);
+  if (!(up.norm() > 0)) throw ctx.error("up", "expected a non-zero direction [x, y, z]");
+  return up.normalized();
+}
+
 void writeVector(cv::FileStorage& fs, const std::string& key, const Eigen::VectorXd& v) {
   fs << key << "[:";
   for (Eigen::Index i = 0; i < v.size(); ++i) fs << v[i];

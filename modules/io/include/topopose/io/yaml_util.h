@@ -42,6 +42,20 @@ Eigen::MatrixXd readMatrix(const YamlContext& ctx, const cv::FileNode& parent,
 Eigen::MatrixXd readMatrixAny(const YamlContext& ctx, const cv::FileNode& parent,
                               const std::string& key);
 
+/** \brief Runs a reader, turning OpenCV's own errors (a node of the wrong
+ * kind: a list where a mapping belongs, ...) into an InputError naming `path`. */
+template <class Read>
+auto withYamlErrors(const std::string& path, Read&& read) -> decltype(read()) {
+  try {
+    return read();
+  } catch (const cv::Exception& e) {
+    throw InputError(path + ": malformed file (" + e.err + ")");
+  }
+}
+
+/** \brief The optional top-level "up" direction, normalised (default +z). */
+Eigen::Vector3d readUp(const YamlContext& ctx, const cv::FileNode& root);
+
 void writeVector(cv::FileStorage& fs, const std::string& key, const Eigen::VectorXd& v);
 void writeMatrix(cv::FileStorage& fs, const std::string& key, const Eigen::MatrixXd& m);
 
