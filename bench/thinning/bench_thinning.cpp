@@ -4,7 +4,7 @@
 // our timings and counts for the side-by-side run against scikit-image
 // (compare_skimage.sh). A benchmark prints figures; it asserts nothing.
 //
-// Usage: bench_thinning [--write DIR] [--repeat N]
+// Usage: bench_thinning [--write DIR] [--repeat N] [--only SHAPE]
 #include "topopose/thinning/thinning.h"
 #include "topopose/thinning/topology_tables.h"
 
@@ -114,13 +114,16 @@ double median(std::vector<double> v) {
 int main(int argc, char** argv) {
   std::string dir;
   int repeat = 7;
+  std::string only;  // one shape by name (for profiling); empty: all
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--write") && i + 1 < argc) {
       dir = argv[++i];
     } else if (!std::strcmp(argv[i], "--repeat") && i + 1 < argc) {
       repeat = std::max(1, std::atoi(argv[++i]));
+    } else if (!std::strcmp(argv[i], "--only") && i + 1 < argc) {
+      only = argv[++i];
     } else {
-      std::cerr << "usage: bench_thinning [--write DIR] [--repeat N]\n";
+      std::cerr << "usage: bench_thinning [--write DIR] [--repeat N] [--only SHAPE]\n";
       return 1;
     }
   }
@@ -151,6 +154,7 @@ int main(int argc, char** argv) {
   std::printf("%-18s %-13s %7s %8s %8s %8s %8s %8s %8s %5s %5s\n", "shape", "dims", "voxels",
               "raster1", "cpu", "dist1", "cpu", "dist2", "dist2+p2", "ends", "junct");
   for (const auto& s : shapes) {
+    if (!only.empty() && s.name != only) continue;
     thinning::ThinningOptions raster, dist1, dist2, pers;
     dist1.selection = dist2.selection = pers.selection = thinning::SelectionRule::MaxDistance;
     dist2.threads = pers.threads = 2;
@@ -161,9 +165,9 @@ int main(int argc, char** argv) {
       double c = 0;
       t_r.push_back(timeOnce(s.grid, raster, nullptr, &c));
       c_r.push_back(c);
-      t_d1.push_back(timeOnce(s.grid, dist1, nullptr, &c));
+      t_d1.push_back(timeOnce(s.grid, dist1, &skel, &c));
       c_d1.push_back(c);
-      t_d2.push_back(timeOnce(s.grid, dist2, &skel));
+      t_d2.push_back(timeOnce(s.grid, dist2, nullptr));
       t_p.push_back(timeOnce(s.grid, pers, nullptr));
     }
     const test::CurveCounts c = test::curveCounts(skel);
@@ -175,13 +179,13 @@ int main(int argc, char** argv) {
     if (tsv) {
       writeNpy(s.grid, dir + "/" + s.name + ".npy");
       writeNpy(skel, dir + "/" + s.name + ".ours.npy");
-      tsv << s.name << '\t' << s.grid.count() << '\t' << median(t_d2) << '\t' << skel.count()
+      tsv << s.name << '\t' << s.grid.count() << '\t' << median(t_d1) << '\t' << skel.count()
           << '\t' << c.ends << '\t' << c.junctions << '\n';
     }
   }
   std::printf("\ntimes: median of %d runs, ms (wall clock; cpu: CPU time of the same run); "
               "raster1/dist1: 1 thread, raster or distance selection; dist2: 2 threads; +p2: "
-              "persistence 2. Counts: dist2 skeleton.\n",
+              "persistence 2. Counts: dist1 skeleton (the same as dist2: the result does not depend on the thread count).\n",
               repeat);
   return 0;
 }

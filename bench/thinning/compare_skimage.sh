@@ -33,5 +33,5 @@ work="$(mktemp -d)"
 trap 'rm -rf "$work"' EXIT
 "$exe" --write "$work" --repeat "$repeat"
 echo
-echo "side by side (ours: distance selection, 2 threads; both: median of $repeat runs):"
+echo "side by side on one core (ours: distance selection, 1 thread; both: median of $repeat runs):"
 "$py" "$here/skimage_side.py" "$work" "$repeat"

@@ -389,32 +389,6 @@ TEST(BuildTree, LinkingAnchorSplitsItsRun) {
   EXPECT_NEAR(w[1], kS * (12 + 1), 1e-12);
 }
 
-TEST(DistanceTransform, MatchesBruteForce) {
-  std::mt19937 rng(7);
-  for (int trial = 0; trial < 4; ++trial) {
-    VoxelGrid g(V3i(9 + trial, 7, 8 - trial), V3d::Zero(), 1.0);
-    std::bernoulli_distribution occ(0.75);
-    for (std::size_t i = 0; i < g.size(); ++i) g[i] = occ(rng) ? 1 : 0;
-    if (trial == 3) {  // a blob away from the grid's faces
-      g.clear();
-      for (int z = 2; z < 5; ++z)
-        for (int y = 1; y < 5; ++y)
-          for (int x = 3; x < 9; ++x) g.set(x, y, z, occ(rng) ? 1 : 0);
-    }
-    const auto d = squaredDistanceToBackground(g);
-    // Brute force: nearest empty voxel, the layer outside the grid included.
-    for (std::size_t i = 0; i < g.size(); ++i) {
-      const V3i p = g.coords(i);
-      double best = 1e30;
-      for (int z = -1; z <= g.nz(); ++z)
-        for (int y = -1; y <= g.ny(); ++y)
-          for (int x = -1; x <= g.nx(); ++x)
-            if (!g.get(x, y, z)) best = std::min(best, (V3i(x, y, z) - p).cast<double>().squaredNorm());
-      ASSERT_DOUBLE_EQ(d[i], g[i] ? best : 0.0) << "voxel " << p.transpose();
-    }
-  }
-}
-
 TEST(LimbTips, TipIsWhereTheBranchLeavesTheHull) {
   // A capsule of radius 4 around the segment (10,20,20)-(34,20,20) and a
   // tilted one; the skeleton is the segment: its ends sit a radius inside.

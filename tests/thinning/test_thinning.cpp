@@ -309,25 +309,4 @@ TEST(Thinning, SameResultForAnyThreadCount) {
   }
 }
 
-TEST(Thinning, DistanceTransformMatchesBruteForce) {
-  std::mt19937 rng(5);
-  const VoxelGrid g = randomVolume(rng, 14, 18, true);
-  const auto d = thinning::squaredDistanceToBackground(g);
-  for (int z = 0; z < g.nz(); ++z)
-    for (int y = 0; y < g.ny(); ++y)
-      for (int x = 0; x < g.nx(); ++x) {
-        long best = 0;
-        if (g.at(x, y, z)) {
-          best = 1L << 40;
-          for (int k = -1; k <= g.nz(); ++k)
-            for (int j = -1; j <= g.ny(); ++j)
-              for (int i = -1; i <= g.nx(); ++i)
-                if (!g.get(i, j, k))
-                  best = std::min<long>(best, (i - x) * (i - x) + (j - y) * (j - y) +
-                                                  (k - z) * (k - z));
-        }
-        ASSERT_EQ(d[g.index(x, y, z)], static_cast<std::uint32_t>(best)) << x << "," << y << "," << z;
-      }
-}
-
 }  // namespace

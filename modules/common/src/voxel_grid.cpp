@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <sstream>
 #include <stdexcept>
 
@@ -59,6 +60,25 @@ Eigen::Vector3i VoxelGrid::toVoxel(const Eigen::Vector3d& p) const {
 std::size_t VoxelGrid::count() const {
   return static_cast<std::size_t>(
       std::count_if(data_.begin(), data_.end(), [](std::uint8_t v) { return v != 0; }));
+}
+
+bool VoxelGrid::occupiedBounds(Eigen::Vector3i& lo, Eigen::Vector3i& hi) const {
+  Eigen::Vector3i l = dims_, h = Eigen::Vector3i::Constant(-1);
+  const auto occupied = [](std::uint8_t b) { return b != 0; };
+  for (int z = 0; z < nz(); ++z)
+    for (int y = 0; y < ny(); ++y) {
+      const auto row = data_.begin() + static_cast<std::ptrdiff_t>(index(0, y, z));
+      const auto end = row + nx();
+      const auto first = std::find_if(row, end, occupied);
+      if (first == end) continue;
+      const auto last = std::find_if(std::make_reverse_iterator(end), std::make_reverse_iterator(first + 1), occupied);
+      l = l.cwiseMin(Eigen::Vector3i(static_cast<int>(first - row), y, z));
+      h = h.cwiseMax(Eigen::Vector3i(static_cast<int>(std::prev(last.base()) - row), y, z));
+    }
+  if (h.x() < 0) return false;
+  lo = l;
+  hi = h;
+  return true;
 }
 
 void VoxelGrid::clear() { std::fill(data_.begin(), data_.end(), 0); }

@@ -1,5 +1,7 @@
 #include "topopose/graph/skeleton_graph.h"
 
+#include "topopose/common/distance_transform.h"
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -29,42 +31,6 @@ const std::array<Eigen::Vector3i, 26>& offsets26() {
 }
 
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
-
-// The 1D squared distance transform of Felzenszwalb and Huttenlocher (2012):
-// the lower envelope of the parabolas (q - p)^2 + f(p) over the samples p
-// with a finite f. d receives the envelope at every q (infinite if none).
-void distance1d(const std::vector<double>& f, std::vector<double>& d, std::vector<int>& v,
-                std::vector<double>& z) {
-  const int n = static_cast<int>(f.size());
-  int k = -1;
-  for (int q = 0; q < n; ++q) {
-    if (!std::isfinite(f[static_cast<std::size_t>(q)])) continue;
-    const double fq = f[static_cast<std::size_t>(q)] + static_cast<double>(q) * q;
-    double s = -kInfinity;
-    while (k >= 0) {
-      const int p = v[static_cast<std::size_t>(k)];
-      s = (fq - (f[static_cast<std::size_t>(p)] + static_cast<double>(p) * p)) / (2.0 * (q - p));
-      if (s > z[static_cast<std::size_t>(k)]) break;
-      --k;
-    }
-    if (k < 0) s = -kInfinity;
-    ++k;
-    v[static_cast<std::size_t>(k)] = q;
-    z[static_cast<std::size_t>(k)] = s;
-    z[static_cast<std::size_t>(k) + 1] = kInfinity;
-  }
-  if (k < 0) {
-    std::fill(d.begin(), d.end(), kInfinity);
-    return;
-  }
-  int j = 0;
-  for (int q = 0; q < n; ++q) {
-    while (z[static_cast<std::size_t>(j) + 1] < q) ++j;
-    const int p = v[static_cast<std::size_t>(j)];
-    d[static_cast<std::size_t>(q)] =
-        static_cast<double>(q - p) * (q - p) + f[static_cast<std::size_t>(p)];
-  }
-}
 
 double stepLength(const VoxelGrid& g, std::size_t i, std::size_t j) {
   return (g.coords(i) - g.coords(j)).cast<double>().norm();
@@ -186,7 +152,7 @@ class Builder {
   const TreeOptions& opt_;
   const VoxelGrid* hull_ = nullptr;
   Eigen::Vector3i offset_ = Eigen::Vector3i::Zero();
-  std::vector<float> hull_dt2_;
+  std::vector<std::uint32_t> hull_dt2_;
 
   std::vector<VoxelKind> kinds_;
   std::vector<std::size_t> comp_;     // voxels of the kept component, increasing index
@@ -761,58 +727,6 @@ std::vector<VoxelKind> classifySkeleton(const VoxelGrid& skeleton) {
                         : VoxelKind::Intersection;
   }
   return kinds;
-}
-
-std::vector<float> squaredDistanceToBackground(const VoxelGrid& grid) {
-  // Only the bounding box of the occupied voxels matters (everything outside
-  // it is background): a body fills a few percent of its acquisition grid.
-  Eigen::Vector3i lo = grid.dims(), hi = Eigen::Vector3i::Constant(-1);
-  for (std::size_t i = 0; i < grid.size(); ++i)
-    if (grid[i]) {
-      const Eigen::Vector3i c = grid.coords(i);
-      lo = lo.cwiseMin(c);
-      hi = hi.cwiseMax(c);
-    }
-  std::vector<float> out(grid.size(), 0.0f);
-  if (hi.x() < 0) return out;
-  // Work on that box padded by one empty layer, so that outside is background.
-  const Eigen::Vector3i box = hi - lo + Eigen::Vector3i::Ones();
-  const int nx = box.x() + 2, ny = box.y() + 2, nz = box.z() + 2;
-  const std::size_t sx = 1, sy = static_cast<std::size_t>(nx),
-                    sz = static_cast<std::size_t>(nx) * static_cast<std::size_t>(ny);
-  std::vector<double> g(sz * static_cast<std::size_t>(nz), 0.0);
-  for (int z = 0; z < box.z(); ++z)
-    for (int y = 0; y < box.y(); ++y)
-      for (int x = 0; x < box.x(); ++x)
-        if (grid.at(x + lo.x(), y + lo.y(), z + lo.z()))
-          g[static_cast<std::size_t>(x + 1) * sx + static_cast<std::size_t>(y + 1) * sy +
-            static_cast<std::size_t>(z + 1) * sz] = kInfinity;
-  const int nmax = std::max({nx, ny, nz});
-  std::vector<double> f, d;
-  std::vector<int> v(static_cast<std::size_t>(nmax));
-  std::vector<double> zz(static_cast<std::size_t>(nmax) + 1);
-  auto pass = [&](int n, std::size_t stride, int n1, std::size_t s1, int n2, std::size_t s2) {
-    f.resize(static_cast<std::size_t>(n));
-    d.resize(static_cast<std::size_t>(n));
-    for (int j = 0; j < n2; ++j)
-      for (int i = 0; i < n1; ++i) {
-        const std::size_t base = static_cast<std::size_t>(i) * s1 + static_cast<std::size_t>(j) * s2;
-        for (int q = 0; q < n; ++q) f[static_cast<std::size_t>(q)] = g[base + static_cast<std::size_t>(q) * stride];
-        distance1d(f, d, v, zz);
-        for (int q = 0; q < n; ++q) g[base + static_cast<std::size_t>(q) * stride] = d[static_cast<std::size_t>(q)];
-      }
-  };
-  pass(nx, sx, ny, sy, nz, sz);
-  pass(ny, sy, nx, sx, nz, sz);
-  pass(nz, sz, nx, sx, ny, sy);
-  for (int z = 0; z < box.z(); ++z)
-    for (int y = 0; y < box.y(); ++y)
-      for (int x = 0; x < box.x(); ++x)
-        out[grid.index(x + lo.x(), y + lo.y(), z + lo.z())] =
-            static_cast<float>(g[static_cast<std::size_t>(x + 1) * sx +
-                                 static_cast<std::size_t>(y + 1) * sy +
-                                 static_cast<std::size_t>(z + 1) * sz]);
-  return out;
 }
 
 Eigen::Vector3i latticeOffset(const VoxelGrid& from, const VoxelGrid& to) {

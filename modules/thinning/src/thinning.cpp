@@ -8,6 +8,8 @@
 
 #include "topopose/thinning/topology_tables.h"
 
+#include "topopose/common/distance_transform.h"
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -94,72 +96,6 @@ void parallelChunks(std::size_t n, int threads, F&& f) {
   for (auto& th : pool) th.join();
 }
 
-// --- squared Euclidean distance transform (Felzenszwalb & Huttenlocher,
-// "Distance Transforms of Sampled Functions", Theory of Computing 2012) ---
-void edt1d(const double* f, int n, double* d, int* v, double* z) {
-  int k = 0;
-  v[0] = 0;
-  z[0] = -std::numeric_limits<double>::infinity();
-  z[1] = std::numeric_limits<double>::infinity();
-  for (int q = 1; q < n; ++q) {
-    double s;
-    for (;;) {
-      const int p = v[k];
-      s = ((f[q] + double(q) * q) - (f[p] + double(p) * p)) / (2.0 * (q - p));
-      if (s <= z[k] && k > 0) {
-        --k;
-        continue;
-      }
-      break;
-    }
-    if (s <= z[k]) {  // k == 0 and the new parabola wins everywhere
-      v[0] = q;
-      z[1] = std::numeric_limits<double>::infinity();
-      continue;
-    }
-    ++k;
-    v[k] = q;
-    z[k] = s;
-    z[k + 1] = std::numeric_limits<double>::infinity();
-  }
-  k = 0;
-  for (int q = 0; q < n; ++q) {
-    while (z[k + 1] < q) ++k;
-    const double dq = q - v[k];
-    d[q] = dq * dq + f[v[k]];
-  }
-}
-
-// Squared EDT of a dense box (dims w x h x l, x fastest) where `object` is
-// non-zero; the box is assumed surrounded by background only if its outer
-// layer is empty (callers pad).
-std::vector<std::uint32_t> edt3d(const std::vector<std::uint8_t>& object, int w, int h, int l) {
-  const double inf = 1e20;
-  std::vector<double> g(object.size());
-  for (std::size_t i = 0; i < object.size(); ++i) g[i] = object[i] ? inf : 0.0;
-  const int n = std::max({w, h, l});
-  std::vector<double> f(n), d(n), z(n + 1);
-  std::vector<int> v(n);
-  const std::size_t sx = 1, sy = static_cast<std::size_t>(w), sz = sy * h;
-  auto pass = [&](int len, std::size_t stride, int na, std::size_t sa, int nb, std::size_t sb) {
-    for (int b = 0; b < nb; ++b)
-      for (int a = 0; a < na; ++a) {
-        const std::size_t base = a * sa + b * sb;
-        for (int q = 0; q < len; ++q) f[q] = g[base + q * stride];
-        edt1d(f.data(), len, d.data(), v.data(), z.data());
-        for (int q = 0; q < len; ++q) g[base + q * stride] = d[q];
-      }
-  };
-  pass(w, sx, h, sy, l, sz);
-  pass(h, sy, w, sx, l, sz);
-  pass(l, sz, w, sx, h, sy);
-  std::vector<std::uint32_t> out(object.size());
-  for (std::size_t i = 0; i < g.size(); ++i)
-    out[i] = g[i] >= 1e19 ? std::numeric_limits<std::uint32_t>::max()
-                          : static_cast<std::uint32_t>(std::lround(g[i]));
-  return out;
-}
-
 // --- the thinning engine on a grid padded by one empty voxel ---
 enum Flag : std::uint8_t {
   kCand = 1,    // simple and not in K (this iteration)
@@ -175,16 +111,10 @@ class Engine {
   // every side (the index order there is the grid's raster order).
   Engine(const VoxelGrid& grid, const ThinningOptions& opts)
       : opts_(opts), tables_(TopologyTables::instance()) {
-    lo_ = grid.dims();
-    hi_ = Eigen::Vector3i::Constant(-1);
-    for (int z = 0; z < grid.nz(); ++z)
-      for (int y = 0; y < grid.ny(); ++y)
-        for (int x = 0; x < grid.nx(); ++x)
-          if (grid.at(x, y, z)) {
-            lo_ = lo_.cwiseMin(Eigen::Vector3i(x, y, z));
-            hi_ = hi_.cwiseMax(Eigen::Vector3i(x, y, z));
-          }
-    if (hi_.x() < 0) lo_ = hi_ + Eigen::Vector3i::Ones();  // empty: a 0-sized box
+    if (!grid.occupiedBounds(lo_, hi_)) {  // empty: a 0-sized box
+      hi_ = Eigen::Vector3i::Constant(-1);
+      lo_ = Eigen::Vector3i::Zero();
+    }
     w_ = hi_.x() - lo_.x() + 3;
     h_ = hi_.y() - lo_.y() + 3;
     l_ = hi_.z() - lo_.z() + 3;
@@ -201,7 +131,7 @@ class Engine {
       for (int dy = -1; dy <= 1; ++dy)
         for (int dx = -1; dx <= 1; ++dx)
           if (dx || dy || dz) off_[neighbourBit(dx, dy, dz)] = dx + dy * sy_ + dz * sz_;
-    if (opts_.selection == SelectionRule::MaxDistance) dist_ = edt3d(obj_, w_, h_, l_);
+    if (opts_.selection == SelectionRule::MaxDistance) dist_ = squaredDistanceTransform(obj_.data(), w_, h_, l_);
     if (opts_.persistence > 0) birth_.assign(n, 0);
     threads_ = opts_.threads > 0 ? opts_.threads
                                  : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
@@ -237,11 +167,17 @@ class Engine {
     return res;
   }
 
-  void writeBack(VoxelGrid& grid) const {
-    grid.clear();
+  // Outside the box the grid is empty already; returns the voxels left.
+  std::size_t writeBack(VoxelGrid& grid) const {
+    std::size_t left = 0;
     for (int z = lo_.z(); z <= hi_.z(); ++z)
       for (int y = lo_.y(); y <= hi_.y(); ++y)
-        for (int x = lo_.x(); x <= hi_.x(); ++x) grid.set(x, y, z, obj_[inner(x, y, z)]);
+        for (int x = lo_.x(); x <= hi_.x(); ++x) {
+          const std::uint8_t b = obj_[inner(x, y, z)];
+          grid.set(x, y, z, b);
+          left += b;
+        }
+    return left;
   }
 
  private:
@@ -478,25 +414,6 @@ std::uint32_t neighbourhoodMask(const VoxelGrid& grid, int x, int y, int z) {
   return m;
 }
 
-std::vector<std::uint32_t> squaredDistanceToBackground(const VoxelGrid& grid) {
-  const int w = grid.nx() + 2, h = grid.ny() + 2, l = grid.nz() + 2;
-  std::vector<std::uint8_t> obj(static_cast<std::size_t>(w) * h * l, 0);
-  auto in = [&](int x, int y, int z) {
-    return static_cast<std::size_t>(x + 1) +
-           static_cast<std::size_t>(w) * (static_cast<std::size_t>(y + 1) +
-                                          static_cast<std::size_t>(h) * (z + 1));
-  };
-  for (int z = 0; z < grid.nz(); ++z)
-    for (int y = 0; y < grid.ny(); ++y)
-      for (int x = 0; x < grid.nx(); ++x) obj[in(x, y, z)] = grid.at(x, y, z) ? 1 : 0;
-  const std::vector<std::uint32_t> d = edt3d(obj, w, h, l);
-  std::vector<std::uint32_t> out(grid.size(), 0);
-  for (int z = 0; z < grid.nz(); ++z)
-    for (int y = 0; y < grid.ny(); ++y)
-      for (int x = 0; x < grid.nx(); ++x) out[grid.index(x, y, z)] = d[in(x, y, z)];
-  return out;
-}
-
 std::vector<Eigen::Vector3i> borderAnchors(const VoxelGrid& grid) {
   std::vector<Eigen::Vector3i> anchors;
   auto onBorder = [&](int x, int y, int z) {
@@ -555,9 +472,8 @@ ThinningResult thinACK3a(VoxelGrid& grid, const ThinningOptions& opts) {
   }
   for (const auto& a : anchors) engine.anchor(engine.inner(a.x(), a.y(), a.z()));
   ThinningResult res = engine.run();
-  engine.writeBack(grid);
+  res.remaining = engine.writeBack(grid);
   res.anchors = std::move(anchors);
-  res.remaining = grid.count();
   return res;
 }
 

@@ -86,6 +86,10 @@ class VoxelGrid {
   /** \brief The same occupancy with k empty voxels added on every side (the
    * world positions of the voxels do not move). */
   VoxelGrid padded(int k) const;
+  /** \brief The smallest box [lo, hi] (lattice coordinates, inclusive)
+   * holding every occupied voxel; false (lo, hi untouched) on an empty grid.
+   * Scans row by row with a byte search: cheap on a large, mostly empty grid. */
+  bool occupiedBounds(Eigen::Vector3i& lo, Eigen::Vector3i& hi) const;
   /** \brief True when any occupied voxel lies on the outer layer of the grid. */
   bool touchesBorder() const;
 

@@ -110,13 +110,6 @@ std::vector<VoxelKind> classifySkeleton(const VoxelGrid& skeleton);
 /** \brief Number of occupied 26-neighbours of voxel v (outside the grid: empty). */
 int countNeighbours26(const VoxelGrid& grid, const Eigen::Vector3i& v);
 
-/** \brief Exact squared Euclidean distance, in voxel units squared, from the
- * centre of every voxel to the centre of the nearest empty voxel (outside the
- * grid counts as empty); 0 on empty voxels. Felzenszwalb and Huttenlocher,
- * "Distance Transforms of Sampled Functions", Theory of Computing 8 (2012),
- * separable 1D lower envelopes of parabolas. */
-std::vector<float> squaredDistanceToBackground(const VoxelGrid& grid);
-
 enum class CyclePolicy {
   Break,  ///< cut each cycle at the thinnest point of the shape (default)
   Abort   ///< keep the cycles and set has_cycle (the paper's behaviour)

@@ -86,9 +86,5 @@ std::vector<Eigen::Vector3i> borderAnchors(const VoxelGrid& grid);
  * topology_tables.h); voxels outside the grid count as empty. */
 std::uint32_t neighbourhoodMask(const VoxelGrid& grid, int x, int y, int z);
 
-/** \brief Squared Euclidean distance (in voxels^2) from each voxel to the
- * nearest empty voxel, with everything outside the grid empty; 0 on empty
- * voxels. Index as in VoxelGrid. */
-std::vector<std::uint32_t> squaredDistanceToBackground(const VoxelGrid& grid);
 
 }  // namespace topopose::thinning
