@@ -180,38 +180,85 @@ TEST(GraphSynthetic, HumanSolidGivesFiveEndsAndTheHumanTree) {
 }
 
 // The tip of every extremity against the subject's true limb end (the top
-// of the head, the tip of the hand or foot). Within one voxel on average and
-// 1.5 voxels at worst (the worst measured: 1.35, a foot at a right angle to
-// its shin at grid 64, where the foot is one voxel thick); and always nearer
-// than the skeleton end, which sits about a limb radius inside.
-TEST(GraphSynthetic, LimbTipsAreOnTheTrueLimbEnds) {
-  double sum = 0.0;
-  int count = 0;
-  for (int n : kGrids)
-    for (unsigned seed : {3u, 11u, 12u}) {
-      SCOPED_TRACE("grid " + std::to_string(n) + ", seed " + std::to_string(seed));
+// of the head, the tip of the hand or foot, the fingertip, snout, tail tip)
+// on 24 poses of each subject at grids 64 and 100. Measured: 0.48 / 0.51 /
+// 0.41 voxel on average for human / hand / quadruped, 2-3% of the tips beyond
+// one voxel (the top of a tilted, nearly round head, seen across its axis),
+// 1.64 at worst; each always nearer than the skeleton end, which sits about
+// a limb radius inside.
+struct TipStats {
+  double sum = 0.0, worst = 0.0;
+  int count = 0, beyond_one = 0;
+};
+
+TipStats limbTipErrors(synth::SubjectKind kind, const std::vector<std::string>& names,
+                       const std::vector<int>& grids, unsigned poses) {
+  TipStats st;
+  for (int n : grids)
+    for (unsigned seed = 1; seed <= poses; ++seed) {
+      SCOPED_TRACE(std::string(synth::toString(kind)) + ", grid " + std::to_string(n) +
+                   ", seed " + std::to_string(seed));
       synth::PoseOptions pose;
-      pose.preset = seed == 3 ? "rest" : "random";
-      const synth::Subject s = synth::makeSubject(synth::SubjectKind::Human, pose, seed);
-      const Stages st = skeletonOf(solidHull(s, n), 0);
+      pose.preset = seed == 1 ? "rest" : "random";
+      const synth::Subject s = synth::makeSubject(kind, pose, seed);
+      VoxelGrid hull_grid = solidHull(s, n);
+      hull::PostprocessOptions po;
+      po.closing = 0;
+      hull::postprocessHull(hull_grid, po);
+      thinning::ThinningOptions to;
+      to.selection = thinning::SelectionRule::MaxDistance;
+      to.border_anchors = kind == synth::SubjectKind::Hand;  // the forearm leaves the volume
+      const VoxelGrid skeleton = thinning::skeletonize(hull_grid, to);
       TreeOptions o;
-      o.hull = &st.hull;
-      const SkeletonTree t = buildTree(st.skeleton, o);
-      const auto label = labelEnds(t, s, kHumanEnds);
-      const double voxel = st.hull.voxelSize();
-      for (const auto& [name, id] : label) {
-        const auto& v = t.vertices[std::size_t(id)];
-        ASSERT_TRUE(v.tip.has_value());
-        const double tip_err = (*v.tip - s.truth.at(name)).norm() / voxel;
+      o.hull = &hull_grid;
+      const SkeletonTree t = buildTree(skeleton, o);
+      const double voxel = hull_grid.voxelSize();
+      for (const auto& v : t.vertices) {
+        if (v.kind != VertexKind::Ending || v.anchor) continue;
+        EXPECT_TRUE(v.tip.has_value());
+        if (!v.tip) continue;
+        std::string name;
+        double tip_err = std::numeric_limits<double>::infinity();
+        for (const auto& nm : names) {
+          const double d = (*v.tip - s.truth.at(nm)).norm() / voxel;
+          if (d < tip_err) {
+            tip_err = d;
+            name = nm;
+          }
+        }
         const double end_err = (v.position - s.truth.at(name)).norm() / voxel;
-        EXPECT_LE(tip_err, 1.5) << name << ": tip " << tip_err << " voxels from the truth";
-        EXPECT_LT(tip_err, end_err) << name << ": skeleton end " << end_err << " voxels";
-        sum += tip_err;
-        ++count;
+        // A finger folded onto another has no branch of its own: its
+        // nearest ending is another limb's, with nothing to compare.
+        if (end_err > 10.0) continue;
+        EXPECT_LT(tip_err, end_err) << name << ": tip " << tip_err << " voxels from the truth";
+        st.sum += tip_err;
+        st.worst = std::max(st.worst, tip_err);
+        st.beyond_one += tip_err > 1.0 ? 1 : 0;
+        ++st.count;
       }
     }
-  ASSERT_GT(count, 0);
-  EXPECT_LE(sum / count, 1.0) << "mean tip error, voxels";
+  return st;
+}
+
+TEST(GraphSynthetic, LimbTipsAreOnTheTrueLimbEnds) {
+#ifdef TOPOPOSE_SANITIZED
+  const unsigned poses = 4;
+#else
+  const unsigned poses = 24;
+#endif
+  const std::vector<std::pair<synth::SubjectKind, std::vector<std::string>>> subjects = {
+      {synth::SubjectKind::Human, kHumanEnds},
+      {synth::SubjectKind::Hand, {"thumb", "index", "middle", "ring", "little"}},
+      {synth::SubjectKind::Quadruped, {"head", "foot_fl", "foot_fr", "foot_hl", "foot_hr", "tail"}}};
+  for (const auto& [kind, names] : subjects) {
+    SCOPED_TRACE(synth::toString(kind));
+    const TipStats st = limbTipErrors(kind, names, kGrids, poses);
+    const unsigned expected = static_cast<unsigned>(names.size() * kGrids.size()) * poses;
+    ASSERT_GE(st.count, static_cast<int>(0.97 * expected)) << "extremities with a branch";
+    EXPECT_LE(st.sum / st.count, 0.55) << "mean tip error, voxels";
+    EXPECT_LE(st.beyond_one, static_cast<int>(0.04 * st.count) + 1) << "tips beyond one voxel";
+    EXPECT_LE(st.worst, 1.75) << "worst tip error, voxels";
+  }
 }
 
 // The hand-on-hip captures run at grid 100 (the measurements), also

@@ -4,13 +4,16 @@
 
 #include <algorithm>
 #include <array>
+#include <iterator>
 #include <cmath>
 #include <limits>
 #include <numeric>
 #include <optional>
+#include <queue>
 #include <set>
 #include <sstream>
 #include <stdexcept>
+#include <unordered_map>
 #include <utility>
 
 namespace topopose::graph {
@@ -96,6 +99,10 @@ class Builder {
   void splitLoops();
   SkeletonTree output() const;
   void computeTips();
+  std::unordered_map<std::size_t, double> geodesic(const std::vector<std::size_t>& region,
+                                                   std::size_t root) const;
+  std::optional<Eigen::Vector3d> capTip(const Eigen::Vector3d& from,
+                                        const std::vector<std::size_t>& cap) const;
 
   int addNode(Node node) {
     nodes_.push_back(std::move(node));
@@ -524,24 +531,28 @@ void Builder::mergeDegreeTwo() {
   }
 }
 
-// Limb tips: each ending's limb end is the part of the hull nearest (26-
-// geodesically, through the hull) to the last voxels of its branch; its tip
-// is the voxel of that part farthest from the branch point `back` voxels
-// before the end (the apex of the limb's cap), half a voxel outwards.
+// Limb tips (the rules are in the header): per free ending, its region of
+// the hull, the geodesic distances through it from the branch point k
+// voxels back, and the apex of the limb's cap seen from the limb's
+// cross-section a few geodesic voxels before its farthest voxel.
 void Builder::computeTips() {
   tips_.assign(nodes_.size(), std::nullopt);
   if (!hull_) return;
-  const std::size_t nh = hull_->size();
-  std::vector<int> owner(nh, -2);  // -2 unreached, -1 reached from another voxel
-  std::vector<std::size_t> frontier, next;
   struct EndInfo {
     int node;
-    Eigen::Vector3d back;  // hull lattice coordinates
+    std::size_t root;                 // hull voxel of the branch point k voxels back
+    Eigen::Vector3d back;             // that point, or the far vertex (hull lattice coordinates)
+    std::vector<std::size_t> region;  // hull voxels owned by this end
   };
   std::vector<EndInfo> ends;
+  auto hullIndex = [&](std::size_t skel_index) -> std::optional<std::size_t> {
+    const Eigen::Vector3i h = skel_.coords(skel_index) + offset_;
+    if (!hull_->contains(h) || !hull_->at(h)) return std::nullopt;
+    return hull_->index(h);
+  };
   // Owners: the last voxels of each free ending's branch; every other
   // skeleton voxel is a source too, owned by nobody (-1).
-  std::vector<int> skel_owner(skel_.size(), -1);
+  std::unordered_map<std::size_t, int> skel_owner;
   for (std::size_t n = 0; n < nodes_.size(); ++n) {
     const Node& node = nodes_[n];
     if (!node.alive || node.kind != VertexKind::Ending || node.anchor) continue;
@@ -550,89 +561,135 @@ void Builder::computeTips() {
     const std::vector<std::size_t> p = pathFrom(l[0], static_cast<int>(n));
     const double r = std::sqrt(dt2(p.front()));
     const std::size_t k = static_cast<std::size_t>(
-        std::max<double>(opt_.tip_direction_voxels, std::ceil(2.0 * r)));
-    const int id = static_cast<int>(ends.size());
-    Eigen::Vector3d back;
+        std::max<double>(opt_.tip_direction_voxels, std::ceil(r)));
+    EndInfo info;
+    info.node = static_cast<int>(n);
     if (p.size() - 1 > k) {
-      back = skel_.coords(p[k]).cast<double>();
+      info.back = skel_.coords(p[k]).cast<double>();
     } else {
       const Arc& arc = arcs_[static_cast<std::size_t>(l[0])];
       const Node& far = nodes_[static_cast<std::size_t>(arc.a == static_cast<int>(n) ? arc.b : arc.a)];
-      back = (nodePosition(far) - skel_.origin()) / skel_.voxelSize();
+      info.back = (nodePosition(far) - skel_.origin()) / skel_.voxelSize();
     }
-    ends.push_back({static_cast<int>(n), back + offset_.cast<double>()});
+    info.back += offset_.cast<double>();
     // The end voxel and the run up to k voxels back (not the far vertex).
+    std::optional<std::size_t> root;
     for (std::size_t i = 0; i < p.size() && i <= k; ++i)
-      if (i == 0 || node_of_[p[i]] < 0) skel_owner[p[i]] = id;
+      if (i == 0 || node_of_[p[i]] < 0) {
+        skel_owner[p[i]] = static_cast<int>(ends.size());
+        if (const auto h = hullIndex(p[i])) root = *h;
+      }
+    if (!root) continue;  // a skeleton off its hull: no tip
+    info.root = *root;
+    ends.push_back(std::move(info));
   }
   if (ends.empty()) return;
+  // Breadth-first through the hull from every skeleton voxel at once, in
+  // index order within a layer, so that the result is deterministic.
+  std::unordered_map<std::size_t, int> owner;  // hull voxel -> end, -1 for nobody's
+  std::vector<std::size_t> frontier, next;
   for (std::size_t v : comp_) {
-    const Eigen::Vector3i h = skel_.coords(v) + offset_;
-    if (!hull_->contains(h)) continue;
-    const std::size_t hi = hull_->index(h);
-    if (!hull_->at(h) || owner[hi] != -2) continue;
-    owner[hi] = skel_owner[v];
-    frontier.push_back(hi);
+    const auto h = hullIndex(v);
+    if (!h || owner.count(*h)) continue;
+    const auto it = skel_owner.find(v);
+    owner[*h] = it == skel_owner.end() ? -1 : it->second;
+    frontier.push_back(*h);
   }
-  // Breadth-first through the hull, in index order within a layer, so that
-  // the result is deterministic.
   while (!frontier.empty()) {
     next.clear();
     for (std::size_t c : frontier) {
+      const int who = owner[c];
+      if (who >= 0) ends[static_cast<std::size_t>(who)].region.push_back(c);
       const Eigen::Vector3i p = hull_->coords(c);
       for (const auto& o : offsets26()) {
         const Eigen::Vector3i q = p + o;
-        if (!hull_->contains(q)) continue;
-        const std::size_t qi = hull_->index(q);
-        if (!hull_->at(q) || owner[qi] != -2) continue;
-        owner[qi] = owner[c];
-        next.push_back(qi);
+        if (!hull_->contains(q) || !hull_->at(q)) continue;
+        if (owner.emplace(hull_->index(q), who).second) next.push_back(hull_->index(q));
       }
     }
     frontier.swap(next);
   }
-  // Per end: the farthest distance from its branch point, then the mean
-  // direction of the voxels within a band of it (a cap's apex region is
-  // symmetric about the limb's axis, one voxel alone is not).
-  std::vector<double> best(ends.size(), -1.0);
-  for (std::size_t i = 0; i < nh; ++i) {
-    if (owner[i] < 0) continue;
-    const std::size_t e = static_cast<std::size_t>(owner[i]);
-    best[e] = std::max(best[e], (hull_->coords(i).cast<double>() - ends[e].back).norm());
+  for (const EndInfo& end : ends) {
+    // The cross-section `tip_direction_voxels` geodesic voxels before the
+    // farthest voxel, and the region's voxels within `tip_band_geodesic` of
+    // that farthest distance (the cap).
+    const std::unordered_map<std::size_t, double> geo = geodesic(end.region, end.root);
+    double gmax = 0.0;
+    for (const auto& [i, d] : geo) gmax = std::max(gmax, d);
+    const double cut = gmax - opt_.tip_direction_voxels;
+    Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+    int n = 0;
+    std::vector<std::size_t> cap;
+    for (std::size_t i : end.region) {  // region order: deterministic sums
+      const auto it = geo.find(i);
+      if (it == geo.end()) continue;
+      if (it->second >= gmax - opt_.tip_band_geodesic) cap.push_back(i);
+      if (std::abs(it->second - cut) <= 0.5) {
+        centre += hull_->coords(i).cast<double>();
+        ++n;
+      }
+    }
+    std::optional<Eigen::Vector3d> tip;
+    if (cut > 0.0 && n > 0) tip = capTip(centre / n, cap);
+    // A limb end too short for a cross-section: seen from the branch point.
+    if (!tip) tip = capTip(end.back, end.region);
+    if (tip) tips_[static_cast<std::size_t>(end.node)] = hull_->origin() + hull_->voxelSize() * *tip;
   }
-  std::vector<Eigen::Vector3d> dir(ends.size(), Eigen::Vector3d::Zero());
-  for (std::size_t i = 0; i < nh; ++i) {
-    if (owner[i] < 0) continue;
-    const std::size_t e = static_cast<std::size_t>(owner[i]);
-    const Eigen::Vector3d d = hull_->coords(i).cast<double>() - ends[e].back;
+}
+
+// Dijkstra through `region` (hull voxels, 26-neighbours, steps of 1, sqrt 2,
+// sqrt 3) from `root`: the distance of every voxel it reaches.
+std::unordered_map<std::size_t, double> Builder::geodesic(const std::vector<std::size_t>& region,
+                                                         std::size_t root) const {
+  std::unordered_map<std::size_t, double> dist;
+  for (std::size_t i : region) dist.emplace(i, kInfinity);
+  if (!dist.count(root)) return {};
+  using Item = std::pair<double, std::size_t>;
+  std::priority_queue<Item, std::vector<Item>, std::greater<Item>> queue;
+  dist[root] = 0.0;
+  queue.push({0.0, root});
+  while (!queue.empty()) {
+    const auto [d, c] = queue.top();
+    queue.pop();
+    if (d > dist[c]) continue;
+    const Eigen::Vector3i p = hull_->coords(c);
+    for (const auto& o : offsets26()) {
+      const Eigen::Vector3i q = p + o;
+      if (!hull_->contains(q)) continue;
+      const auto it = dist.find(hull_->index(q));
+      if (it == dist.end()) continue;
+      const double nd = d + o.cast<double>().norm();
+      if (nd < it->second) {
+        it->second = nd;
+        queue.push({nd, it->first});
+      }
+    }
+  }
+  for (auto it = dist.begin(); it != dist.end();) it = std::isfinite(it->second) ? std::next(it) : dist.erase(it);
+  return dist;
+}
+
+// The apex of `cap` seen from `from` (hull lattice coordinates): the mean
+// direction u of the cap's voxels within `tip_band` of the farthest distance
+// from `from` (a cap's apex region is symmetric about the limb's axis, one
+// voxel alone is not), and on the ray along u, the cap's extent along u plus
+// half a voxel (the surface lies between the last centre inside and the
+// first outside).
+std::optional<Eigen::Vector3d> Builder::capTip(const Eigen::Vector3d& from,
+                                               const std::vector<std::size_t>& cap) const {
+  double best = -1.0;
+  for (std::size_t i : cap) best = std::max(best, (hull_->coords(i).cast<double>() - from).norm());
+  Eigen::Vector3d dir = Eigen::Vector3d::Zero();
+  for (std::size_t i : cap) {
+    const Eigen::Vector3d d = hull_->coords(i).cast<double>() - from;
     const double len = d.norm();
-    if (len >= best[e] - opt_.tip_band && len > 1e-9) dir[e] += d / len;
+    if (len >= best - opt_.tip_band && len > 1e-9) dir += d / len;
   }
-  // Where a ray from `from` along u leaves the hull's voxels (their cubes:
-  // the surface lies between the last centre inside and the first outside),
-  // searched from t0 on; nothing when t0 is already outside.
-  auto exitAlong = [&](const Eigen::Vector3d& from, const Eigen::Vector3d& u, double t0,
-                       double t_max) -> std::optional<double> {
-    auto inside = [&](double t) {
-      const Eigen::Vector3d x = from + t * u;
-      const Eigen::Vector3i v(static_cast<int>(std::lround(x.x())), static_cast<int>(std::lround(x.y())),
-                              static_cast<int>(std::lround(x.z())));
-      return hull_->contains(v) && hull_->at(v) != 0;
-    };
-    if (!inside(t0)) return std::nullopt;
-    const double step = 0.05;
-    double t = t0;
-    while (t < t_max && inside(t + step)) t += step;
-    return t + 0.5 * step;
-  };
-  for (std::size_t e = 0; e < ends.size(); ++e) {
-    if (best[e] < 0.0 || dir[e].norm() < 1e-9) continue;
-    const Eigen::Vector3d u = dir[e].normalized();
-    const auto t = exitAlong(ends[e].back, u, best[e] - 1.0, best[e] + 2.0);
-    // A concave cap (the ray left earlier): half a voxel beyond the farthest centre.
-    const Eigen::Vector3d q = ends[e].back + (t ? *t : best[e] + 0.5) * u;
-    tips_[static_cast<std::size_t>(ends[e].node)] = hull_->origin() + hull_->voxelSize() * q;
-  }
+  if (best < 0.0 || dir.norm() < 1e-9) return std::nullopt;
+  const Eigen::Vector3d u = dir.normalized();
+  double extent = -kInfinity;
+  for (std::size_t i : cap) extent = std::max(extent, (hull_->coords(i).cast<double>() - from).dot(u));
+  return from + (extent + 0.5) * u;
 }
 
 SkeletonTree Builder::output() const {

@@ -64,18 +64,26 @@
  * - Limb tips (with a hull): for every ending vertex that is not an anchor,
  *   the limb's end is the part of the hull nearest (breadth-first through the
  *   hull, 26-connected, from every skeleton voxel at once) to the last k
- *   voxels of its branch, k = max(`tip_direction_voxels`, 2 x the distance to
- *   the background at the ending point): about the limb's last two radii.
- *   From the branch point k voxels back (the far vertex when the branch is
- *   shorter), in the mean direction of the voxels of that part whose distance
- *   is within `tip_band` voxels of the farthest one (the apex of the limb's
- *   cap; less sensitive to the lattice than one voxel), the tip is where that
- *   ray leaves the hull's voxel cubes (the surface lies between the last
- *   centre inside and the first outside). Measured on synthetic humans
- *   (exact solids, grids 64 and 100, 5 poses): 0.57 voxel from the true limb
- *   end on average, 1.35 at worst (a foot at a right angle to its shin at
- *   grid 64, where the foot is one voxel thick), against 2.5-5.5 voxels for
- *   the skeleton end.
+ *   voxels of its branch, k = max(`tip_direction_voxels`, the distance to
+ *   the background at the ending point). Distances through that part
+ *   (Dijkstra, 26-neighbours, steps 1, sqrt 2, sqrt 3) from the branch point
+ *   k voxels back give its cap, the voxels within `tip_band_geodesic` of the
+ *   farthest, and its cross-section `tip_direction_voxels` before that, whose
+ *   centroid lies on the limb's axis however the limb bends at its end (a
+ *   foot at a right angle to its shin, too short to grow a skeleton branch,
+ *   ends at the toe, not under the heel). From that centroid, in the mean
+ *   direction u of the cap voxels whose distance from it is within
+ *   `tip_band` voxels of the farthest one (the apex of the cap; less
+ *   sensitive to the lattice than one voxel), the tip is on that ray at the
+ *   cap's extent along u plus half a voxel (the surface lies between the
+ *   last centre inside and the first outside). A limb end too short for a
+ *   cross-section is seen the same way from the branch point k voxels back.
+ *   Measured on synthetic subjects (exact solids, grids 64 and 100, 24 poses
+ *   each; test_graph_synthetic): humans 0.48 voxel from the true limb end on
+ *   average, 7 of 240 tips beyond one voxel, 1.64 at worst (the top of a
+ *   tilted, nearly round head: across the head's axis); hands 0.51 (5 of
+ *   240, 1.23); quadrupeds 0.41 (4 of 288, 1.22); the skeleton end is
+ *   2.5-7.5 voxels away.
  *   Without a hull the tip is the skeleton end itself.
  */
 #pragma once
@@ -130,12 +138,16 @@ struct TreeOptions {
   /** \brief Voxels of mean thickness by which one side of a cycle's thin
    * stretch must be thinner than the other for the cut to move to its end. */
   double taper_margin = 0.2;
-  /** \brief Least number of voxels of a branch's end that make its limb end
-   * (limb tips, see above). */
+  /** \brief Least number of voxels of a branch's end that make its limb end,
+   * and the geodesic voxels between a limb's cross-section and its farthest
+   * voxel (limb tips, see above). */
   int tip_direction_voxels = 4;
   /** \brief Voxels: the band below the farthest distance whose voxels give
    * the direction of a limb tip (see above). */
   double tip_band = 0.6;
+  /** \brief Voxels: the band below the farthest geodesic distance whose
+   * voxels make a limb's cap seen from its cross-section (see above). */
+  double tip_band_geodesic = 0.8;
 };
 
 /** \brief The data tree of a skeleton; see the file comment for the rules.
