@@ -1,7 +1,7 @@
 // The exact squared distance transform against a brute-force nearest
 // background voxel, on dense random grids, sparse blobs far from the faces
 // (lines with long empty stretches), objects touching the faces (outside is
-// background), and the raw-box entry point; and occupiedBounds.
+// background), and the raw-box entry point; occupiedBounds and cropped.
 #include "topopose/common/distance_transform.h"
 
 #include <gtest/gtest.h>
@@ -76,6 +76,20 @@ TEST(VoxelGrid, OccupiedBounds) {
   ASSERT_TRUE(g.occupiedBounds(lo, hi));
   EXPECT_EQ(lo, V3i(0, 0, 2));
   EXPECT_EQ(hi, V3i(8, 7, 5));
+}
+
+TEST(VoxelGrid, CroppedKeepsWorldPositionsAndIsEmptyBeyondTheGrid) {
+  VoxelGrid g(V3i(6, 5, 4), Eigen::Vector3d(1.0, 2.0, 3.0), 0.5);
+  g.set(0, 0, 0, 1);
+  g.set(5, 4, 3, 1);
+  g.set(2, 3, 1, 1);
+  const VoxelGrid c = g.cropped(V3i(-2, 1, 0), V3i(3, 7, 1));
+  EXPECT_EQ(c.dims(), V3i(6, 7, 2));
+  EXPECT_TRUE(c.origin().isApprox(g.toWorld(V3i(-2, 1, 0))));
+  EXPECT_EQ(c.count(), 1u);
+  EXPECT_EQ(c.at(V3i(2, 3, 1) - V3i(-2, 1, 0)), 1);
+  const VoxelGrid far = g.cropped(V3i(10, 10, 10), V3i(11, 11, 11));  // all beyond the grid
+  EXPECT_EQ(far.count(), 0u);
 }
 
 }  // namespace

@@ -512,6 +512,44 @@ TEST(CycleBreaking, HandOnHipGivesTheHandOnTheArmsEnd) {
   EXPECT_EQ(countKind(buildTree(s.skel, o), VertexKind::Ending), 4);
 }
 
+// buildTree works in the box of the skeleton and the hull: the same tree
+// (world positions, weights, tips, cuts) whatever empty grid surrounds them,
+// with the hull on another origin, and anchors in the skeleton's lattice.
+TEST(BuildTree, SameTreeWhateverEmptyGridSurroundsTheSubject) {
+  HandOnHip s;
+  const V3i anchor(20, 20, 4);  // the feet
+  TreeOptions o;
+  o.hull = &s.hull;
+  o.anchors = {anchor};
+  const SkeletonTree a = buildTree(s.skel, o);
+  const VoxelGrid skel = s.skel.padded(7), hull = s.hull.padded(3);
+  o.hull = &hull;
+  o.anchors = {anchor + V3i::Constant(7)};
+  const SkeletonTree b = buildTree(skel, o);
+  ASSERT_EQ(a.vertices.size(), b.vertices.size());
+  ASSERT_EQ(a.edges.size(), b.edges.size());
+  EXPECT_EQ(a.cycles_broken, b.cycles_broken);
+  for (std::size_t i = 0; i < a.vertices.size(); ++i) {
+    EXPECT_LT((a.vertices[i].position - b.vertices[i].position).norm(), 1e-9);
+    EXPECT_EQ(a.vertices[i].anchor, b.vertices[i].anchor);
+    ASSERT_EQ(a.vertices[i].tip.has_value(), b.vertices[i].tip.has_value());
+    if (a.vertices[i].tip) {
+      EXPECT_LT((*a.vertices[i].tip - *b.vertices[i].tip).norm(), 1e-9);
+    }
+  }
+  int anchors = 0;
+  for (const auto& v : b.vertices) anchors += v.anchor ? 1 : 0;
+  EXPECT_EQ(anchors, 1);
+  for (std::size_t i = 0; i < a.edges.size(); ++i) {
+    EXPECT_EQ(a.edges[i].a, b.edges[i].a);
+    EXPECT_EQ(a.edges[i].b, b.edges[i].b);
+    EXPECT_NEAR(a.edges[i].weight, b.edges[i].weight, 1e-9);
+    EXPECT_EQ(a.edges[i].infinite, b.edges[i].infinite);
+  }
+  for (std::size_t i = 0; i < a.cycle_cuts.size(); ++i)
+    EXPECT_LT((a.cycle_cuts[i] - b.cycle_cuts[i]).norm(), 1e-9);
+}
+
 TEST(AnchorsOnHullBox, EndingOnAFlatCutOfTheHullIsAnAnchor) {
   // A "forearm" cut by the box at x = 2 (flat end), a finger ending inside.
   VoxelGrid hull = grid(40), skel = grid(40);

@@ -93,6 +93,21 @@ VoxelGrid VoxelGrid::padded(int k) const {
   return out;
 }
 
+VoxelGrid VoxelGrid::cropped(const Eigen::Vector3i& lo, const Eigen::Vector3i& hi) const {
+  VoxelGrid out(hi - lo + Eigen::Vector3i::Ones(), toWorld(lo), voxel_size_);
+  const Eigen::Vector3i a = lo.cwiseMax(Eigen::Vector3i::Zero());
+  const Eigen::Vector3i b = hi.cwiseMin(dims_ - Eigen::Vector3i::Ones());
+  if ((b - a).minCoeff() < 0) return out;
+  const std::ptrdiff_t len = b.x() - a.x() + 1;
+  for (int z = a.z(); z <= b.z(); ++z)
+    for (int y = a.y(); y <= b.y(); ++y) {
+      const auto src = data_.begin() + static_cast<std::ptrdiff_t>(index(a.x(), y, z));
+      std::copy(src, src + len,
+                out.data_.begin() + static_cast<std::ptrdiff_t>(out.index(a.x() - lo.x(), y - lo.y(), z - lo.z())));
+    }
+  return out;
+}
+
 bool VoxelGrid::touchesBorder() const {
   for (int z = 0; z < nz(); ++z)
     for (int y = 0; y < ny(); ++y) {

@@ -586,11 +586,12 @@ void Builder::computeTips() {
   if (ends.empty()) return;
   // Breadth-first through the hull from every skeleton voxel at once, in
   // index order within a layer, so that the result is deterministic.
-  std::unordered_map<std::size_t, int> owner;  // hull voxel -> end, -1 for nobody's
+  // (buildTree works on the box of the hull: an array per hull voxel is cheap.)
+  std::vector<int> owner(hull_->size(), -2);  // end; -1 nobody's; -2 unreached
   std::vector<std::size_t> frontier, next;
   for (std::size_t v : comp_) {
     const auto h = hullIndex(v);
-    if (!h || owner.count(*h)) continue;
+    if (!h || owner[*h] != -2) continue;
     const auto it = skel_owner.find(v);
     owner[*h] = it == skel_owner.end() ? -1 : it->second;
     frontier.push_back(*h);
@@ -603,8 +604,11 @@ void Builder::computeTips() {
       const Eigen::Vector3i p = hull_->coords(c);
       for (const auto& o : offsets26()) {
         const Eigen::Vector3i q = p + o;
-        if (!hull_->contains(q) || !hull_->at(q)) continue;
-        if (owner.emplace(hull_->index(q), who).second) next.push_back(hull_->index(q));
+        if (!hull_->contains(q)) continue;
+        const std::size_t qi = hull_->index(q);
+        if (!(*hull_)[qi] || owner[qi] != -2) continue;
+        owner[qi] = who;
+        next.push_back(qi);
       }
     }
     frontier.swap(next);
@@ -844,7 +848,29 @@ std::vector<Eigen::Vector3i> anchorsOnHullBox(const VoxelGrid& skeleton, const V
 }
 
 SkeletonTree buildTree(const VoxelGrid& skeleton, const TreeOptions& options) {
-  Builder builder(skeleton, options);
+  // Everything happens in the box of the skeleton and the hull plus one
+  // empty layer (all world positions are kept): the builder's per-voxel
+  // arrays then cost what the body does, not what its acquisition grid does.
+  Eigen::Vector3i lo, hi;
+  const Eigen::Vector3i offset =
+      options.hull ? latticeOffset(skeleton, *options.hull) : Eigen::Vector3i::Zero();
+  if (!skeleton.occupiedBounds(lo, hi)) return {};
+  Eigen::Vector3i hlo, hhi;
+  if (options.hull && options.hull->occupiedBounds(hlo, hhi)) {
+    lo = lo.cwiseMin(hlo - offset);
+    hi = hi.cwiseMax(hhi - offset);
+  }
+  lo -= Eigen::Vector3i::Ones();
+  hi += Eigen::Vector3i::Ones();
+  const VoxelGrid skel = skeleton.cropped(lo, hi);
+  TreeOptions o = options;
+  VoxelGrid hull;
+  if (options.hull) {
+    hull = options.hull->cropped(lo + offset, hi + offset);
+    o.hull = &hull;
+  }
+  for (Eigen::Vector3i& a : o.anchors) a -= lo;
+  Builder builder(skel, o);
   return builder.run();
 }
 

@@ -90,6 +90,10 @@ class VoxelGrid {
    * holding every occupied voxel; false (lo, hi untouched) on an empty grid.
    * Scans row by row with a byte search: cheap on a large, mostly empty grid. */
   bool occupiedBounds(Eigen::Vector3i& lo, Eigen::Vector3i& hi) const;
+  /** \brief The box [lo, hi] of the lattice (inclusive; it may reach beyond
+   * the grid, where voxels are empty) as a grid of its own, at the same world
+   * positions. */
+  VoxelGrid cropped(const Eigen::Vector3i& lo, const Eigen::Vector3i& hi) const;
   /** \brief True when any occupied voxel lies on the outer layer of the grid. */
   bool touchesBorder() const;
 
