@@ -229,43 +229,57 @@ FrameResult Pipeline::process(int frame, FrameStages* stages) const {
   const VoxelGrid skeleton = thinning::skeletonize(hull, thin);
   r.timings_ms["thinning"] = msSince(t0);
 
-  // 3. Data tree.
+  // 3. Data tree: where cycles were cut, the other ways to cut them too (the
+  // model picks, below).
   t0 = Clock::now();
   graph::TreeOptions tree_options;
   tree_options.hull = &hull;
   tree_options.anchors = report.anchors;
   tree_options.on_cycle = m.options.abort_on_cycle ? graph::CyclePolicy::Abort : graph::CyclePolicy::Break;
-  SkeletonTree tree = graph::buildTree(skeleton, tree_options);
+  std::vector<SkeletonTree> trees = graph::buildTreeAlternatives(skeleton, tree_options);
   r.timings_ms["graph"] = msSince(t0);
-  r.cycles_broken = tree.cycles_broken;
 
   if (stages) {
     stages->hull = hull;
     stages->skeleton = skeleton;
   }
-  if (tree.has_cycle) {
-    r.tree = tree;
+  if (trees.front().has_cycle) {
+    r.tree = trees.front();
     r.abort(AbortReason::SkeletonHasCycle,
             "the skeleton has a cycle (the hull has a tunnel); run without --on-cycle abort to "
             "break cycles at their thinnest point");
     return finish();
   }
 
-  // 4. Matching.
+  // 4. Matching: the best-matching tree (matched first, then the least
+  // distance; ties: the default cut, which comes first).
   t0 = Clock::now();
-  matching::TreeMatchingRegistration reg;
-  reg.setModel(m.model);
-  reg.setInputTree(tree);
-  reg.setThreshold(m.options.threshold);
-  reg.setUpDirection(m.up);
-  FrameResult matched = r;
-  reg.align(matched);
-  r.matched = matched.matched;
-  r.reason = matched.reason;
-  r.message = matched.message;
-  r.distance = matched.distance;
-  r.parts = matched.parts;
-  r.tree = tree;
+  FrameResult best;
+  std::size_t best_i = 0;
+  for (std::size_t i = 0; i < trees.size(); ++i) {
+    matching::TreeMatchingRegistration reg;
+    reg.setModel(m.model);
+    reg.setInputTree(trees[i]);
+    reg.setThreshold(m.options.threshold);
+    reg.setUpDirection(m.up);
+    FrameResult matched = r;
+    reg.align(matched);
+    const bool better = i == 0 || (matched.matched && !best.matched) ||
+                        (matched.matched == best.matched && matched.distance && best.distance &&
+                         *matched.distance < *best.distance);
+    if (better) {
+      best = std::move(matched);
+      best_i = i;
+    }
+  }
+  SkeletonTree& tree = trees[best_i];
+  r.cycles_broken = tree.cycles_broken;
+  r.matched = best.matched;
+  r.reason = best.reason;
+  r.message = best.message;
+  r.distance = best.distance;
+  r.parts = best.parts;
+  r.tree = std::move(tree);
   r.timings_ms["matching"] = msSince(t0);
   return finish();
 }

@@ -8,6 +8,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <set>
 #include <unistd.h>
 
@@ -87,6 +88,53 @@ TEST_F(EndToEnd, HandFingersComeInTheRightOrder) {
   EXPECT_GE(eval["matched"].get<int>(), 2) << eval.dump(2);
   // A mirror labelling (thumb <-> little) would put two fingers out of place.
   EXPECT_LE(eval["false_positives"].get<int>(), eval["matched"].get<int>() / 2) << eval.dump(2);
+}
+
+// The left hand on the hip, 9 views: the visual hull is thin all along the
+// arm, which makes a loop with the torso. Of the ways to cut it, the model
+// keeps the one that leaves the arm whole on the shoulders' junction, at
+// every grid size (cutting by thickness alone hung the hand on the hip or
+// ended the arm at the elbow at 56, 64, 90 and 128). The synthetic hand sinks
+// about 1 cm into the hip, so the arm's end is at the wrist: about 0.15 m
+// from the hand's tip, 0.2 m at worst.
+TEST_F(EndToEnd, HandOnHipKeepsTheArmOnTheShouldersAtEveryGrid) {
+  const std::string cap = root() + "/hand_on_hip";
+  fs::create_directories(root());
+  ASSERT_EQ(runTopopose("synth --model human --pose hand_on_hip --poses 1 --cameras 9 --seed 1 --out " + cap,
+                        root()),
+            0)
+      << stderrOf(root());
+  const auto truth = readJson(cap + "/truth/0.json");
+  for (int grid : {56, 64, 80, 90, 100, 128}) {
+    SCOPED_TRACE("grid " + std::to_string(grid));
+    const std::string out = topopose::test::scratchDir("hip" + std::to_string(grid));
+    ASSERT_EQ(runTopopose("run --rig " + cap + "/rig.yaml --model human --grid " + std::to_string(grid) +
+                              " --out " + out,
+                          out),
+              0)
+        << stderrOf(out);
+    const auto r = topopose::io::readResult(out + "/frames/0.json");
+    ASSERT_TRUE(r.matched) << r.message;
+    EXPECT_GE(r.cycles_broken, 1);
+    std::map<std::string, const topopose::LabelledPart*> part;
+    for (const auto& p : r.parts) part[p.name] = &p;
+    ASSERT_TRUE(part.count("hand_l") && part.count("hand_r") && part.count("neck"));
+    ASSERT_TRUE(r.tree.has_value());
+    // Left and right are told apart by the evaluation's set rule: the hand
+    // on the hip is whichever labelled hand is nearer to it.
+    const auto& t = truth["parts"]["hand_l"];
+    const Eigen::Vector3d truth_hand(t[0].get<double>(), t[1].get<double>(), t[2].get<double>());
+    const topopose::LabelledPart* hand = part["hand_l"];
+    if ((part["hand_r"]->position - truth_hand).norm() < (hand->position - truth_hand).norm())
+      hand = part["hand_r"];
+    std::vector<int> next;
+    for (const auto& e : r.tree->edges) {
+      if (e.a == hand->vertex) next.push_back(e.b);
+      if (e.b == hand->vertex) next.push_back(e.a);
+    }
+    EXPECT_EQ(next, std::vector<int>{part["neck"]->vertex}) << "the hand hangs from elsewhere";
+    EXPECT_LE((hand->position - truth_hand).norm(), 0.21);
+  }
 }
 
 TEST_F(EndToEnd, ThreadCountDoesNotChangeResultsAndRunsResume) {

@@ -262,8 +262,11 @@ TEST(GraphSynthetic, LimbTipsAreOnTheTrueLimbEnds) {
 }
 
 // The hand-on-hip captures run at grid 100 (the measurements), also
-// in the sanitizer build: at grid 64 the hand is one voxel thick and the cut
-// lands on the forearm (the hand's end is 0.35 m off).
+// in the sanitizer build. The cut by thickness alone (buildTree) is right
+// there; at other grids the arm is thin all along and the cut may land at
+// the elbow or the shoulder: buildTreeAlternatives gives the other cuts and
+// the pipeline lets the model pick (test_app: HandOnHipKeepsTheArmOnThe-
+// ShouldersAtEveryGrid, grids 56 to 128).
 constexpr int kHandOnHipGrid = 100;
 
 // The hand on the hip through 9 ring cameras: the visual hull has a

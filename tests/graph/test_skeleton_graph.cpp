@@ -450,6 +450,48 @@ TEST(CycleBreaking, RingIsCutWhereTheHullIsThinnest) {
   }
 }
 
+// The other ways to cut: the default tree first, then the cuts at the ends
+// and at the thinnest voxel of each thin stretch, each set of cuts once;
+// every tree a tree; nothing else without a hull, with Abort, or without a
+// cycle; at most max_trees.
+TEST(CycleBreaking, AlternativesCutEveryCycleWithinItsThinStretch) {
+  VoxelGrid skel = grid(32), hull = grid(32);
+  drawRing(skel, V3i(4, 4, 12), 16);
+  const V3i thin(10, 4, 12);
+  for (std::size_t i = 0; i < skel.size(); ++i) {
+    if (!skel[i]) continue;
+    const V3d p = skel.coords(i).cast<double>();
+    const double r = (p - thin.cast<double>()).norm() <= 3.0 ? 1.0 : 3.0;
+    drawCapsule(hull, p, p + V3d(1e-3, 0, 0), r);
+  }
+  TreeOptions o;
+  o.hull = &hull;
+  const auto trees = buildTreeAlternatives(skel, o);
+  ASSERT_GE(trees.size(), 2u);
+  ASSERT_LE(trees.size(), 4u);  // the default and at most three places
+  const SkeletonTree t0 = buildTree(skel, o);
+  ASSERT_EQ(trees[0].cycle_cuts.size(), 1u);
+  EXPECT_LT((trees[0].cycle_cuts[0] - t0.cycle_cuts[0]).norm(), 1e-12);
+  for (std::size_t i = 0; i < trees.size(); ++i) {
+    EXPECT_TRUE(trees[i].isTree());
+    ASSERT_EQ(trees[i].cycles_broken, 1);
+    // In the thin stretch (within 3 voxels of the thin point, one more for the lattice).
+    EXPECT_LE((trees[i].cycle_cuts[0] - skel.toWorld(thin)).norm(), 4.0 * kS);
+    for (std::size_t j = 0; j < i; ++j)
+      EXPECT_GT((trees[i].cycle_cuts[0] - trees[j].cycle_cuts[0]).norm(), 1e-9) << "a cut given twice";
+  }
+  EXPECT_EQ(buildTreeAlternatives(skel, o, 1).size(), 1u);
+  o.on_cycle = CyclePolicy::Abort;
+  EXPECT_EQ(buildTreeAlternatives(skel, o).size(), 1u);
+  o.on_cycle = CyclePolicy::Break;
+  o.hull = nullptr;
+  EXPECT_EQ(buildTreeAlternatives(skel, o).size(), 1u);
+  VoxelGrid line = grid(16);
+  drawLine(line, V3i(2, 8, 8), V3i(12, 8, 8));
+  o.hull = &line;
+  EXPECT_EQ(buildTreeAlternatives(line, o).size(), 1u);
+}
+
 // The hand-on-hip configuration, made by hand: a thick trunk, an arm that
 // leaves it at the shoulder, goes out and down, and whose hand touches the
 // hip through a thin contact. Thinning keeps that tunnel: the skeleton is a

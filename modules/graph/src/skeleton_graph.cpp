@@ -35,6 +35,11 @@ const std::array<Eigen::Vector3i, 26>& offsets26() {
 
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
 
+// Where a cycle is cut in its thin stretch: by the taper rule (the header), or
+// at the stretch's end towards the arc's first vertex, its thinnest voxel, or
+// its end towards the arc's second vertex (buildTreeAlternatives).
+constexpr int kCutDefault = 0, kCutNearA = 1, kCutThinnest = 2, kCutNearB = 3;
+
 double stepLength(const VoxelGrid& g, std::size_t i, std::size_t j) {
   return (g.coords(i) - g.coords(j)).cast<double>().norm();
 }
@@ -82,8 +87,10 @@ struct Arc {
 // are how cycles show) and, per node, its incident alive arcs.
 class Builder {
  public:
-  Builder(const VoxelGrid& skeleton, const TreeOptions& options)
-      : skel_(skeleton), opt_(options) {}
+  // variants: per cut (in cut order), where in its thin stretch (CutVariant);
+  // missing entries: the default rule.
+  Builder(const VoxelGrid& skeleton, const TreeOptions& options, std::vector<int> variants = {})
+      : skel_(skeleton), opt_(options), variants_(std::move(variants)) {}
 
   SkeletonTree run();
 
@@ -94,7 +101,7 @@ class Builder {
   void walkRun(int n, std::size_t v, std::size_t u);
   void makeClosedCurves();
   void breakCycles();
-  std::size_t thinnestCut(const std::vector<std::size_t>& path) const;
+  std::size_t thinnestCut(const std::vector<std::size_t>& path, int variant) const;
   void mergeDegreeTwo();
   void splitLoops();
   SkeletonTree output() const;
@@ -172,6 +179,7 @@ class Builder {
   std::vector<std::vector<int>> inc_;
   SkeletonTree tree_;
   std::vector<std::optional<Eigen::Vector3d>> tips_;
+  std::vector<int> variants_;
 };
 
 void Builder::selectComponent() {
@@ -339,7 +347,7 @@ void Builder::makeClosedCurves() {
   }
 }
 
-std::size_t Builder::thinnestCut(const std::vector<std::size_t>& p) const {
+std::size_t Builder::thinnestCut(const std::vector<std::size_t>& p, int variant) const {
   const std::size_t last = p.size() - 1;
   std::vector<double> r(p.size(), 0.0);
   for (std::size_t i = 1; i < last; ++i) r[i] = std::sqrt(dt2(p[i]));
@@ -366,6 +374,9 @@ std::size_t Builder::thinnestCut(const std::vector<std::size_t>& p) const {
   double sa = 0.0, sb = 0.0;
   for (std::size_t i = ia; i <= m; ++i) sa += r[i];
   for (std::size_t i = m; i <= ib; ++i) sb += r[i];
+  if (variant == kCutNearA) return ia;
+  if (variant == kCutThinnest) return m;
+  if (variant == kCutNearB) return ib;
   const double mean_a = sa / static_cast<double>(m - ia + 1);
   const double mean_b = sb / static_cast<double>(ib - m + 1);
   if (mean_b + opt_.taper_margin < mean_a) return ib;
@@ -442,7 +453,9 @@ void Builder::breakCycles() {
       tree_.cycle_cuts.push_back(0.5 * (skel_.toWorld(p.front()) + skel_.toWorld(p.back())));
       continue;
     }
-    const std::size_t m = hull_ ? thinnestCut(p) : p.size() / 2;
+    const std::size_t k = static_cast<std::size_t>(tree_.cycles_broken - 1);
+    const std::size_t m = hull_ ? thinnestCut(p, k < variants_.size() ? variants_[k] : kCutDefault)
+                                : p.size() / 2;
     tree_.cycle_cuts.push_back(skel_.toWorld(p[m]));
     if (m >= 2) {
       Node end;
@@ -847,7 +860,10 @@ std::vector<Eigen::Vector3i> anchorsOnHullBox(const VoxelGrid& skeleton, const V
   return anchors;
 }
 
-SkeletonTree buildTree(const VoxelGrid& skeleton, const TreeOptions& options) {
+namespace {
+
+SkeletonTree buildCropped(const VoxelGrid& skeleton, const TreeOptions& options,
+                          const std::vector<int>& variants) {
   // Everything happens in the box of the skeleton and the hull plus one
   // empty layer (all world positions are kept): the builder's per-voxel
   // arrays then cost what the body does, not what its acquisition grid does.
@@ -870,8 +886,54 @@ SkeletonTree buildTree(const VoxelGrid& skeleton, const TreeOptions& options) {
     o.hull = &hull;
   }
   for (Eigen::Vector3i& a : o.anchors) a -= lo;
-  Builder builder(skel, o);
+  Builder builder(skel, o, variants);
   return builder.run();
+}
+
+bool sameCuts(const SkeletonTree& a, const SkeletonTree& b) {
+  if (a.cycle_cuts.size() != b.cycle_cuts.size()) return false;
+  for (std::size_t i = 0; i < a.cycle_cuts.size(); ++i)
+    if ((a.cycle_cuts[i] - b.cycle_cuts[i]).norm() > 1e-9) return false;
+  return true;
+}
+
+}  // namespace
+
+SkeletonTree buildTree(const VoxelGrid& skeleton, const TreeOptions& options) {
+  return buildCropped(skeleton, options, {});
+}
+
+std::vector<SkeletonTree> buildTreeAlternatives(const VoxelGrid& skeleton,
+                                                const TreeOptions& options, int max_trees) {
+  std::vector<SkeletonTree> out{buildCropped(skeleton, options, {})};
+  const int cuts = out.front().cycles_broken;
+  if (cuts == 0 || !options.hull || options.on_cycle == CyclePolicy::Abort) return out;
+  // Every combination of the three places per cut while they are few
+  // (3^cuts <= max_trees); otherwise one cut at a time, the others by default.
+  std::vector<std::vector<int>> plans;
+  long combos = 1;
+  for (int i = 0; i < cuts && combos <= max_trees; ++i) combos *= 3;
+  if (combos <= max_trees) {
+    for (long c = 0; c < combos; ++c) {
+      std::vector<int> plan;
+      for (long r = c, i = 0; i < cuts; ++i, r /= 3) plan.push_back(kCutNearA + static_cast<int>(r % 3));
+      plans.push_back(std::move(plan));
+    }
+  } else {
+    for (int i = 0; i < cuts; ++i)
+      for (int v : {kCutNearA, kCutThinnest, kCutNearB}) {
+        std::vector<int> plan(static_cast<std::size_t>(cuts), kCutDefault);
+        plan[static_cast<std::size_t>(i)] = v;
+        plans.push_back(std::move(plan));
+      }
+  }
+  for (const auto& plan : plans) {
+    if (static_cast<int>(out.size()) >= max_trees) break;
+    SkeletonTree t = buildCropped(skeleton, options, plan);
+    const bool seen = std::any_of(out.begin(), out.end(), [&](const SkeletonTree& u) { return sameCuts(u, t); });
+    if (!seen) out.push_back(std::move(t));
+  }
+  return out;
 }
 
 }  // namespace topopose::graph

@@ -154,6 +154,21 @@ struct TreeOptions {
  * Throws std::invalid_argument when the hull is not on the skeleton's lattice. */
 SkeletonTree buildTree(const VoxelGrid& skeleton, const TreeOptions& options = {});
 
+/** \brief The trees of the other ways to cut the skeleton's cycles, for a
+ * caller that can judge them (the matching against a model): each cut at
+ * either end of its thin stretch or at its thinnest voxel (see the file
+ * comment), every combination while there are at most `max_trees`, else one
+ * cut at a time. The default tree (buildTree) comes first; trees with the
+ * same cuts are given once; at most `max_trees` trees. Only the default tree
+ * without a hull, without cycles, or with CyclePolicy::Abort.
+ *
+ * Why: where a hand rests on the hip the visual hull is thin all along the
+ * arm, and whether the arm stays whole on the shoulder (cut at the hand) or
+ * hangs from the hip (cut at the shoulder) is not decided by thickness
+ * alone; a model tree decides it at once. */
+std::vector<SkeletonTree> buildTreeAlternatives(const VoxelGrid& skeleton,
+                                                const TreeOptions& options, int max_trees = 9);
+
 /** \brief Anchors for an incomplete model, when only the hull and the
  * skeleton are known (not the acquisition box): the ending points of the
  * skeleton that lie on a face of the hull's bounding box where the hull is
