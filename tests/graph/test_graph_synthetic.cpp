@@ -181,11 +181,11 @@ TEST(GraphSynthetic, HumanSolidGivesFiveEndsAndTheHumanTree) {
 
 // The tip of every extremity against the subject's true limb end (the top
 // of the head, the tip of the hand or foot, the fingertip, snout, tail tip)
-// on 24 poses of each subject at grids 64 and 100. Measured: 0.48 / 0.51 /
-// 0.41 voxel on average for human / hand / quadruped, 2-3% of the tips beyond
-// one voxel (the top of a tilted, nearly round head, seen across its axis),
-// 1.64 at worst; each always nearer than the skeleton end, which sits about
-// a limb radius inside.
+// on 24 poses of each subject at grids 64 and 100. Measured: 0.41 / 0.37 /
+// 0.36 voxel on average for human / hand / quadruped; 1 of the 768 tips
+// beyond one voxel (1.09, the top of a tilted, nearly round head, off across
+// its axis); on 24 other poses 7 of 768, 1.27 at worst. Each is nearer than
+// its skeleton end, which sits about a limb radius inside.
 struct TipStats {
   double sum = 0.0, worst = 0.0;
   int count = 0, beyond_one = 0;
@@ -255,9 +255,9 @@ TEST(GraphSynthetic, LimbTipsAreOnTheTrueLimbEnds) {
     const TipStats st = limbTipErrors(kind, names, kGrids, poses);
     const unsigned expected = static_cast<unsigned>(names.size() * kGrids.size()) * poses;
     ASSERT_GE(st.count, static_cast<int>(0.97 * expected)) << "extremities with a branch";
-    EXPECT_LE(st.sum / st.count, 0.55) << "mean tip error, voxels";
-    EXPECT_LE(st.beyond_one, static_cast<int>(0.04 * st.count) + 1) << "tips beyond one voxel";
-    EXPECT_LE(st.worst, 1.75) << "worst tip error, voxels";
+    EXPECT_LE(st.sum / st.count, 0.45) << "mean tip error, voxels";
+    EXPECT_LE(st.beyond_one, static_cast<int>(0.02 * st.count) + 1) << "tips beyond one voxel";
+    EXPECT_LE(st.worst, 1.35) << "worst tip error, voxels";
   }
 }
 

@@ -35,6 +35,30 @@ const std::array<Eigen::Vector3i, 26>& offsets26() {
 
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
 
+struct Step {
+  Eigen::Vector3i offset;
+  Eigen::Vector3i half;  // the voxel half way (the offset itself for a unit step)
+  double length;
+};
+
+const std::vector<Step>& geodesicSteps() {
+  static const std::vector<Step> steps = [] {
+    std::vector<Step> v;
+    for (int z = -2; z <= 2; ++z)
+      for (int y = -2; y <= 2; ++y)
+        for (int x = -2; x <= 2; ++x) {
+          const Eigen::Vector3i o(x, y, z);
+          if (std::gcd(std::gcd(std::abs(x), std::abs(y)), std::abs(z)) != 1) continue;
+          const bool unit = o.cwiseAbs().maxCoeff() == 1;
+          // Half way, rounded towards the start: (2,1,0) passes through (1,0,0).
+          const Eigen::Vector3i half = unit ? o : Eigen::Vector3i(x / 2, y / 2, z / 2);
+          v.push_back({o, half, o.cast<double>().norm()});
+        }
+    return v;
+  }();
+  return steps;
+}
+
 // Where a cycle is cut in its thin stretch: by the taper rule (the header), or
 // at the stretch's end towards the arc's first vertex, its thinnest voxel, or
 // its end towards the arc's second vertex (buildTreeAlternatives).
@@ -654,8 +678,12 @@ void Builder::computeTips() {
   }
 }
 
-// Dijkstra through `region` (hull voxels, 26-neighbours, steps of 1, sqrt 2,
-// sqrt 3) from `root`: the distance of every voxel it reaches.
+// Dijkstra through `region` (hull voxels) from `root`, in steps to the 98
+// voxels of the 5x5x5 cube around a voxel that are not a multiple of a
+// shorter step (a long step only where the voxel half way is hull): the
+// distance of every voxel it reaches. 26 neighbours alone overestimate
+// oblique distances by up to 8%, enough to shift the cap of a round limb
+// end (a head) by a voxel; these steps by under 2%.
 std::unordered_map<std::size_t, double> Builder::geodesic(const std::vector<std::size_t>& region,
                                                          std::size_t root) const {
   std::unordered_map<std::size_t, double> dist;
@@ -670,12 +698,16 @@ std::unordered_map<std::size_t, double> Builder::geodesic(const std::vector<std:
     queue.pop();
     if (d > dist[c]) continue;
     const Eigen::Vector3i p = hull_->coords(c);
-    for (const auto& o : offsets26()) {
-      const Eigen::Vector3i q = p + o;
+    for (const Step& st : geodesicSteps()) {
+      const Eigen::Vector3i q = p + st.offset;
       if (!hull_->contains(q)) continue;
       const auto it = dist.find(hull_->index(q));
       if (it == dist.end()) continue;
-      const double nd = d + o.cast<double>().norm();
+      if (st.offset != st.half) {  // a long step: through the hull only
+        const Eigen::Vector3i h = p + st.half;
+        if (!hull_->contains(h) || !hull_->at(h)) continue;
+      }
+      const double nd = d + st.length;
       if (nd < it->second) {
         it->second = nd;
         queue.push({nd, it->first});

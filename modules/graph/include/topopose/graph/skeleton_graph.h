@@ -66,7 +66,7 @@
  *   hull, 26-connected, from every skeleton voxel at once) to the last k
  *   voxels of its branch, k = max(`tip_direction_voxels`, the distance to
  *   the background at the ending point). Distances through that part
- *   (Dijkstra, 26-neighbours, steps 1, sqrt 2, sqrt 3) from the branch point
+ *   (Dijkstra, steps to the 98 primitive offsets of the 5x5x5 cube) from the branch point
  *   k voxels back give its cap, the voxels within `tip_band_geodesic` of the
  *   farthest, and its cross-section `tip_direction_voxels` before that, whose
  *   centroid lies on the limb's axis however the limb bends at its end (a
@@ -78,12 +78,13 @@
  *   cap's extent along u plus half a voxel (the surface lies between the
  *   last centre inside and the first outside). A limb end too short for a
  *   cross-section is seen the same way from the branch point k voxels back.
- *   Measured on synthetic subjects (exact solids, grids 64 and 100, 24 poses
- *   each; test_graph_synthetic): humans 0.48 voxel from the true limb end on
- *   average, 7 of 240 tips beyond one voxel, 1.64 at worst (the top of a
- *   tilted, nearly round head: across the head's axis); hands 0.51 (5 of
- *   240, 1.23); quadrupeds 0.41 (4 of 288, 1.22); the skeleton end is
- *   2.5-7.5 voxels away.
+ *   Measured on synthetic subjects (exact solids, grids 64 and 100, 48
+ *   poses each; test_graph_synthetic runs 24 of them): humans 0.42 voxel
+ *   from the true limb end on average, 7 of 480 tips beyond one voxel, 1.27
+ *   at worst (the top of a tilted, nearly round head, off across the head's
+ *   axis; a foot two voxels thick at grid 64); hands 0.37 (none beyond one
+ *   voxel, 0.95 at worst); quadrupeds 0.37 (1 of 576, 1.21); the skeleton
+ *   end is 2.5-7.5 voxels away.
  *   Without a hull the tip is the skeleton end itself.
  */
 #pragma once
@@ -144,10 +145,10 @@ struct TreeOptions {
   int tip_direction_voxels = 4;
   /** \brief Voxels: the band below the farthest distance whose voxels give
    * the direction of a limb tip (see above). */
-  double tip_band = 0.6;
+  double tip_band = 1.0;
   /** \brief Voxels: the band below the farthest geodesic distance whose
    * voxels make a limb's cap seen from its cross-section (see above). */
-  double tip_band_geodesic = 0.8;
+  double tip_band_geodesic = 1.2;
 };
 
 /** \brief The data tree of a skeleton; see the file comment for the rules.
