@@ -429,17 +429,26 @@ TEST(LimbTips, HullOnAnotherOriginOfTheSameLattice) {
   EXPECT_THROW(buildTree(skel, o), std::invalid_argument);
 }
 
-// A thick ring whose hull narrows at one place: the cut must be there.
-TEST(CycleBreaking, RingIsCutWhereTheHullIsThinnest) {
-  for (const V3i& thin : {V3i(10, 4, 12), V3i(20, 16, 12), V3i(4, 9, 12)}) {
-    VoxelGrid skel = grid(32), hull = grid(32);
+// A square ring skeleton in a hull of radius 3 that narrows to radius 1
+// within `narrow` voxels of `thin`.
+struct NarrowRing {
+  VoxelGrid skel = grid(32), hull = grid(32);
+  NarrowRing(const V3i& thin, double narrow) {
     drawRing(skel, V3i(4, 4, 12), 16);
     for (std::size_t i = 0; i < skel.size(); ++i) {
       if (!skel[i]) continue;
       const V3d p = skel.coords(i).cast<double>();
-      const double r = (p - thin.cast<double>()).norm() <= 2.0 ? 1.0 : 3.0;
+      const double r = (p - thin.cast<double>()).norm() <= narrow ? 1.0 : 3.0;
       drawCapsule(hull, p, p + V3d(1e-3, 0, 0), r);
     }
+  }
+};
+
+// A thick ring whose hull narrows at one place: the cut must be there.
+TEST(CycleBreaking, RingIsCutWhereTheHullIsThinnest) {
+  for (const V3i& thin : {V3i(10, 4, 12), V3i(20, 16, 12), V3i(4, 9, 12)}) {
+    const NarrowRing ring(thin, 2.0);
+    const VoxelGrid &skel = ring.skel, &hull = ring.hull;
     TreeOptions o;
     o.hull = &hull;
     const SkeletonTree t = buildTree(skel, o);
@@ -455,15 +464,9 @@ TEST(CycleBreaking, RingIsCutWhereTheHullIsThinnest) {
 // every tree a tree; nothing else without a hull, with Abort, or without a
 // cycle; at most max_trees.
 TEST(CycleBreaking, AlternativesCutEveryCycleWithinItsThinStretch) {
-  VoxelGrid skel = grid(32), hull = grid(32);
-  drawRing(skel, V3i(4, 4, 12), 16);
   const V3i thin(10, 4, 12);
-  for (std::size_t i = 0; i < skel.size(); ++i) {
-    if (!skel[i]) continue;
-    const V3d p = skel.coords(i).cast<double>();
-    const double r = (p - thin.cast<double>()).norm() <= 3.0 ? 1.0 : 3.0;
-    drawCapsule(hull, p, p + V3d(1e-3, 0, 0), r);
-  }
+  const NarrowRing ring(thin, 3.0);
+  const VoxelGrid &skel = ring.skel, &hull = ring.hull;
   TreeOptions o;
   o.hull = &hull;
   const auto trees = buildTreeAlternatives(skel, o);
