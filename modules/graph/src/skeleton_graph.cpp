@@ -4,8 +4,8 @@
 
 #include <algorithm>
 #include <array>
-#include <iterator>
 #include <cmath>
+#include <iterator>
 #include <limits>
 #include <numeric>
 #include <optional>
@@ -111,7 +111,7 @@ struct Arc {
 // are how cycles show) and, per node, its incident alive arcs.
 class Builder {
  public:
-  // variants: per cut (in cut order), where in its thin stretch (CutVariant);
+  // variants: per cut (in cut order), where in its thin stretch (kCut*);
   // missing entries: the default rule.
   Builder(const VoxelGrid& skeleton, const TreeOptions& options, std::vector<int> variants = {})
       : skel_(skeleton), opt_(options), variants_(std::move(variants)) {}
