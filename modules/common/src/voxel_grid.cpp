@@ -2,7 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
-#include <iterator>
+#include <cstring>
 #include <sstream>
 #include <stdexcept>
 
@@ -62,18 +62,34 @@ std::size_t VoxelGrid::count() const {
       std::count_if(data_.begin(), data_.end(), [](std::uint8_t v) { return v != 0; }));
 }
 
+namespace {
+
+// The first non-zero byte of [begin, end), or end: eight bytes at a time.
+const std::uint8_t* firstOccupied(const std::uint8_t* begin, const std::uint8_t* end) {
+  const std::uint8_t* p = begin;
+  for (; end - p >= 8; p += 8) {
+    std::uint64_t w;
+    std::memcpy(&w, p, 8);
+    if (w) break;
+  }
+  while (p < end && !*p) ++p;
+  return p;
+}
+
+}  // namespace
+
 bool VoxelGrid::occupiedBounds(Eigen::Vector3i& lo, Eigen::Vector3i& hi) const {
   Eigen::Vector3i l = dims_, h = Eigen::Vector3i::Constant(-1);
-  const auto occupied = [](std::uint8_t b) { return b != 0; };
   for (int z = 0; z < nz(); ++z)
     for (int y = 0; y < ny(); ++y) {
-      const auto row = data_.begin() + static_cast<std::ptrdiff_t>(index(0, y, z));
-      const auto end = row + nx();
-      const auto first = std::find_if(row, end, occupied);
+      const std::uint8_t* row = data_.data() + index(0, y, z);
+      const std::uint8_t* end = row + nx();
+      const std::uint8_t* first = firstOccupied(row, end);
       if (first == end) continue;
-      const auto last = std::find_if(std::make_reverse_iterator(end), std::make_reverse_iterator(first + 1), occupied);
+      const std::uint8_t* last = end - 1;
+      while (!*last) --last;
       l = l.cwiseMin(Eigen::Vector3i(static_cast<int>(first - row), y, z));
-      h = h.cwiseMax(Eigen::Vector3i(static_cast<int>(std::prev(last.base()) - row), y, z));
+      h = h.cwiseMax(Eigen::Vector3i(static_cast<int>(last - row), y, z));
     }
   if (h.x() < 0) return false;
   lo = l;

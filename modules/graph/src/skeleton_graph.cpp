@@ -5,7 +5,6 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <iterator>
 #include <limits>
 #include <numeric>
 #include <optional>
@@ -130,8 +129,8 @@ class Builder {
   void splitLoops();
   SkeletonTree output() const;
   void computeTips();
-  std::unordered_map<std::size_t, double> geodesic(const std::vector<std::size_t>& region,
-                                                   std::size_t root) const;
+  // Distances through the region (same order as region; infinite where unreached).
+  std::vector<double> geodesic(const std::vector<std::size_t>& region, std::size_t root) const;
   std::optional<Eigen::Vector3d> capTip(const Eigen::Vector3d& from,
                                         const std::vector<std::size_t>& cap) const;
 
@@ -654,19 +653,19 @@ void Builder::computeTips() {
     // The cross-section `tip_direction_voxels` geodesic voxels before the
     // farthest voxel, and the region's voxels within `tip_band_geodesic` of
     // that farthest distance (the cap).
-    const std::unordered_map<std::size_t, double> geo = geodesic(end.region, end.root);
+    const std::vector<double> geo = geodesic(end.region, end.root);
     double gmax = 0.0;
-    for (const auto& [i, d] : geo) gmax = std::max(gmax, d);
+    for (double d : geo)
+      if (std::isfinite(d)) gmax = std::max(gmax, d);
     const double cut = gmax - opt_.tip_direction_voxels;
     Eigen::Vector3d centre = Eigen::Vector3d::Zero();
     int n = 0;
     std::vector<std::size_t> cap;
-    for (std::size_t i : end.region) {  // region order: deterministic sums
-      const auto it = geo.find(i);
-      if (it == geo.end()) continue;
-      if (it->second >= gmax - opt_.tip_band_geodesic) cap.push_back(i);
-      if (std::abs(it->second - cut) <= 0.5) {
-        centre += hull_->coords(i).cast<double>();
+    for (std::size_t k = 0; k < end.region.size(); ++k) {  // region order: deterministic sums
+      if (!std::isfinite(geo[k])) continue;
+      if (geo[k] >= gmax - opt_.tip_band_geodesic) cap.push_back(end.region[k]);
+      if (std::abs(geo[k] - cut) <= 0.5) {
+        centre += hull_->coords(end.region[k]).cast<double>();
         ++n;
       }
     }
@@ -684,37 +683,53 @@ void Builder::computeTips() {
 // distance of every voxel it reaches. 26 neighbours alone overestimate
 // oblique distances by up to 8%, enough to shift the cap of a round limb
 // end (a head) by a voxel; these steps by under 2%.
-std::unordered_map<std::size_t, double> Builder::geodesic(const std::vector<std::size_t>& region,
-                                                         std::size_t root) const {
-  std::unordered_map<std::size_t, double> dist;
-  for (std::size_t i : region) dist.emplace(i, kInfinity);
-  if (!dist.count(root)) return {};
-  using Item = std::pair<double, std::size_t>;
+std::vector<double> Builder::geodesic(const std::vector<std::size_t>& region,
+                                      std::size_t root) const {
+  std::vector<double> dist(region.size(), kInfinity);
+  // The region's box, with the position in `region` of each of its voxels.
+  Eigen::Vector3i lo = hull_->dims(), hi = Eigen::Vector3i::Constant(-1);
+  for (std::size_t i : region) {
+    lo = lo.cwiseMin(hull_->coords(i));
+    hi = hi.cwiseMax(hull_->coords(i));
+  }
+  if (region.empty()) return dist;
+  const Eigen::Vector3i box = hi - lo + Eigen::Vector3i::Ones();
+  auto local = [&](const Eigen::Vector3i& v) -> long {
+    const Eigen::Vector3i q = v - lo;
+    if (q.minCoeff() < 0 || (q - box).maxCoeff() >= 0) return -1;
+    return q.x() + static_cast<long>(box.x()) * (q.y() + static_cast<long>(box.y()) * q.z());
+  };
+  std::vector<int> slot(static_cast<std::size_t>(box.prod()), -1);
+  int start = -1;
+  for (std::size_t k = 0; k < region.size(); ++k) {
+    slot[static_cast<std::size_t>(local(hull_->coords(region[k])))] = static_cast<int>(k);
+    if (region[k] == root) start = static_cast<int>(k);
+  }
+  if (start < 0) return dist;
+  using Item = std::pair<double, int>;
   std::priority_queue<Item, std::vector<Item>, std::greater<Item>> queue;
-  dist[root] = 0.0;
-  queue.push({0.0, root});
+  dist[static_cast<std::size_t>(start)] = 0.0;
+  queue.push({0.0, start});
   while (!queue.empty()) {
-    const auto [d, c] = queue.top();
+    const auto [d, k] = queue.top();
     queue.pop();
-    if (d > dist[c]) continue;
-    const Eigen::Vector3i p = hull_->coords(c);
+    if (d > dist[static_cast<std::size_t>(k)]) continue;
+    const Eigen::Vector3i p = hull_->coords(region[static_cast<std::size_t>(k)]);
     for (const Step& st : geodesicSteps()) {
-      const Eigen::Vector3i q = p + st.offset;
-      if (!hull_->contains(q)) continue;
-      const auto it = dist.find(hull_->index(q));
-      if (it == dist.end()) continue;
+      const long q = local(p + st.offset);
+      if (q < 0 || slot[static_cast<std::size_t>(q)] < 0) continue;
       if (st.offset != st.half) {  // a long step: through the hull only
         const Eigen::Vector3i h = p + st.half;
         if (!hull_->contains(h) || !hull_->at(h)) continue;
       }
+      const std::size_t j = static_cast<std::size_t>(slot[static_cast<std::size_t>(q)]);
       const double nd = d + st.length;
-      if (nd < it->second) {
-        it->second = nd;
-        queue.push({nd, it->first});
+      if (nd < dist[j]) {
+        dist[j] = nd;
+        queue.push({nd, static_cast<int>(j)});
       }
     }
   }
-  for (auto it = dist.begin(); it != dist.end();) it = std::isfinite(it->second) ? std::next(it) : dist.erase(it);
   return dist;
 }
 
