@@ -39,8 +39,9 @@ TOPOPOSE_COMMAND("run", "the whole pipeline over every frame of a capture", [](C
   auto o = std::make_shared<Opts>();
   sub.description(
       "Runs every stage on every frame of a capture: hull, tunnel closing, ACK3a thinning,\n"
-      "data tree (cycles broken at their thinnest point), alignment with the model tree,\n"
-      "labelled parts. Writes OUT/frames/<frame>.json (FORMATS.md section 3) as each frame\n"
+      "data tree (cycles cut where the shape is thinnest; where that is a long thin\n"
+      "stretch, the model picks the place), alignment with the model tree, labelled\n"
+      "parts. Writes OUT/frames/<frame>.json (FORMATS.md section 3) as each frame\n"
       "is done, and OUT/summary.json. Frames run in parallel; the results do not depend on\n"
       "the thread count. A frame that already has a result is skipped (resume), unless\n"
       "--force; --shard K/N takes every N-th frame, for clusters (see the README).\n\n"
@@ -81,8 +82,8 @@ TOPOPOSE_COMMAND("run", "the whole pipeline over every frame of a capture", [](C
                  "ACK3p persistence: fewer spurious branches on noisy hulls (0 = ACK3a)")
       ->capture_default_str();
   sub.add_option("--on-cycle", o->on_cycle,
-                 "break: cut skeleton cycles at their thinnest point; abort: the paper's "
-                 "behaviour (skeleton_has_cycle)")
+                 "break: cut skeleton cycles in their thinnest stretch, where the model "
+                 "matches best; abort: the paper's behaviour (skeleton_has_cycle)")
       ->check(CLI::IsMember({"break", "abort"}))
       ->capture_default_str();
   sub.add_option("--chirality", o->pipe.chirality, "left|right: which hand the capture shows")
