@@ -254,14 +254,14 @@ FrameResult Pipeline::process(int frame, FrameStages* stages) const {
   // 4. Matching: the best-matching tree (matched first, then the least
   // distance; ties: the default cut, which comes first).
   t0 = Clock::now();
+  matching::TreeMatchingRegistration reg;
+  reg.setModel(m.model);
+  reg.setThreshold(m.options.threshold);
+  reg.setUpDirection(m.up);
   FrameResult best;
   std::size_t best_i = 0;
   for (std::size_t i = 0; i < trees.size(); ++i) {
-    matching::TreeMatchingRegistration reg;
-    reg.setModel(m.model);
     reg.setInputTree(trees[i]);
-    reg.setThreshold(m.options.threshold);
-    reg.setUpDirection(m.up);
     FrameResult matched = r;
     reg.align(matched);
     const bool better = i == 0 || (matched.matched && !best.matched) ||

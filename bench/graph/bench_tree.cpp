@@ -64,7 +64,23 @@ void BM_BuildTree(benchmark::State& state) {
   state.counters["skeleton"] = static_cast<double>(st.skeleton.count());
 }
 
+// The other cuts too (what `topopose run` builds on a frame with a loop):
+// the crop and the hull's distance transform are shared by all the trees.
+void BM_BuildTreeAlternatives(benchmark::State& state) {
+  const Stages& st = stages(static_cast<int>(state.range(0)), true);
+  graph::TreeOptions o;
+  o.hull = &st.hull;
+  std::vector<SkeletonTree> trees;
+  for (auto _ : state) {
+    trees = graph::buildTreeAlternatives(st.skeleton, o);
+    benchmark::DoNotOptimize(trees.data());
+  }
+  state.counters["trees"] = static_cast<double>(trees.size());
+}
+
 }  // namespace
+
+BENCHMARK(BM_BuildTreeAlternatives)->Arg(64)->Arg(100)->Arg(128)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 // Args: grid, hand on the hip (0/1).
 BENCHMARK(BM_BuildTree)

@@ -484,6 +484,7 @@ TEST(CycleBreaking, AlternativesCutEveryCycleWithinItsThinStretch) {
       EXPECT_GT((trees[i].cycle_cuts[0] - trees[j].cycle_cuts[0]).norm(), 1e-9) << "a cut given twice";
   }
   EXPECT_EQ(buildTreeAlternatives(skel, o, 1).size(), 1u);
+  EXPECT_EQ(buildTreeAlternatives(skel, o, 2).size(), 1u);  // 3 places > 2: the default alone
   o.on_cycle = CyclePolicy::Abort;
   EXPECT_EQ(buildTreeAlternatives(skel, o).size(), 1u);
   o.on_cycle = CyclePolicy::Break;

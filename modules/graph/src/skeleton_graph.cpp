@@ -112,8 +112,11 @@ class Builder {
  public:
   // variants: per cut (in cut order), where in its thin stretch (kCut*);
   // missing entries: the default rule.
-  Builder(const VoxelGrid& skeleton, const TreeOptions& options, std::vector<int> variants = {})
-      : skel_(skeleton), opt_(options), variants_(std::move(variants)) {}
+  // hull_dt2: the squared distance transform of options.hull (same index),
+  // computed once by the caller for all the variants of a skeleton.
+  Builder(const VoxelGrid& skeleton, const TreeOptions& options,
+          const std::vector<std::uint32_t>& hull_dt2, std::vector<int> variants = {})
+      : skel_(skeleton), opt_(options), hull_dt2_(hull_dt2), variants_(std::move(variants)) {}
 
   SkeletonTree run();
 
@@ -189,7 +192,7 @@ class Builder {
   const TreeOptions& opt_;
   const VoxelGrid* hull_ = nullptr;
   Eigen::Vector3i offset_ = Eigen::Vector3i::Zero();
-  std::vector<std::uint32_t> hull_dt2_;
+  const std::vector<std::uint32_t>& hull_dt2_;
 
   std::vector<VoxelKind> kinds_;
   std::vector<std::size_t> comp_;     // voxels of the kept component, increasing index
@@ -797,7 +800,6 @@ SkeletonTree Builder::run() {
   if (opt_.hull) {
     hull_ = opt_.hull;
     offset_ = latticeOffset(skel_, *hull_);
-    hull_dt2_ = squaredDistanceToBackground(*hull_);
   }
   kinds_ = classifySkeleton(skel_);
   selectComponent();
@@ -909,33 +911,44 @@ std::vector<Eigen::Vector3i> anchorsOnHullBox(const VoxelGrid& skeleton, const V
 
 namespace {
 
-SkeletonTree buildCropped(const VoxelGrid& skeleton, const TreeOptions& options,
-                          const std::vector<int>& variants) {
-  // Everything happens in the box of the skeleton and the hull plus one
-  // empty layer (all world positions are kept): the builder's per-voxel
-  // arrays then cost what the body does, not what its acquisition grid does.
-  Eigen::Vector3i lo, hi;
-  const Eigen::Vector3i offset =
-      options.hull ? latticeOffset(skeleton, *options.hull) : Eigen::Vector3i::Zero();
-  if (!skeleton.occupiedBounds(lo, hi)) return {};
-  Eigen::Vector3i hlo, hhi;
-  if (options.hull && options.hull->occupiedBounds(hlo, hhi)) {
-    lo = lo.cwiseMin(hlo - offset);
-    hi = hi.cwiseMax(hhi - offset);
+// Everything happens in the box of the skeleton and the hull plus one empty
+// layer (all world positions are kept): the builder's per-voxel arrays then
+// cost what the body does, not what its acquisition grid does. The box, and
+// the hull's distance transform, serve every way of cutting the cycles.
+class CroppedInput {
+ public:
+  CroppedInput(const VoxelGrid& skeleton, const TreeOptions& options) : options_(options) {
+    Eigen::Vector3i lo, hi;
+    const Eigen::Vector3i offset =
+        options.hull ? latticeOffset(skeleton, *options.hull) : Eigen::Vector3i::Zero();
+    if (!skeleton.occupiedBounds(lo, hi)) return;
+    Eigen::Vector3i hlo, hhi;
+    if (options.hull && options.hull->occupiedBounds(hlo, hhi)) {
+      lo = lo.cwiseMin(hlo - offset);
+      hi = hi.cwiseMax(hhi - offset);
+    }
+    lo -= Eigen::Vector3i::Ones();
+    hi += Eigen::Vector3i::Ones();
+    skel_ = skeleton.cropped(lo, hi);
+    if (options.hull) {
+      hull_ = options.hull->cropped(lo + offset, hi + offset);
+      options_.hull = &hull_;
+      dt2_ = squaredDistanceToBackground(hull_);
+    }
+    for (Eigen::Vector3i& a : options_.anchors) a -= lo;
   }
-  lo -= Eigen::Vector3i::Ones();
-  hi += Eigen::Vector3i::Ones();
-  const VoxelGrid skel = skeleton.cropped(lo, hi);
-  TreeOptions o = options;
-  VoxelGrid hull;
-  if (options.hull) {
-    hull = options.hull->cropped(lo + offset, hi + offset);
-    o.hull = &hull;
+
+  SkeletonTree build(const std::vector<int>& variants = {}) const {
+    if (skel_.size() == 0) return {};  // an empty skeleton
+    Builder builder(skel_, options_, dt2_, variants);
+    return builder.run();
   }
-  for (Eigen::Vector3i& a : o.anchors) a -= lo;
-  Builder builder(skel, o, variants);
-  return builder.run();
-}
+
+ private:
+  TreeOptions options_;
+  VoxelGrid skel_, hull_;
+  std::vector<std::uint32_t> dt2_;
+};
 
 bool sameCuts(const SkeletonTree& a, const SkeletonTree& b) {
   if (a.cycle_cuts.size() != b.cycle_cuts.size()) return false;
@@ -947,36 +960,30 @@ bool sameCuts(const SkeletonTree& a, const SkeletonTree& b) {
 }  // namespace
 
 SkeletonTree buildTree(const VoxelGrid& skeleton, const TreeOptions& options) {
-  return buildCropped(skeleton, options, {});
+  return CroppedInput(skeleton, options).build();
 }
 
 std::vector<SkeletonTree> buildTreeAlternatives(const VoxelGrid& skeleton,
                                                 const TreeOptions& options, int max_trees) {
-  std::vector<SkeletonTree> out{buildCropped(skeleton, options, {})};
+  const CroppedInput input(skeleton, options);
+  std::vector<SkeletonTree> out{input.build()};
   const int cuts = out.front().cycles_broken;
   if (cuts == 0 || !options.hull || options.on_cycle == CyclePolicy::Abort) return out;
-  // Every combination of the three places per cut while they are few
-  // (3^cuts <= max_trees); otherwise one cut at a time, the others by default.
-  std::vector<std::vector<int>> plans;
+  // Every combination of the three places per cut, while they are few. A
+  // skeleton with more cuts comes from a hull full of small tunnels, where
+  // which of them to vary would be arbitrary: the default tree alone.
   long combos = 1;
   for (int i = 0; i < cuts && combos <= max_trees; ++i) combos *= 3;
-  if (combos <= max_trees) {
-    for (long c = 0; c < combos; ++c) {
-      std::vector<int> plan;
-      for (long r = c, i = 0; i < cuts; ++i, r /= 3) plan.push_back(kCutNearA + static_cast<int>(r % 3));
-      plans.push_back(std::move(plan));
-    }
-  } else {
-    for (int i = 0; i < cuts; ++i)
-      for (int v : {kCutNearA, kCutThinnest, kCutNearB}) {
-        std::vector<int> plan(static_cast<std::size_t>(cuts), kCutDefault);
-        plan[static_cast<std::size_t>(i)] = v;
-        plans.push_back(std::move(plan));
-      }
+  if (combos > max_trees) return out;
+  std::vector<std::vector<int>> plans;
+  for (long c = 0; c < combos; ++c) {
+    std::vector<int> plan;
+    for (long r = c, i = 0; i < cuts; ++i, r /= 3) plan.push_back(kCutNearA + static_cast<int>(r % 3));
+    plans.push_back(std::move(plan));
   }
   for (const auto& plan : plans) {
     if (static_cast<int>(out.size()) >= max_trees) break;
-    SkeletonTree t = buildCropped(skeleton, options, plan);
+    SkeletonTree t = input.build(plan);
     const bool seen = std::any_of(out.begin(), out.end(), [&](const SkeletonTree& u) { return sameCuts(u, t); });
     if (!seen) out.push_back(std::move(t));
   }

@@ -158,10 +158,11 @@ SkeletonTree buildTree(const VoxelGrid& skeleton, const TreeOptions& options = {
 /** \brief The trees of the other ways to cut the skeleton's cycles, for a
  * caller that can judge them (the matching against a model): each cut at
  * either end of its thin stretch or at its thinnest voxel (see the file
- * comment), every combination while there are at most `max_trees`, else one
- * cut at a time. The default tree (buildTree) comes first; trees with the
- * same cuts are given once; at most `max_trees` trees. Only the default tree
- * without a hull, without cycles, or with CyclePolicy::Abort.
+ * comment), every combination, when there are at most `max_trees` (with the
+ * default 9: one or two cuts). The default tree (buildTree) comes first;
+ * trees with the same cuts are given once. Only the default tree without a
+ * hull, without cycles, with more cuts (a hull full of small tunnels), or
+ * with CyclePolicy::Abort.
  *
  * Why: where a hand rests on the hip the visual hull is thin all along the
  * arm, and whether the arm stays whole on the shoulder (cut at the hand) or
