@@ -1,0 +1,194 @@
+#!/usr/bin/env bash
+# Accuracy of topopose on the sets of bench/accuracy/sets.txt, before and
+# after a change: each set's capture is generated once (with the after
+# binary's synth, cached in the work folder by its settings), then every
+# binary runs `topopose run` and `topopose eval` on it, and one table compares
+# them (frames, matched, partial, aborted by reason, false positives, right
+# frames, right extremities of partial frames), with the totals of the CMU
+# 9-view sets against their targets, and WORK/accuracy.png plots the shares.
+#
+# Usage: bench/accuracy/accuracy.sh [--before BIN] [--after BIN] [--sets a,b,...]
+#                                   [--work DIR] [--grid N] [--keep]
+#   --before BIN  the topopose binary before the change (default: none, one
+#                 column set)
+#   --after BIN   the binary after the change (default: build/apps/topopose/topopose)
+#   --sets LIST   only these sets (names of sets.txt, comma separated)
+#   --work DIR    work folder: captures (kept between calls), results, the
+#                 table (accuracy.txt) and the plot (default:
+#                 ${TMPDIR:-/tmp}/topopose-accuracy)
+#   --grid N      grid of the sets that do not give one (default 100)
+#   --keep        keep the results of run and eval (WORK/results); without
+#                 it they are removed once read
+#   --sets-file F another list of sets (default: sets.txt next to this script)
+# matplotlib (Debian python3-matplotlib) draws the plot; it is installed when
+# missing: a dependency of this benchmark only, never of the tool.
+set -euo pipefail
+here="$(cd "$(dirname "$0")" && pwd)"
+root="$(cd "$here/../.." && pwd)"
+
+abspath() { case "$1" in /*) echo "$1" ;; *) echo "$PWD/$1" ;; esac; }
+
+before=
+after="$root/build/apps/topopose/topopose"
+only=
+work="${TMPDIR:-/tmp}/topopose-accuracy"
+grid=100
+keep=0
+sets_file="$here/sets.txt"
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --before) before="$(abspath "$2")"; shift 2 ;;
+    --after) after="$(abspath "$2")"; shift 2 ;;
+    --sets) only="$2"; shift 2 ;;
+    --work) work="$(abspath "$2")"; shift 2 ;;
+    --grid) grid="$2"; shift 2 ;;
+    --keep) keep=1; shift ;;
+    --sets-file) sets_file="$(abspath "$2")"; shift 2 ;;
+    -h|--help) sed -n '2,/^set -euo/p' "$0" | sed '$d; s/^# \{0,1\}//'; exit 0 ;;
+    *) echo "accuracy: unknown argument $1 (see --help)" >&2; exit 1 ;;
+  esac
+done
+for b in "$after" ${before:+"$before"}; do
+  [ -x "$b" ] || { echo "accuracy: $b is not an executable" >&2; exit 1; }
+done
+[ -f "$sets_file" ] || { echo "accuracy: no $sets_file" >&2; exit 1; }
+case "$grid" in ''|*[!0-9]*) echo "accuracy: --grid wants a number" >&2; exit 1 ;; esac
+
+# Debian's interpreter: python3-matplotlib installs there (a pyenv or venv
+# python3 first on PATH would not see it). PYTHON overrides.
+py="${PYTHON:-/usr/bin/python3}"
+[ -x "$py" ] || py="$(command -v python3)"
+
+cd "$root"   # the paths of sets.txt are relative to the repository root
+mkdir -p "$work/captures" "$work/results"
+manifest="$work/manifest.tsv"
+: >"$manifest"
+say() { echo "accuracy: $*" >&2; }
+trim() { local s="$1"; s="${s#"${s%%[![:space:]]*}"}"; echo "${s%"${s##*[![:space:]]}"}"; }
+# The last line of a command's stderr, for the table's notes.
+# (CLI11's "Run with --help" hint is not the reason.)
+last_line() { grep -v -e '^[[:space:]]*$' -e '^Run with --help' "$1" 2>/dev/null | tail -n 1 | tr '\t' ' ' | cut -c1-160 || true; }
+
+# An exit status in words.
+status_text() {
+  if [ "$1" -gt 128 ]; then
+    local sig=$(( $1 - 128 ))
+    if [ "$sig" = 11 ]; then echo "killed by signal 11 (segmentation fault)"; else echo "killed by signal $sig"; fi
+  else
+    echo "exit status $1"
+  fi
+}
+
+# Files that a set reads (arguments that look like data paths; a,b lists of
+# --cloud are split): the first one that is absent, if any.
+missing_file() {
+  local a f
+  for a in "$@"; do
+    case "$a" in -*) continue ;; esac
+    for f in ${a//,/ }; do
+      case "$f" in
+        *.bvh|*.pcd|*.ply|*.yaml|*.json) [ -e "$f" ] || { echo "$f"; return; } ;;
+      esac
+    done
+  done
+}
+
+synth_help="$("$after" synth --help 2>&1 || true)"
+sides=(after)
+[ -n "$before" ] && sides=(before after)
+declare -A wanted=()
+if [ -n "$only" ]; then for n in ${only//,/ }; do wanted[$n]=1; done; fi
+declare -A seen=()
+
+while IFS= read -r line || [ -n "$line" ]; do
+  case "$(trim "$line")" in ''|'#'*) continue ;; esac
+  IFS='|' read -r name synth model runargs <<<"$line"
+  name="$(trim "$name")"; synth="$(trim "$synth")"; model="$(trim "$model")"; runargs="$(trim "${runargs:-}")"
+  seen[$name]=1
+  if [ -n "$only" ] && [ -z "${wanted[$name]:-}" ]; then continue; fi
+  read -r -a sargs <<<"$synth"
+  read -r -a rargs <<<"$runargs"
+  [ "$synth" = "-" ] && sargs=()
+  gone="$(missing_file "${sargs[@]}" "${rargs[@]}")"
+  if [ -n "$gone" ]; then
+    say "$name: skipped: $gone is absent"
+    printf '%s\t-\tskipped\t\t\t%s\t%s\n' "$name" "$model" "$gone is absent" >>"$manifest"
+    continue
+  fi
+
+  truth=
+  if [ "$synth" != "-" ]; then
+    # The capture, generated once per settings (and kept in the work folder).
+    key="$(printf '%s\n%s\n' "$model" "$synth" | sha1sum | cut -c1-10)"
+    cap="$work/captures/$name-$key"
+    if [ ! -f "$cap/rig.yaml" ]; then
+      # Options this synth does not know yet: say so plainly.
+      unknown=
+      for a in "${sargs[@]}"; do
+        case "$a" in --*) grep -q -- "$a\b" <<<"$synth_help" || unknown="$unknown $a" ;; esac
+      done
+      say "$name: generating the capture (synth $synth)"
+      rm -rf "$cap.tmp"
+      if ! "$after" synth --model "$model" "${sargs[@]}" --quiet --out "$cap.tmp" 2>"$work/synth-$name.err" >/dev/null; then
+        why="$(last_line "$work/synth-$name.err")"
+        [ -n "$unknown" ] && why="this synth has no${unknown}: $why"
+        say "$name: NOT GENERATED: synth failed: $why"
+        printf '%s\t-\tsynth_failed\t\t\t%s\t%s\n' "$name" "$model" "$why" >>"$manifest"
+        rm -rf "$cap.tmp"
+        continue
+      fi
+      printf 'model %s\nsynth %s\n' "$model" "$synth" >"$cap.tmp/settings.txt"
+      rm -f "$work/synth-$name.err"
+      mv "$cap.tmp" "$cap"
+    else
+      say "$name: capture cached ($cap)"
+    fi
+    rargs=(--rig "$cap/rig.yaml" "${rargs[@]}")
+    truth="$cap/truth"
+  fi
+  printf '%s\n' "${rargs[@]}" | grep -qx -- '--grid' || rargs+=(--grid "$grid")
+
+  for side in "${sides[@]}"; do
+    bin="$after"; [ "$side" = before ] && bin="$before"
+    out="$work/results/$name/$side"
+    rm -rf "$out"; mkdir -p "$out"
+    say "$name: $side: run ${rargs[*]}"
+    rc=0
+    ( exec "$bin" run --model "$model" "${rargs[@]}" --quiet --force --threads 2 --out "$out" ) 2>"$out/run.err" || rc=$?
+    if [ "$rc" != 0 ]; then
+      why="$(status_text "$rc")"; msg="$(last_line "$out/run.err")"; [ -z "$msg" ] || why="$why: $msg"
+      say "$name: $side: run failed: $why"
+      printf '%s\t%s\trun_failed\t%s\t\t%s\t%s\n' "$name" "$side" "$out" "$model" "$why" >>"$manifest"
+      continue
+    fi
+    if [ -n "$truth" ]; then
+      rc=0
+      ( exec "$bin" eval --results "$out" --truth "$truth" ) >"$out/eval.txt" 2>"$out/eval.err" || rc=$?
+      if [ "$rc" != 0 ]; then
+        why="$(status_text "$rc")"; msg="$(last_line "$out/eval.err")"; [ -z "$msg" ] || why="$why: $msg"
+        say "$name: $side: eval failed: $why"
+        printf '%s\t%s\teval_failed\t%s\t%s\t%s\t%s\n' "$name" "$side" "$out" "$truth" "$model" "$why" >>"$manifest"
+        continue
+      fi
+    fi
+    printf '%s\t%s\tok\t%s\t%s\t%s\t\n' "$name" "$side" "$out" "$truth" "$model" >>"$manifest"
+  done
+done <"$sets_file"
+
+if [ -n "$only" ]; then
+  for n in ${only//,/ }; do [ -n "${seen[$n]:-}" ] || say "no set $n in $sets_file"; done
+fi
+
+# The plot's library (the table does not need it).
+if ! "$py" -c "import matplotlib" 2>/dev/null; then
+  SUDO=
+  if [ "$(id -u)" -ne 0 ]; then SUDO=sudo; fi
+  say "installing python3-matplotlib (Debian) for the plot"
+  export DEBIAN_FRONTEND=noninteractive
+  $SUDO apt-get install -y -qq --no-install-recommends python3-matplotlib >/dev/null || say "could not install python3-matplotlib: no plot"
+fi
+
+"$py" "$here/report.py" --manifest "$manifest" --root "$root" --sides "${sides[*]}" \
+  --plot "$work/accuracy.png" | tee "$work/accuracy.txt"
+[ "$keep" = 1 ] || rm -rf "$work/results"
+echo "(table: $work/accuracy.txt; plot: $work/accuracy.png)"
