@@ -69,8 +69,15 @@ class Progress {
       if (done == total_) std::fprintf(stderr, "\n");
     } else {
       std::ostringstream line;
-      line << "frame " << r.frame << ": " << (r.matched ? "matched" : "aborted");
-      if (!r.matched) line << " (" << toString(r.reason) << ")";
+      line << "frame " << r.frame << ": " << r.status();
+      if (r.partial) {
+        line << " (missing";
+        for (const std::string& m : r.missing) line << " " << m;
+        line << ")";
+      } else if (!r.matched) {
+        line << " (" << toString(r.reason) << ")";
+      }
+      if (r.confidence) line << " confidence " << *r.confidence;
       if (r.distance) line << " distance " << *r.distance;
       auto t = r.timings_ms.find("total");
       if (t != r.timings_ms.end()) line << ", " << t->second << " ms";
@@ -217,13 +224,15 @@ void writeSummary(const std::string& out_dir) {
       continue;  // not a result of ours
     }
     ++frames;
-    by_status[r.matched ? "matched" : "aborted"]++;
-    if (!r.matched) by_reason[toString(r.reason)]++;
+    by_status[r.status()]++;
+    if (!r.matched && !r.partial) by_reason[toString(r.reason)]++;
     for (const auto& [k, v] : r.timings_ms) timings[k].push_back(v);
   }
   json j;
   j["frames"] = frames;
-  j["by_status"] = {{"matched", by_status["matched"]}, {"aborted", by_status["aborted"]}};
+  j["by_status"] = {{"matched", by_status["matched"]},
+                    {"partial", by_status["partial"]},
+                    {"aborted", by_status["aborted"]}};
   json reasons = json::object();
   for (const auto& [k, v] : by_reason) reasons[k] = v;
   j["by_reason"] = reasons;

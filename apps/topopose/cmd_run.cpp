@@ -76,8 +76,22 @@ TOPOPOSE_COMMAND("run", "the whole pipeline over every frame of a capture", [](C
   sub.add_flag("--save-stages", o->pipe.save_stages,
                "write OUT/stages/<frame>/{hull,skeleton}.pcd");
   sub.add_option("--closing", o->pipe.closing,
-                 "tunnel closing radius in voxels before thinning (default 1 for silhouette and "
-                 "depth hulls, 0 for clouds)");
+                 "tunnel closing radius in voxels before thinning; default: silhouette and depth "
+                 "hulls try 0, 1 and 2 (hypotheses; the model picks), clouds use 0")
+      ->check(CLI::Range(0, 8));
+  sub.add_option("--pick", o->pipe.pick,
+                 "how the hypotheses' winner is chosen: closing (matched first, then the "
+                 "smallest closing, then the lowest distance), distance, or confidence")
+      ->check(CLI::IsMember({"closing", "distance", "confidence"}))
+      ->capture_default_str();
+  sub.add_option("--min-confidence", o->pipe.min_confidence,
+                 "a frame whose labelling is less confident than this (0..1) is aborted as "
+                 "ambiguous (default: see docs/ALGORITHMS.md section 7)")
+      ->check(CLI::Range(0.0, 1.0));
+  sub.add_option("--thickness-weight", o->pipe.thickness_weight,
+                 "weight of the limb-thickness term of the alignment cost (0: the paper's cost; "
+                 "default: see docs/ALGORITHMS.md section 4)")
+      ->check(CLI::Range(0.0, 10.0));
   sub.add_option("--persistence", o->pipe.persistence,
                  "ACK3p persistence: fewer spurious branches on noisy hulls (0 = ACK3a)")
       ->capture_default_str();

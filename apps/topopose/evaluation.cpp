@@ -97,6 +97,19 @@ EvalReport evaluate(const std::vector<FrameResult>& results, const std::map<int,
   std::map<std::string, std::vector<double>> errors_by_part;
   for (const FrameResult& r : results) {
     ++report.frames;
+    if (r.partial) {
+      // Counted apart: how many of the extremities it labels are right.
+      ++report.partial;
+      auto t = truth.find(r.frame);
+      if (t == truth.end()) continue;
+      const double tol = frameTolerance(t->second, options);
+      for (const auto& [name, err] : partErrors(r, t->second, spec)) {
+        if (!spec.extremities.count(name)) continue;
+        ++report.partial_extremities_labelled;
+        if (err <= tol) ++report.partial_extremities_right;
+      }
+      continue;
+    }
     if (!r.matched) {
       report.aborted_by_reason[toString(r.reason)]++;
       continue;
@@ -148,6 +161,10 @@ nlohmann::ordered_json reportToJson(const EvalReport& r, const EvalOptions& opti
   j["false_positive_rate"] = r.falsePositiveRate();
   j["false_positive_frames"] = r.false_positive_frames;
   j["matched_without_truth"] = r.without_truth;
+  j["partial"] = r.partial;
+  j["partial_extremities_labelled"] = r.partial_extremities_labelled;
+  j["partial_extremities_right"] = r.partial_extremities_right;
+  j["right"] = r.matched - r.false_positives - r.without_truth;
   j["tolerance"] = options.tolerance ? nlohmann::ordered_json(*options.tolerance)
                                      : nlohmann::ordered_json("10% of the truth extent per frame");
   j["all_parts"] = options.all_parts;
@@ -170,6 +187,13 @@ std::string reportToText(const EvalReport& r) {
                 r.frames, r.matched, 100.0 * r.matchingRate(), r.false_positives,
                 100.0 * r.falsePositiveRate());
   out << line;
+  if (r.partial) {
+    std::snprintf(line, sizeof line,
+                  "  partial %d (%.1f%%): %d of %d labelled extremities within tolerance\n",
+                  r.partial, r.frames ? 100.0 * r.partial / r.frames : 0.0,
+                  r.partial_extremities_right, r.partial_extremities_labelled);
+    out << line;
+  }
   for (const auto& [k, v] : r.aborted_by_reason) out << "  aborted, " << k << ": " << v << "\n";
   if (r.without_truth) out << "  matched frames without a truth file (not scored): " << r.without_truth << "\n";
   std::snprintf(line, sizeof line, "%-12s %7s %7s %10s %10s %10s %8s\n", "part", "frames", "missing",

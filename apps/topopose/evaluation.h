@@ -41,7 +41,10 @@ struct EvalReport {
   int frames = 0;            ///< frames with a result
   int matched = 0;
   int false_positives = 0;   ///< matched frames with a part out of place
-  int without_truth = 0;     ///< results whose frame has no truth file (not scored)
+  int without_truth = 0;     ///< matched results whose frame has no truth file (not scored)
+  int partial = 0;           ///< frames that label only some extremities
+  int partial_extremities_labelled = 0;  ///< extremities with a truth labelled in partial frames
+  int partial_extremities_right = 0;     ///< those within tolerance
   std::map<std::string, int> aborted_by_reason;
   std::map<std::string, PartStats> parts;
   double matchingRate() const { return frames ? static_cast<double>(matched) / frames : 0.0; }

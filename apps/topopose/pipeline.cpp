@@ -19,6 +19,7 @@
 #include <chrono>
 #include <filesystem>
 #include <functional>
+#include <limits>
 #include <mutex>
 #include <sstream>
 
@@ -29,6 +30,11 @@ namespace topopose::app {
 namespace {
 
 using Clock = std::chrono::steady_clock;
+
+// Defaults, chosen by measurement (docs/ALGORITHMS.md section 7, bench/accuracy).
+const std::vector<int> kSilhouetteClosings{0, 1, 2};
+constexpr double kMinConfidence = 0.0;
+constexpr double kThicknessWeight = 0.0;
 
 double msSince(Clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
@@ -86,7 +92,10 @@ struct Pipeline::Impl {
   ModelTree model;
   Eigen::Vector3d up = Eigen::Vector3d::UnitZ();
   std::vector<int> frames;
-  int closing = 1;
+  std::vector<int> closings{1};  ///< the hypotheses' closing radii
+  int default_closing = 1;       ///< whose abort is reported when every hypothesis aborts
+  double min_confidence = 0.0;
+  double thickness_weight = 0.0;
   double thickness = 0.3;
   std::unique_ptr<Pool<hull::VisualHullSource>> visual;
   std::unique_ptr<Pool<hull::DepthHullSource>> depth;
@@ -143,8 +152,9 @@ Pipeline::Pipeline(const PipelineInput& input, const PipelineOptions& options)
     const Rig rig = io::readRig(input.rig);
     m.up = rig.up;
     m.frames = io::rigFrames(rig);
-    // Silhouette hulls get small handles where limbs touch: close them.
-    m.closing = options.closing >= 0 ? options.closing : 1;
+    // Silhouette hulls get small handles where limbs touch: close them, at
+    // several radii (hypotheses).
+    m.closings = options.closing >= 0 ? std::vector<int>{options.closing} : kSilhouetteClosings;
     const int grid = options.grid;
     m.visual = std::make_unique<Pool<hull::VisualHullSource>>([rig, grid] {
       auto s = std::make_unique<hull::VisualHullSource>();
@@ -156,7 +166,7 @@ Pipeline::Pipeline(const PipelineInput& input, const PipelineOptions& options)
     const DepthRig rig = io::readDepthRig(input.depth_rig);
     m.up = rig.up;
     m.frames = io::depthRigFrames(rig);
-    m.closing = options.closing >= 0 ? options.closing : 1;
+    m.closings = options.closing >= 0 ? std::vector<int>{options.closing} : kSilhouetteClosings;
     const int grid = options.grid;
     const double thickness = m.thickness;
     m.depth = std::make_unique<Pool<hull::DepthHullSource>>([rig, grid, thickness] {
@@ -168,8 +178,14 @@ Pipeline::Pipeline(const PipelineInput& input, const PipelineOptions& options)
     });
   } else {
     for (std::size_t i = 0; i < input.clouds.size(); ++i) m.frames.push_back(static_cast<int>(i));
-    m.closing = options.closing >= 0 ? options.closing : 0;  // the voxelizer closes its own gaps
+    m.closings = {options.closing >= 0 ? options.closing : 0};  // the voxelizer closes its own gaps
   }
+  m.default_closing = m.closings.size() > 1 ? 1 : m.closings.front();
+  if (options.pick != "closing" && options.pick != "distance" && options.pick != "confidence")
+    throw InputError("--pick: expected closing, distance or confidence, got \"" + options.pick + "\"");
+  m.min_confidence = options.min_confidence >= 0 ? options.min_confidence : kMinConfidence;
+  m.thickness_weight = options.thickness_weight >= 0 ? options.thickness_weight : kThicknessWeight;
+  if (m.min_confidence > 1) throw InputError("--min-confidence: expected a number in [0, 1]");
   if (options.up) {
     if (!(options.up->norm() > 0)) throw InputError("--up: expected a non-zero direction");
     m.up = options.up->normalized();
@@ -181,6 +197,13 @@ Pipeline::~Pipeline() = default;
 std::vector<int> Pipeline::frames() const { return impl_->frames; }
 const ModelTree& Pipeline::model() const { return impl_->model; }
 const Eigen::Vector3d& Pipeline::up() const { return impl_->up; }
+
+namespace {
+
+// Matched beats partial beats aborted.
+int statusRank(const FrameResult& r) { return r.matched ? 0 : r.partial ? 1 : 2; }
+
+}  // namespace
 
 FrameResult Pipeline::process(int frame, FrameStages* stages) const {
   Impl& m = *impl_;
@@ -196,91 +219,171 @@ FrameResult Pipeline::process(int frame, FrameStages* stages) const {
 
   // 1. Hull.
   auto t0 = Clock::now();
-  VoxelGrid hull;
+  VoxelGrid raw;
   try {
-    hull = m.computeHull(frame);
+    raw = m.computeHull(frame);
   } catch (const InputError& e) {
     r.abort(AbortReason::InputError, e.what());
     return finish();
   }
-  r.grid = GridInfo{hull.dims(), hull.voxelSize(), hull.origin()};
-  hull::PostprocessOptions post;
-  post.closing = m.closing;
-  post.incomplete = !m.model.complete;
-  const hull::HullReport report = hull::postprocessHull(hull, post);
+  r.grid = GridInfo{raw.dims(), raw.voxelSize(), raw.origin()};
   r.timings_ms["hull"] = msSince(t0);
-  if (report.empty) {
-    r.abort(AbortReason::EmptyHull, "the hull is empty: no voxel is inside every silhouette");
-    return finish();
-  }
-  if (m.model.complete && report.touches_border) {
-    r.abort(AbortReason::HullTouchesBorder,
-            "the hull touches the border of the acquisition volume, but the model '" +
-                m.model.name + "' is complete (no limb may leave the volume)");
-    return finish();
-  }
 
-  // 2. Thinning.
-  t0 = Clock::now();
-  thinning::ThinningOptions thin;
-  thin.anchors = report.anchors;
-  thin.persistence = m.options.persistence;
-  thin.selection = thinning::SelectionRule::MaxDistance;
-  const VoxelGrid skeleton = thinning::skeletonize(hull, thin);
-  r.timings_ms["thinning"] = msSince(t0);
-
-  // 3. Data tree: where cycles were cut, the other ways to cut them too (the
-  // model picks, below).
-  t0 = Clock::now();
-  graph::TreeOptions tree_options;
-  tree_options.hull = &hull;
-  tree_options.anchors = report.anchors;
-  tree_options.on_cycle = m.options.abort_on_cycle ? graph::CyclePolicy::Abort : graph::CyclePolicy::Break;
-  std::vector<SkeletonTree> trees = graph::buildTreeAlternatives(skeleton, tree_options);
-  r.timings_ms["graph"] = msSince(t0);
-
-  if (stages) {
-    stages->hull = hull;
-    stages->skeleton = skeleton;
-  }
-  if (trees.front().has_cycle) {
-    r.tree = trees.front();
-    r.abort(AbortReason::SkeletonHasCycle,
-            "the skeleton has a cycle (the hull has a tunnel); run without --on-cycle abort to "
-            "break cycles at their thinnest point");
-    return finish();
-  }
-
-  // 4. Matching: the best-matching tree (matched first, then the least
-  // distance; ties: the default cut, which comes first).
-  t0 = Clock::now();
   matching::TreeMatchingRegistration reg;
   reg.setModel(m.model);
-  reg.setThreshold(m.options.threshold);
-  reg.setUpDirection(m.up);
-  FrameResult best;
-  std::size_t best_i = 0;
-  for (std::size_t i = 0; i < trees.size(); ++i) {
-    reg.setInputTree(trees[i]);
-    FrameResult matched = r;
-    reg.align(matched);
-    const bool better = i == 0 || (matched.matched && !best.matched) ||
-                        (matched.matched == best.matched && matched.distance && best.distance &&
-                         *matched.distance < *best.distance);
-    if (better) {
-      best = std::move(matched);
-      best_i = i;
+  matching::MatchingParameters params = reg.getParameters();
+  params.threshold = m.options.threshold;
+  params.up = m.up;
+  params.min_confidence = m.min_confidence;
+  params.thickness_weight = m.thickness_weight;
+  params.confidence = false;  // for the winner only, below
+  reg.setParameters(params);
+
+  // 2. Hypotheses: every closing, every way of cutting the loops that remain.
+  struct Hypothesis {
+    FrameResult result;
+    int closing = 0;
+    std::size_t hull = 0;  // index into hulls
+  };
+  std::vector<Hypothesis> hyps;
+  std::vector<std::pair<VoxelGrid, VoxelGrid>> hulls;  // (hull, skeleton) per closing
+  std::vector<std::vector<SkeletonTree>> trees_of;
+  std::optional<FrameResult> first_abort;  // of the default closing, when every one aborts
+  double t_hull = 0, t_thin = 0, t_graph = 0, t_match = 0;
+  for (const int closing : m.closings) {
+    t0 = Clock::now();
+    VoxelGrid hull = raw;
+    hull::PostprocessOptions post;
+    post.closing = closing;
+    post.incomplete = !m.model.complete;
+    const hull::HullReport report = hull::postprocessHull(hull, post);
+    t_hull += msSince(t0);
+    FrameResult base = r;
+    auto abortHypothesis = [&](AbortReason why, const std::string& text) {
+      base.abort(why, text);
+      base.hypotheses.push_back({"closing " + std::to_string(closing), "aborted", std::nullopt});
+      if (!first_abort || closing == m.default_closing) first_abort = base;
+    };
+    if (report.empty) {
+      abortHypothesis(AbortReason::EmptyHull, "the hull is empty: no voxel is inside every silhouette");
+      continue;
+    }
+    if (m.model.complete && report.touches_border) {
+      abortHypothesis(AbortReason::HullTouchesBorder,
+                      "the hull touches the border of the acquisition volume, but the model '" +
+                          m.model.name + "' is complete (no limb may leave the volume)");
+      continue;
+    }
+    t0 = Clock::now();
+    thinning::ThinningOptions thin;
+    thin.anchors = report.anchors;
+    thin.persistence = m.options.persistence;
+    thin.selection = thinning::SelectionRule::MaxDistance;
+    VoxelGrid skeleton = thinning::skeletonize(hull, thin);
+    t_thin += msSince(t0);
+    t0 = Clock::now();
+    graph::TreeOptions tree_options;
+    tree_options.hull = &hull;
+    tree_options.anchors = report.anchors;
+    tree_options.on_cycle =
+        m.options.abort_on_cycle ? graph::CyclePolicy::Abort : graph::CyclePolicy::Break;
+    std::vector<SkeletonTree> trees = graph::buildTreeAlternatives(skeleton, tree_options);
+    t_graph += msSince(t0);
+    if (trees.front().has_cycle) {
+      base.tree = trees.front();
+      abortHypothesis(AbortReason::SkeletonHasCycle,
+                      "the skeleton has a cycle (the hull has a tunnel); run without --on-cycle "
+                      "abort to break cycles at their thinnest point");
+      continue;
+    }
+    t0 = Clock::now();
+    for (std::size_t i = 0; i < trees.size(); ++i) {
+      reg.setInputTree(trees[i]);
+      Hypothesis h;
+      h.result = r;
+      reg.align(h.result);
+      h.result.cycles_broken = trees[i].cycles_broken;
+      h.closing = closing;
+      h.hull = hulls.size();
+      hyps.push_back(std::move(h));
+    }
+    t_match += msSince(t0);
+    hulls.emplace_back(std::move(hull), std::move(skeleton));
+    trees_of.push_back(std::move(trees));
+  }
+  r.timings_ms["hull"] += t_hull;
+  r.timings_ms["thinning"] = t_thin;
+  r.timings_ms["graph"] = t_graph;
+
+  if (hyps.empty()) {
+    FrameResult out = first_abort ? *first_abort : r;
+    out.timings_ms = r.timings_ms;
+    out.timings_ms["matching"] = 0.0;
+    r = std::move(out);
+    return finish();
+  }
+
+  // 3. The winner (ties: the earlier hypothesis, i.e. the smaller closing and
+  // the default cut).
+  auto better = [&](const Hypothesis& a, const Hypothesis& b) {
+    const int ra = statusRank(a.result), rb = statusRank(b.result);
+    if (ra != rb) return ra < rb;
+    const double da = a.result.distance.value_or(std::numeric_limits<double>::infinity());
+    const double db = b.result.distance.value_or(std::numeric_limits<double>::infinity());
+    if (m.options.pick == "closing" && a.closing != b.closing) return a.closing < b.closing;
+    return da < db;
+  };
+  std::size_t best = 0;
+  for (std::size_t i = 1; i < hyps.size(); ++i)
+    if (better(hyps[i], hyps[best])) best = i;
+  if (m.options.pick == "confidence") {
+    // Among the hypotheses of the best status: the most confident.
+    double best_c = -1;
+    for (std::size_t i = 0; i < hyps.size(); ++i) {
+      if (statusRank(hyps[i].result) != statusRank(hyps[best].result)) continue;
+      FrameResult c = r;
+      matching::MatchingParameters pc = params;
+      pc.confidence = true;
+      pc.min_confidence = 0.0;
+      reg.setParameters(pc);
+      reg.setInputTree(*hyps[i].result.tree);
+      reg.align(c);
+      const double ci = c.confidence.value_or(0.0);
+      if (ci > best_c + 1e-12) {
+        best_c = ci;
+        best = i;
+      }
     }
   }
-  SkeletonTree& tree = trees[best_i];
-  r.cycles_broken = tree.cycles_broken;
-  r.matched = best.matched;
-  r.reason = best.reason;
-  r.message = best.message;
-  r.distance = best.distance;
-  r.parts = best.parts;
-  r.tree = std::move(tree);
-  r.timings_ms["matching"] = msSince(t0);
+
+  // 4. The winner again, with its confidence.
+  t0 = Clock::now();
+  Hypothesis& win = hyps[best];
+  SkeletonTree tree = *win.result.tree;
+  params.confidence = true;
+  reg.setParameters(params);
+  reg.setInputTree(tree);
+  FrameResult out = r;
+  reg.align(out);
+  out.cycles_broken = tree.cycles_broken;
+  t_match += msSince(t0);
+  for (std::size_t i = 0; i < hyps.size(); ++i) {
+    const FrameResult& h = hyps[i].result;
+    std::string name = "closing " + std::to_string(hyps[i].closing);
+    if (trees_of[hyps[i].hull].size() > 1) {
+      std::size_t k = 0;
+      for (std::size_t j = 0; j < i; ++j) k += hyps[j].hull == hyps[i].hull;
+      name += ", cut " + std::to_string(k);
+    }
+    out.hypotheses.push_back({name, h.status(), h.distance});
+  }
+  out.hypothesis = static_cast<int>(best);
+  if (stages) {
+    stages->hull = hulls[win.hull].first;
+    stages->skeleton = hulls[win.hull].second;
+  }
+  out.timings_ms["matching"] = t_match;
+  r = std::move(out);
   return finish();
 }
 

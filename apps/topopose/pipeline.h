@@ -26,7 +26,15 @@ struct PipelineOptions {
   int grid = 100;               ///< voxels along the longest side of the volume
   double threshold = 2.0;       ///< T_d: a larger alignment distance aborts the frame
   std::optional<Eigen::Vector3d> up;  ///< world up (default: the rig's, or +z for clouds)
-  int closing = -1;             ///< tunnel closing radius in voxels (-1: the input's default)
+  /** \brief Tunnel closing radius in voxels (-1: the input's hypotheses,
+   * closings 0, 1 and 2 for silhouette and depth hulls, 0 for clouds). */
+  int closing = -1;
+  /** \brief How the winner among the hypotheses is chosen: "closing" (the
+   * default: the matched hypothesis of the smallest closing, then the
+   * lowest distance), "distance" (the lowest distance), "confidence". */
+  std::string pick = "closing";
+  double min_confidence = -1.0;    ///< below it a frame is ambiguous (-1: the default)
+  double thickness_weight = -1.0;  ///< lambda of the thickness term (-1: the default)
   int persistence = 0;          ///< ACK3p persistence (0: ACK3a)
   bool abort_on_cycle = false;  ///< the paper's behaviour: a cyclic skeleton aborts the frame
   std::string chirality;        ///< "left"/"right": overrides the model's

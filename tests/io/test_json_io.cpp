@@ -76,7 +76,7 @@ TEST(ResultIo, RoundTripOfAMatchedAndAnAbortedFrame) {
   r.model = "human";
   r.grid = topopose::GridInfo{{100, 100, 92}, 0.024, {-1.188, -1.188, 0.012}};
   r.timings_ms = {{"hull", 4.1}, {"total", 15.0}};
-  r.parts = {{"head", {0.01, 0.03, 1.71}, {0.0, 0.0, 1.6}, 0}};
+  r.parts = {{"head", {0.01, 0.03, 1.71}, {0.0, 0.0, 1.6}, 0, std::nullopt}};
   r.tree = sampleTree();
   r.cycles_broken = 1;
   io::writeResult(r, dir + "/12.json");

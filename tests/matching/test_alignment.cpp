@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <random>
 #include <set>
 
@@ -31,7 +32,7 @@ WeightedTree randomTree(std::mt19937& rng, int n, Weights kind) {
     while (degree[static_cast<std::size_t>(parent)] >= 5) parent = pick(rng);  // degree <= 6
     ++degree[static_cast<std::size_t>(parent)];
     ++degree[static_cast<std::size_t>(v)];
-    WeightedTree::Edge e{parent, v, 0.0, false};
+    WeightedTree::Edge e{parent, v, 0.0, false, 0.0};
     e.weight = kind == Weights::Integer ? wi(rng) : wr(rng);
     if (kind == Weights::WithInfinite && std::uniform_int_distribution<int>(0, 5)(rng) == 0)
       e.infinite = true;
@@ -106,6 +107,87 @@ TEST(HomeomorphicAlignment, EqualsBruteForceOnRandomTrees) {
     }
   }
   EXPECT_GT(checked_finite, pairs / 2);
+}
+
+// The extremity rule (model leaves on data leaves, with or without keeping
+// every model branch) and the thickness term keep the programme exact.
+TEST(HomeomorphicAlignment, EqualsBruteForceWithExtremityRuleAndThickness) {
+  std::mt19937 rng(20261217);
+#if TOPOPOSE_SANITIZED
+  const int pairs = 400;
+#else
+  const int pairs = 2400;
+#endif
+  int finite = 0, infinite = 0, inexact = 0;
+  std::uniform_real_distribution<double> thick(0.2, 2.0);
+  for (int k = 0; k < pairs; ++k) {
+    const Weights kind = static_cast<Weights>(k % 3);
+    // Models have a junction (with two vertices, "every leaf deleted" leaves
+    // a kernel vertex that is a merged pair of leaves, which the rule refuses).
+    const int n1 = std::uniform_int_distribution<int>(3, 7)(rng);
+    const int n2 = std::uniform_int_distribution<int>(1, 7)(rng);
+    WeightedTree t1 = randomTree(rng, n1, kind);
+    WeightedTree t2 = randomTree(rng, n2, kind);
+    topopose::test::BruteOptions o;
+    o.on_endings = k % 4 != 3;
+    o.keep_all = k % 2 == 0;
+    o.lambda = k % 3 == 0 ? 0.0 : 0.7;
+    for (WeightedTree* t : {&t1, &t2})
+      for (auto& e : t->edges)
+        if (k % 5 != 0 || std::uniform_int_distribution<int>(0, 1)(rng) > 0) e.thickness = thick(rng);
+    const bool normalize = kind != Weights::Integer;
+    const double brute = topopose::test::bruteForceDistance(t1, t2, normalize, o);
+    HomeomorphicAlignment ha;
+    ha.setModel(t1);
+    ha.setData(t2);
+    ha.setNormalize(normalize);
+    ha.setExtremityRule(o.on_endings, o.keep_all);
+    ha.setThicknessWeight(o.lambda);
+    Alignment a;
+    ASSERT_EQ(ha.compute(a), HomeomorphicAlignment::Status::Ok);
+    if (std::isinf(brute)) {
+      ++infinite;
+      EXPECT_TRUE(std::isinf(a.distance)) << "pair " << k;
+      continue;
+    }
+    ++finite;
+    // The programme never beats the exhaustive search. It can lose to it
+    // only with the extremity rule: when no model branch may be deleted, a
+    // split junction contracted on both sides with the branches crossing
+    // (model u-s and data v-r both contracted, s's branches going to v's
+    // and r's) is an alignment the recurrence does not enumerate.
+    ASSERT_GE(a.distance, brute - 1e-9) << "pair " << k;
+    if (a.distance > brute + 1e-9) {
+      ++inexact;
+      EXPECT_TRUE(o.keep_all) << "pair " << k << ": inexact without keep_all";
+    }
+    checkTrace(a, t1, t2);
+    if (!o.on_endings) continue;
+    // Every model leaf that is labelled sits on a data leaf.
+    std::vector<int> d1(static_cast<std::size_t>(n1)), d2(static_cast<std::size_t>(n2));
+    for (const auto& e : t1.edges) {
+      ++d1[static_cast<std::size_t>(e.a)];
+      ++d1[static_cast<std::size_t>(e.b)];
+    }
+    for (const auto& e : t2.edges) {
+      ++d2[static_cast<std::size_t>(e.a)];
+      ++d2[static_cast<std::size_t>(e.b)];
+    }
+    for (int m = 0; m < n1; ++m) {
+      if (d1[static_cast<std::size_t>(m)] != 1) continue;
+      const int d = a.model_to_data[static_cast<std::size_t>(m)];
+      if (o.keep_all) {
+        EXPECT_GE(d, 0) << "pair " << k << ": model leaf " << m << " deleted";
+      }
+      if (d >= 0) {
+        EXPECT_EQ(d2[static_cast<std::size_t>(d)], 1) << "pair " << k << ": leaf on a junction";
+      }
+    }
+  }
+  EXPECT_GT(finite, pairs / 3);
+  EXPECT_GT(infinite, pairs / 20);
+  EXPECT_LE(inexact, finite / 100) << inexact << " of " << finite << " pairs above the exhaustive search";
+  std::printf("extremity rule: %d finite pairs, %d above the exhaustive search\n", finite, inexact);
 }
 
 TEST(HomeomorphicAlignment, SelfDistanceIsZero) {

@@ -12,6 +12,7 @@ const char* toString(AbortReason reason) {
     case AbortReason::TreeTooLarge: return "tree_too_large";
     case AbortReason::DistanceAboveThreshold: return "distance_above_threshold";
     case AbortReason::ConstraintsUnsatisfiable: return "constraints_unsatisfiable";
+    case AbortReason::Ambiguous: return "ambiguous";
   }
   return "";
 }
@@ -20,7 +21,8 @@ std::optional<AbortReason> abortReasonFromString(const std::string& name) {
   for (AbortReason r :
        {AbortReason::InputError, AbortReason::EmptyHull, AbortReason::HullTouchesBorder,
         AbortReason::SkeletonHasCycle, AbortReason::TreeTooLarge,
-        AbortReason::DistanceAboveThreshold, AbortReason::ConstraintsUnsatisfiable})
+        AbortReason::DistanceAboveThreshold, AbortReason::ConstraintsUnsatisfiable,
+        AbortReason::Ambiguous})
     if (name == toString(r)) return r;
   return std::nullopt;
 }

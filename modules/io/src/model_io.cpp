@@ -120,6 +120,12 @@ ModelTree modelFromJson(const json& j, const std::string& source) {
         throw jsonError(source, where + ".length",
                         "negative length " + len.dump() + " (lengths are >= 0)");
     }
+    if (je.contains("thickness")) {
+      e.thickness = detail::number(je["thickness"], source, where + ".thickness");
+      if (!(e.thickness >= 0))
+        throw jsonError(source, where + ".thickness",
+                        "expected a relative thickness >= 0, got " + je["thickness"].dump());
+    }
     m.edges.push_back(e);
   }
   if (!m.isTree()) {
@@ -155,6 +161,13 @@ ModelTree modelFromJson(const json& j, const std::string& source) {
       } else {
         throw jsonError(source, where + ".direction",
                         "bad direction " + d.dump() + " (expected \"up\", \"down\" or [x, y, z])");
+      }
+      if (cs[i].contains("margin")) {
+        c.margin = detail::number(cs[i]["margin"], source, where + ".margin");
+        if (!(c.margin >= 0 && c.margin < 1))
+          throw jsonError(source, where + ".margin",
+                          "expected a fraction of the edge's length in [0, 1), got " +
+                              cs[i]["margin"].dump());
       }
       bool adjacent = false;
       for (const ModelEdge& e : m.edges)
@@ -230,6 +243,7 @@ json modelToJson(const ModelTree& m) {
       je["length"] = "inf";
     else
       je["length"] = e.length;
+    if (e.thickness > 0) je["thickness"] = e.thickness;
     edges.push_back(je);
   }
   j["edges"] = edges;
@@ -243,6 +257,7 @@ json modelToJson(const ModelTree& m) {
         jc["direction"] = detail::toJson(c.explicit_direction);
         break;
     }
+    if (c.margin > 0) jc["margin"] = c.margin;
     cs.push_back(jc);
   }
   j["coordinate_constraints"] = cs;
@@ -339,7 +354,7 @@ ModelTree modelFromBvh(const Bvh& bvh, const std::string& name,
         j = kids[static_cast<std::size_t>(j)].front();
         length += bvh.joints[static_cast<std::size_t>(j)].offset.norm();
       }
-      m.edges.push_back({part, part_of_joint.at(j), length, false});
+      m.edges.push_back({part, part_of_joint.at(j), length, false, 0.0});
     }
   }
   // Left/right pairs by name: "LeftHand"/"RightHand", "hand_l"/"hand_r", ...

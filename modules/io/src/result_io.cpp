@@ -13,9 +13,12 @@ using json = nlohmann::ordered_json;
 json resultToJson(const FrameResult& r) {
   json j;
   j["frame"] = r.frame;
-  j["status"] = r.matched ? "matched" : "aborted";
-  j["reason"] = r.matched || r.reason == AbortReason::None ? json(nullptr) : json(toString(r.reason));
+  j["status"] = r.status();
+  j["reason"] = r.matched || r.partial || r.reason == AbortReason::None ? json(nullptr)
+                                                                        : json(toString(r.reason));
   j["message"] = r.message;
+  if (r.partial) j["missing"] = r.missing;
+  j["confidence"] = r.confidence ? json(*r.confidence) : json(nullptr);
   j["distance"] = r.distance ? json(*r.distance) : json(nullptr);
   j["threshold"] = r.threshold;
   j["model"] = r.model;
@@ -35,10 +38,19 @@ json resultToJson(const FrameResult& r) {
                {"position", detail::toJson(p.position)},
                {"skeleton_position", detail::toJson(p.skeleton_position)}};
     if (p.vertex >= 0) jp["vertex"] = p.vertex;
+    if (p.confidence) jp["confidence"] = *p.confidence;
     parts.push_back(jp);
   }
   j["parts"] = parts;
   j["cycles_broken"] = r.cycles_broken;
+  if (!r.hypotheses.empty()) {
+    json hs = json::array();
+    for (const HypothesisInfo& h : r.hypotheses)
+      hs.push_back({{"name", h.name},
+                    {"status", h.status},
+                    {"distance", h.distance ? json(*h.distance) : json(nullptr)}});
+    j["hypotheses"] = {{"tried", r.hypotheses.size()}, {"chosen", r.hypothesis}, {"list", hs}};
+  }
   j["tree"] = r.tree ? treeToJson(*r.tree) : json(nullptr);
   return j;
 }
@@ -49,9 +61,21 @@ FrameResult resultFromJson(const json& j, const std::string& source) {
   if (!frame.is_number_integer()) throw jsonError(source, "frame", "expected an integer");
   r.frame = frame.get<int>();
   const json& status = need(j, "status", source, "");
-  if (status != "matched" && status != "aborted")
-    throw jsonError(source, "status", "expected \"matched\" or \"aborted\", got " + status.dump());
+  if (status != "matched" && status != "partial" && status != "aborted")
+    throw jsonError(source, "status",
+                    "expected \"matched\", \"partial\" or \"aborted\", got " + status.dump());
   r.matched = status == "matched";
+  r.partial = status == "partial";
+  if (j.contains("missing")) {
+    const json& missing = j["missing"];
+    if (!missing.is_array()) throw jsonError(source, "missing", "expected an array of part names");
+    for (const json& m : missing) {
+      if (!m.is_string()) throw jsonError(source, "missing", "expected part names, got " + m.dump());
+      r.missing.push_back(m.get<std::string>());
+    }
+  }
+  if (j.contains("confidence") && !j["confidence"].is_null())
+    r.confidence = detail::number(j["confidence"], source, "confidence");
   if (j.contains("reason") && !j["reason"].is_null()) {
     const json& reason = j["reason"];
     const auto rr = reason.is_string() ? abortReasonFromString(reason.get<std::string>())
@@ -92,11 +116,25 @@ FrameResult resultFromJson(const json& j, const std::string& source) {
                               : p.position;
     if (parts[i].contains("vertex") && parts[i]["vertex"].is_number_integer())
       p.vertex = parts[i]["vertex"];
+    if (parts[i].contains("confidence") && !parts[i]["confidence"].is_null())
+      p.confidence = detail::number(parts[i]["confidence"], source, where + ".confidence");
     r.parts.push_back(p);
   }
   if (j.contains("cycles_broken") && j["cycles_broken"].is_number_integer())
     r.cycles_broken = j["cycles_broken"];
   if (j.contains("tree") && !j["tree"].is_null()) r.tree = treeFromJson(j["tree"], source);
+  if (j.contains("hypotheses") && j["hypotheses"].is_object()) {
+    const json& h = j["hypotheses"];
+    if (h.contains("chosen") && h["chosen"].is_number_integer()) r.hypothesis = h["chosen"];
+    if (h.contains("list") && h["list"].is_array())
+      for (const json& e : h["list"]) {
+        HypothesisInfo info;
+        if (e.contains("name") && e["name"].is_string()) info.name = e["name"];
+        if (e.contains("status") && e["status"].is_string()) info.status = e["status"];
+        if (e.contains("distance") && e["distance"].is_number()) info.distance = e["distance"].get<double>();
+        r.hypotheses.push_back(info);
+      }
+  }
   return r;
 }
 

@@ -1,6 +1,7 @@
 #include "topopose/matching/homeomorphic_alignment.h"
 
 #include <cmath>
+#include <algorithm>
 #include <functional>
 #include <numeric>
 
@@ -17,14 +18,15 @@ int lowestBit(int mask) { return __builtin_ctz(static_cast<unsigned>(mask)); }
 WeightedTree WeightedTree::fromSkeleton(const SkeletonTree& tree) {
   WeightedTree t;
   t.vertex_count = static_cast<int>(tree.vertices.size());
-  for (const TreeEdge& e : tree.edges) t.edges.push_back({e.a, e.b, e.weight, e.infinite});
+  for (const TreeEdge& e : tree.edges) t.edges.push_back({e.a, e.b, e.weight, e.infinite, e.radius});
   return t;
 }
 
 WeightedTree WeightedTree::fromModel(const ModelTree& model) {
   WeightedTree t;
   t.vertex_count = static_cast<int>(model.parts.size());
-  for (const ModelEdge& e : model.edges) t.edges.push_back({e.a, e.b, e.length, e.infinite});
+  for (const ModelEdge& e : model.edges)
+    t.edges.push_back({e.a, e.b, e.length, e.infinite, e.thickness});
   return t;
 }
 
@@ -56,8 +58,18 @@ bool WeightedTree::isTree() const {
   return true;
 }
 
+bool WeightedTree::hasThickness() const {
+  bool any = false;
+  for (const Edge& e : edges) {
+    if (e.infinite) continue;
+    if (!(e.thickness > 0)) return false;
+    any = true;
+  }
+  return any;
+}
+
 void HomeomorphicAlignment::Side::build(const WeightedTree& t, bool normalize,
-                                        const std::vector<int>* pins) {
+                                        const std::vector<int>* pins, double lambda) {
   n = t.vertex_count;
   const auto N = static_cast<std::size_t>(n);
   adj.assign(N, {});
@@ -65,13 +77,23 @@ void HomeomorphicAlignment::Side::build(const WeightedTree& t, bool normalize,
   for (const auto& e : t.edges)
     if (!e.infinite) total += e.weight;
   const double scale = normalize && total > 0 ? 1.0 / total : 1.0;
+  // The second attribute: length x thickness, scaled to sum to 1 over the
+  // finite edges, times lambda (0 when the term is off).
+  double volume = 0.0;
+  for (const auto& e : t.edges)
+    if (!e.infinite) volume += e.weight * e.thickness;
+  const double tscale = lambda > 0 && volume > 0 ? lambda / volume : 0.0;
   w.clear();
+  tau.clear();
   for (std::size_t k = 0; k < t.edges.size(); ++k) {
     const auto& e = t.edges[k];
-    w.push_back(e.infinite ? kInf : e.weight * scale);
+    tau.push_back(e.infinite ? 0.0 : e.weight * e.thickness * tscale);
+    w.push_back(e.infinite ? kInf : e.weight * scale + tau.back());
     adj[static_cast<std::size_t>(e.a)].push_back({e.b, static_cast<int>(k)});
     adj[static_cast<std::size_t>(e.b)].push_back({e.a, static_cast<int>(k)});
   }
+  leaf.assign(N, 0);
+  for (std::size_t x = 0; x < N; ++x) leaf[x] = adj[x].size() == 1;
   nbr_index.assign(N * N, -1);
   for (int x = 0; x < n; ++x)
     for (std::size_t i = 0; i < adj[static_cast<std::size_t>(x)].size(); ++i)
@@ -81,6 +103,7 @@ void HomeomorphicAlignment::Side::build(const WeightedTree& t, bool normalize,
   next.assign(N * N, -1);
   path.assign(N * N, 0.0);
   path_inf.assign(N * N, 0);
+  tpath.assign(N * N, 0.0);
   std::vector<int> stack;
   for (int y = 0; y < n; ++y) {
     next[static_cast<std::size_t>(y * n + y)] = y;
@@ -93,9 +116,12 @@ void HomeomorphicAlignment::Side::build(const WeightedTree& t, bool normalize,
         next[static_cast<std::size_t>(z * n + y)] = x;
         const double we = w[static_cast<std::size_t>(e)];
         path[static_cast<std::size_t>(z * n + y)] =
-            path[static_cast<std::size_t>(x * n + y)] + (std::isinf(we) ? 0.0 : we);
+            path[static_cast<std::size_t>(x * n + y)] +
+            (std::isinf(we) ? 0.0 : we - tau[static_cast<std::size_t>(e)]);
         path_inf[static_cast<std::size_t>(z * n + y)] =
             path_inf[static_cast<std::size_t>(x * n + y)] || std::isinf(we);
+        tpath[static_cast<std::size_t>(z * n + y)] =
+            tpath[static_cast<std::size_t>(x * n + y)] + tau[static_cast<std::size_t>(e)];
         stack.push_back(z);
       }
     }
@@ -136,7 +162,7 @@ double HomeomorphicAlignment::Side::diff(int x, int y, const Side& o, int b, int
   const auto k1 = static_cast<std::size_t>(x * n + y);
   const auto k2 = static_cast<std::size_t>(b * o.n + d);
   if (path_inf[k1] != o.path_inf[k2]) return kInf;
-  return std::abs(path[k1] - o.path[k2]);
+  return std::abs(path[k1] - o.path[k2]) + std::abs(tpath[k1] - o.tpath[k2]);
 }
 
 bool HomeomorphicAlignment::pinOk(int m, int d) const {
@@ -145,7 +171,18 @@ bool HomeomorphicAlignment::pinOk(int m, int d) const {
   return p < 0 || p == d;
 }
 
+bool HomeomorphicAlignment::pairOk(int m, int d) const {
+  if (!pinOk(m, d)) return false;
+  if (on_endings_ && m_.isLeaf(m) && !d_.isLeaf(d)) return false;
+  if (static_cast<std::size_t>(m) < forbidden_.size()) {
+    const auto& f = forbidden_[static_cast<std::size_t>(m)];
+    if (std::find(f.begin(), f.end(), d) != f.end()) return false;
+  }
+  return true;
+}
+
 double HomeomorphicAlignment::del1(int a, int c) const {
+  if (keep_all_) return kInf;  // every model branch holds an extremity
   const int cp = m_.nx(c, a);
   const int i = m_.ix(cp, c);
   if (!pins_.empty() &&
@@ -206,7 +243,10 @@ double HomeomorphicAlignment::fd(int u, int S, int v, int R) {
   }
   // 3: contract the model edge u-s0; the data branches R' go with s0's children.
   const double wus = m_.we(u, i0);
-  if (std::isfinite(wus) && pinOk(s0, v)) {
+  // A contracted leaf edge would put an extremity on a junction.
+  // A coordinate constraint on the edge fails on a zero-length path.
+  if (std::isfinite(wus) && pairOk(s0, v) && !(on_endings_ && (m_.isLeaf(u) || m_.isLeaf(s0))) &&
+      (!filter_ || filter_(u, s0, v, v))) {
     const int chs = m_.full(s0) & ~(1 << m_.ix(s0, u));
     for (int Rp = R;; Rp = (Rp - 1) & R) {
       const double first = wus + fd(s0, chs, v, Rp);
@@ -215,7 +255,7 @@ double HomeomorphicAlignment::fd(int u, int S, int v, int R) {
     }
   }
   // 4: contract a data edge v-r; the model branches S' (with s0) go with r's children.
-  for (int m = R; m; m &= m - 1) {
+  for (int m = on_endings_ && m_.isLeaf(u) ? 0 : R; m; m &= m - 1) {
     const int j = lowestBit(m);
     const double wvr = d_.we(v, j);
     if (!std::isfinite(wvr)) continue;
@@ -253,7 +293,7 @@ double HomeomorphicAlignment::td(int a, int c, int b, int d) {
   double best = del1(a, c) + del2(b, d);
   std::uint32_t choice = 0;
   // 1: c and d matched.
-  if (pinOk(c, d) && (!filter_ || filter_(a, c, b, d))) {
+  if (pairOk(c, d) && (!filter_ || filter_(a, c, b, d))) {
     const double diff = m_.diff(a, c, d_, b, d);
     if (diff < best) {
       const double cost = diff + fd(c, ch1, d, ch2);
@@ -319,8 +359,10 @@ HomeomorphicAlignment::Status HomeomorphicAlignment::compute(Alignment& out) {
     return Status::TooLarge;
   }
   if (!pins_.empty()) pins_.resize(static_cast<std::size_t>(model_.vertex_count), -1);
-  m_.build(model_, normalize_, pins_.empty() ? nullptr : &pins_);
-  d_.build(data_, normalize_, nullptr);
+  const double lambda =
+      thickness_weight_ > 0 && model_.hasThickness() && data_.hasThickness() ? thickness_weight_ : 0.0;
+  m_.build(model_, normalize_, pins_.empty() ? nullptr : &pins_, lambda);
+  d_.build(data_, normalize_, nullptr, lambda);
   const std::size_t cells = static_cast<std::size_t>(m_.mask_total) *
                             static_cast<std::size_t>(d_.mask_total);
   fd_val_.assign(cells, std::numeric_limits<double>::quiet_NaN());
@@ -344,7 +386,7 @@ HomeomorphicAlignment::Status HomeomorphicAlignment::compute(Alignment& out) {
   int bp = -1, bq = -1;
   for (int p = 0; p < m_.n; ++p)
     for (int q = 0; q < d_.n; ++q) {
-      if (!pinOk(p, q)) continue;
+      if (!pairOk(p, q)) continue;
       const double c = fd(p, m_.full(p), q, d_.full(q));
       if (c < best || bp < 0) {
         best = c;

@@ -80,21 +80,40 @@ Eigen::Vector3d TreeMatchingRegistration::tipOf(int d) const {
   return v.tip ? *v.tip : v.position;
 }
 
-HomeomorphicAlignment::Status TreeMatchingRegistration::run(const std::vector<int>& pins,
-                                                            bool constrained, Alignment& out,
-                                                            std::string& why) const {
+HomeomorphicAlignment::Status TreeMatchingRegistration::run(
+    const std::vector<int>& pins, bool constrained, Alignment& out, std::string& why,
+    const std::vector<std::vector<int>>& forbidden) const {
   HomeomorphicAlignment ha;
   ha.setModel(WeightedTree::fromModel(model_));
   ha.setData(WeightedTree::fromSkeleton(tree_));
   ha.setLimits(params_.limits);
   ha.setPins(pins);
+  ha.setForbidden(forbidden);
+  ha.setExtremityRule(params_.extremities_on_endings, params_.extremities_on_endings && keep_all_);
+  ha.setThicknessWeight(params_.thickness_weight);
   if (constrained && !model_.coordinate_constraints.empty()) {
     // For every ordered model pair (a, c): the constraints whose two parts lie
-    // on the path a..c, with the sign of their order along it.
+    // on the path a..c, with the sign of their order along it and the
+    // displacement (world units) they need: margin x the edge's share of the
+    // model's length x the data tree's length.
     const int n = static_cast<int>(model_.parts.size());
     const auto parent = pathParents(model_);
-    auto at = std::make_shared<std::vector<std::vector<std::pair<double, Eigen::Vector3d>>>>(
-        static_cast<std::size_t>(n * n));
+    double model_total = 0.0, data_total = 0.0;
+    for (const ModelEdge& e : model_.edges)
+      if (!e.infinite) model_total += e.length;
+    for (const TreeEdge& e : tree_.edges)
+      if (!e.infinite) data_total += e.weight;
+    auto edgeLength = [&](int p, int q) {
+      for (const ModelEdge& e : model_.edges)
+        if ((e.a == p && e.b == q) || (e.a == q && e.b == p)) return e.infinite ? 0.0 : e.length;
+      return 0.0;
+    };
+    struct Need {
+      double sign;
+      Eigen::Vector3d dir;
+      double min;
+    };
+    auto at = std::make_shared<std::vector<std::vector<Need>>>(static_cast<std::size_t>(n * n));
     for (int a = 0; a < n; ++a)
       for (int c = 0; c < n; ++c) {
         if (a == c) continue;
@@ -108,15 +127,18 @@ HomeomorphicAlignment::Status TreeMatchingRegistration::run(const std::vector<in
           const int op = order[static_cast<std::size_t>(cc.part)];
           const int oq = order[static_cast<std::size_t>(cc.of)];
           if (op < 0 || oq < 0) continue;
+          const double share = model_total > 0 ? edgeLength(cc.part, cc.of) / model_total : 0.0;
           (*at)[static_cast<std::size_t>(a * n + c)].push_back(
-              {oq < op ? 1.0 : -1.0, cc.resolve(params_.up)});
+              {oq < op ? 1.0 : -1.0, cc.resolve(params_.up).normalized(),
+               cc.margin * share * data_total});
         }
       }
     std::vector<Eigen::Vector3d> pos;
     for (const TreeVertex& v : tree_.vertices) pos.push_back(v.position);
     ha.setPairFilter([at, pos, n](int a, int c, int b, int d) {
-      for (const auto& [sign, dir] : (*at)[static_cast<std::size_t>(a * n + c)])
-        if (sign * (pos[static_cast<std::size_t>(d)] - pos[static_cast<std::size_t>(b)]).dot(dir) <= 0)
+      for (const Need& need : (*at)[static_cast<std::size_t>(a * n + c)])
+        if (need.sign * (pos[static_cast<std::size_t>(d)] - pos[static_cast<std::size_t>(b)]).dot(need.dir) <=
+            need.min)
           return false;
       return true;
     });
@@ -383,6 +405,10 @@ bool TreeMatchingRegistration::align(FrameResult& result) {
   result.message.clear();
   alignment_ = Alignment{};
   between_ = BetweenReport{};
+  keep_all_ = true;
+  result.partial = false;
+  result.missing.clear();
+  result.confidence.reset();
   const std::string problem = model_.check();
   if (!problem.empty()) throw InputError("model \"" + model_.name + "\": " + problem);
   if (tree_.vertices.empty()) {
@@ -408,7 +434,16 @@ bool TreeMatchingRegistration::align(FrameResult& result) {
     result.abort(AbortReason::InputError, why);
     return false;
   }
+  if (!std::isfinite(a.distance) && params_.extremities_on_endings && params_.allow_partial) {
+    // No alignment keeps every extremity: the best one that keeps some.
+    keep_all_ = false;
+    Alignment p;
+    if (run({}, params_.coordinate_constraints, p, why) == HomeomorphicAlignment::Status::Ok &&
+        std::isfinite(p.distance))
+      a = std::move(p);
+  }
   if (!std::isfinite(a.distance)) {
+    keep_all_ = false;
     Alignment free;
     std::string w2;
     if (params_.coordinate_constraints && !model_.coordinate_constraints.empty() &&
@@ -436,13 +471,82 @@ bool TreeMatchingRegistration::align(FrameResult& result) {
   settleSymmetric();
   result.distance = alignment_.distance;
   fillParts(result);
-  result.matched = true;
+  const auto deg = model_.degrees();
+  for (std::size_t m = 0; m < model_.parts.size(); ++m)
+    if (deg[m] == 1 && alignment_.model_to_data[m] < 0) result.missing.push_back(model_.parts[m]);
+  std::string msg;
+  if (result.missing.empty()) {
+    result.matched = true;
+    msg = "matched: distance " + fmt(alignment_.distance) + " <= threshold " + fmt(params_.threshold);
+  } else {
+    result.partial = true;
+    int endings = 0, extremities = 0;
+    for (std::size_t v = 0; v < tree_.vertices.size(); ++v)
+      endings += tree_.vertices[v].kind == VertexKind::Ending;
+    for (int d : deg) extremities += d == 1;
+    std::string names;
+    for (const std::string& n : result.missing) names += (names.empty() ? "" : ", ") + n;
+    msg = "partial: " + names + " not found: ";
+    if (endings < extremities)
+      msg += "the data tree has " + std::to_string(endings) + " endings for the model's " +
+             std::to_string(extremities) +
+             " extremities (a limb lying along the body or against another one merges into it)";
+    else
+      msg += "no alignment puts every extremity on an ending of the data tree within the "
+             "constraints";
+    msg += "; distance " + fmt(alignment_.distance);
+  }
   result.reason = AbortReason::None;
-  std::string msg = "matched: distance " + fmt(alignment_.distance) + " <= threshold " +
-                    fmt(params_.threshold);
   if (between_.changed) msg += "; order of the between-constrained parts fixed by the constraints";
   result.message = result.message.empty() ? msg : msg + "; " + result.message;
-  return true;
+  if (params_.confidence) {
+    computeConfidence(result);
+    if (result.confidence && *result.confidence < params_.min_confidence) {
+      const double c = *result.confidence;
+      result.abort(AbortReason::Ambiguous,
+                   "ambiguous: another labelling costs nearly the same (confidence " + fmt(c) +
+                       " < " + fmt(params_.min_confidence) + ", distance " +
+                       fmt(alignment_.distance) + ")");
+      result.confidence = c;
+      return false;
+    }
+  }
+  return result.matched;
+}
+
+void TreeMatchingRegistration::computeConfidence(FrameResult& result) const {
+  // The parts a part may trade places with without being "elsewhere": its
+  // symmetric group, or its between chain (whose order the chain decides).
+  const std::size_t n = model_.parts.size();
+  std::vector<std::vector<int>> peers(n);
+  for (std::size_t m = 0; m < n; ++m) peers[m] = {static_cast<int>(m)};
+  auto join = [&](const std::vector<int>& group) {
+    for (int m : group) peers[static_cast<std::size_t>(m)] = group;
+  };
+  for (const auto& g : model_.symmetric) join(g);
+  if (params_.between_constraints)
+    for (const auto& c : model_.between_constraints) join(c);
+  const auto deg = model_.degrees();
+  const double d = alignment_.distance;
+  std::optional<double> frame;
+  for (LabelledPart& part : result.parts) {
+    const int m = model_.partIndex(part.name);
+    if (m < 0 || alignment_.model_to_data[static_cast<std::size_t>(m)] < 0) continue;
+    std::vector<std::vector<int>> forbidden(n);
+    for (int p : peers[static_cast<std::size_t>(m)]) {
+      const int dp = alignment_.model_to_data[static_cast<std::size_t>(p)];
+      if (dp >= 0) forbidden[static_cast<std::size_t>(m)].push_back(dp);
+    }
+    Alignment alt;
+    std::string why;
+    double c = 1.0;
+    if (run({}, params_.coordinate_constraints, alt, why, forbidden) == HomeomorphicAlignment::Status::Ok &&
+        std::isfinite(alt.distance))
+      c = alt.distance > 0 ? std::clamp(1.0 - d / alt.distance, 0.0, 1.0) : 0.0;
+    part.confidence = c;
+    if (deg[static_cast<std::size_t>(m)] == 1) frame = frame ? std::min(*frame, c) : c;
+  }
+  result.confidence = frame;
 }
 
 }  // namespace topopose::matching

@@ -21,6 +21,10 @@ struct ModelEdge {
   int b = 0;
   double length = 0.0;    ///< relative length (normalised at match time)
   bool infinite = false;  ///< "length": "inf" (an incomplete model's open limb)
+  /** \brief Relative thickness of the limb (optional "thickness" key;
+   * 0: unknown): compared with the data edge's hull radius, both scaled to
+   * their tree's length-weighted mean (ALGORITHMS.md section 4). */
+  double thickness = 0.0;
 };
 
 /** \brief dot(pos(part) - pos(of), d) > 0, d = world up, its opposite, or explicit. */
@@ -30,6 +34,11 @@ struct CoordinateConstraint {
   int of = 0;
   Direction direction = Direction::Up;
   Eigen::Vector3d explicit_direction = Eigen::Vector3d::UnitZ();  ///< when Explicit
+  /** \brief The constraint holds only when the displacement along d exceeds
+   * margin x the expected length of the model path between the two parts
+   * (its share of the model's length times the data tree's total length):
+   * a contracted, zero-length path has no direction (optional "margin"). */
+  double margin = 0.0;
 
   /** \brief The world direction d for a given world up. */
   Eigen::Vector3d resolve(const Eigen::Vector3d& up) const {

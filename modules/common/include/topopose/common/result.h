@@ -25,7 +25,8 @@ enum class AbortReason {
   SkeletonHasCycle,
   TreeTooLarge,
   DistanceAboveThreshold,
-  ConstraintsUnsatisfiable
+  ConstraintsUnsatisfiable,
+  Ambiguous  ///< two different labellings cost nearly the same (confidence below the minimum)
 };
 
 /** \brief "input_error", "empty_hull", ... ("" for None). */
@@ -38,6 +39,17 @@ struct LabelledPart {
   Eigen::Vector3d position = Eigen::Vector3d::Zero();           ///< limb tip or junction
   Eigen::Vector3d skeleton_position = Eigen::Vector3d::Zero();  ///< the matched tree vertex
   int vertex = -1;                                              ///< id of the matched tree vertex
+  /** \brief 0..1: how much better the labelling is than the best one that
+   * puts this part elsewhere (FORMATS.md section 3); unset when not computed. */
+  std::optional<double> confidence;
+};
+
+/** \brief One alternative the pipeline aligned for a frame (a hull closing
+ * and a way of cutting the skeleton's loops) and how it fared. */
+struct HypothesisInfo {
+  std::string name;      ///< e.g. "closing 1, cut 0"
+  std::string status;    ///< "matched", "partial" or "aborted"
+  std::optional<double> distance;
 };
 
 /** \brief The grid a frame was computed on. */
@@ -49,7 +61,12 @@ struct GridInfo {
 
 struct FrameResult {
   int frame = 0;
-  bool matched = false;  ///< status "matched" / "aborted"
+  /** \brief Status "matched" (every extremity of the model labelled, each on
+   * an ending of the data tree), "partial" (partial: some labelled, the
+   * others in `missing`; reason None) or "aborted" (neither). */
+  bool matched = false;
+  bool partial = false;
+  std::vector<std::string> missing;  ///< partial: the model extremities not found
   AbortReason reason = AbortReason::None;
   std::string message;   ///< the reason, for a person
   std::optional<double> distance;
@@ -60,10 +77,19 @@ struct FrameResult {
   std::vector<LabelledPart> parts;
   std::optional<SkeletonTree> tree;
   int cycles_broken = 0;
+  /** \brief 0..1, the smallest part confidence (unset when not computed). */
+  std::optional<double> confidence;
+  std::vector<HypothesisInfo> hypotheses;  ///< what the pipeline tried (empty: one tree)
+  int hypothesis = -1;                     ///< index of the one reported
+
+  /** \brief "matched", "partial" or "aborted". */
+  const char* status() const { return matched ? "matched" : partial ? "partial" : "aborted"; }
 
   /** \brief Marks the frame aborted with a reason and a message; clears parts. */
   void abort(AbortReason r, const std::string& why) {
     matched = false;
+    partial = false;
+    missing.clear();
     reason = r;
     message = why;
     parts.clear();

@@ -43,6 +43,14 @@ struct TreeEdge {
   int b = 0;
   double weight = 0.0;    ///< length in world units (see the graph module for the rule)
   bool infinite = false;  ///< an edge to a border anchor
+  /** \brief Hull radius along the edge (distance to the background at its
+   * skeleton voxels, world units): the mean over the whole run, and the
+   * mean near each end (0: unknown, e.g. a tree read from a file without
+   * radii). It tells limbs of similar length apart (head from tail, arms
+   * from legs). */
+  double radius = 0.0;
+  double radius_a = 0.0;  ///< near vertex a
+  double radius_b = 0.0;  ///< near vertex b
 };
 
 /** \brief True when `edges` (vertex index pairs) join all of `vertex_count`

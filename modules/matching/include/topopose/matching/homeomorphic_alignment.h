@@ -22,6 +22,23 @@
  * ALGORITHMS.md without its redundant orders; the tests check equality with
  * an exhaustive search on thousands of random pairs.
  *
+ * Extremities (ALGORITHMS.md section 7): with setExtremityRule, a model
+ * leaf is matched only to a data leaf (an ending, never a junction, and
+ * never merged with one by a contraction), and with keep_all no model
+ * branch is deleted (every branch holds an extremity): an alignment that
+ * cannot keep every extremity then costs inf, and the same programme with
+ * keep_all off gives the best partial one (its deleted leaves are missing).
+ *
+ * Thickness: each edge may carry a thickness t (data: the hull radius;
+ * model: a relative thickness), and then a second weight, its length times
+ * its thickness, scaled so that each tree's finite edges sum to 1 (a share
+ * of the limb's "volume"). With weight lambda (setThicknessWeight) an edge
+ * weighs w + lambda v: deleting it costs that, and matching model path P
+ * with data path Q costs |W(P) - W(Q)| + lambda |V(P) - V(Q)|. The same
+ * programme stays exact (the cost is an L1 norm of the two weights). The
+ * term counts only when every finite edge of both trees has a thickness
+ * (lambda 0: the paper's cost).
+ *
  * Limits: the cost grows as S^2 (D 2^(3D) + S^2 D) for S vertices and
  * maximal degree D, so trees beyond AlignmentLimits are refused (status
  * TooLarge) rather than run for minutes. Defaults: data tree <= 40 vertices
@@ -49,12 +66,15 @@ struct WeightedTree {
     int b = 0;
     double weight = 0.0;
     bool infinite = false;
+    double thickness = 0.0;  ///< 0: unknown
   };
   int vertex_count = 0;
   std::vector<Edge> edges;
 
   static WeightedTree fromSkeleton(const SkeletonTree& tree);
   static WeightedTree fromModel(const ModelTree& model);
+  /** \brief Every finite edge has a thickness > 0 (and there is one). */
+  bool hasThickness() const;
   int maxDegree() const;
   bool isTree() const;
 };
@@ -111,6 +131,17 @@ class HomeomorphicAlignment {
   /** \brief Pins: model vertex i must be matched to data vertex pins[i]
    * (-1: free). A pinned vertex is never deleted nor merged through. */
   void setPins(std::vector<int> pins) { pins_ = std::move(pins); }
+  /** \brief Forbidden pairs: model vertex i is never matched (nor merged by a
+   * contraction) to the data vertices forbidden[i]. */
+  void setForbidden(std::vector<std::vector<int>> forbidden) { forbidden_ = std::move(forbidden); }
+  /** \brief Model leaves go to data leaves (on_endings); no model branch is
+   * deleted (keep_all). See the file comment. */
+  void setExtremityRule(bool on_endings, bool keep_all) {
+    on_endings_ = on_endings;
+    keep_all_ = keep_all;
+  }
+  /** \brief lambda of the thickness term (see the file comment); 0 by default. */
+  void setThicknessWeight(double lambda) { thickness_weight_ = lambda; }
 
   /** \brief Runs the programme; fills `out` (distance and trace-back) when Ok. */
   Status compute(Alignment& out);
@@ -123,7 +154,7 @@ class HomeomorphicAlignment {
   struct Side {
     int n = 0;
     std::vector<std::vector<std::pair<int, int>>> adj;  ///< (neighbour, edge)
-    std::vector<double> w;                               ///< normalised edge weights
+    std::vector<double> w;  ///< normalised edge weights (+ lambda x the thickness weight)
     std::vector<int> nbr_index;  ///< n*n: index of y in adj[x], -1 when not adjacent
     std::vector<int> next;       ///< n*n: neighbour of x on the path to y
     std::vector<double> path;    ///< n*n: finite part of the path weight
@@ -133,15 +164,19 @@ class HomeomorphicAlignment {
     std::vector<int> mask_off;   ///< offset of x's neighbour subsets in the FD table
     int mask_total = 0;
     std::vector<char> pinned_beyond;  ///< per directed slot: a pinned vertex at or beyond y
-    void build(const WeightedTree& t, bool normalize, const std::vector<int>* pins);
+    std::vector<char> leaf;           ///< degree 1
+    std::vector<double> tau;          ///< per edge: lambda x its share of length x thickness (in w too)
+    std::vector<double> tpath;        ///< n*n: sum of tau along the path
+    void build(const WeightedTree& t, bool normalize, const std::vector<int>* pins, double lambda);
+    bool isLeaf(int x) const { return leaf[static_cast<std::size_t>(x)] != 0; }
     int full(int x) const { return (1 << adj[static_cast<std::size_t>(x)].size()) - 1; }
     double br(int x, int i) const {
       return branch[static_cast<std::size_t>(slot[static_cast<std::size_t>(x)] + i)];
     }
-    /** \brief Path weight, infinite when the path has an infinite edge. */
+    /** \brief Path weight (what deleting it costs), infinite when the path has an infinite edge. */
     double P(int x, int y) const {
       const auto k = static_cast<std::size_t>(x * n + y);
-      return path_inf[k] ? std::numeric_limits<double>::infinity() : path[k];
+      return path_inf[k] ? std::numeric_limits<double>::infinity() : path[k] + tpath[k];
     }
     /** \brief Cost of matching path x..y here with path b..d of `o`. */
     double diff(int x, int y, const Side& o, int b, int d) const;
@@ -162,6 +197,8 @@ class HomeomorphicAlignment {
   double sumDel1(int u, int S) const;
   double sumDel2(int v, int R) const;
   bool pinOk(int m, int d) const;
+  /** \brief May model vertex m be matched (or contracted onto) data vertex d? */
+  bool pairOk(int m, int d) const;
   std::size_t fdIndex(int u, int S, int v, int R) const {
     return static_cast<std::size_t>(m_.mask_off[static_cast<std::size_t>(u)] + S) *
                static_cast<std::size_t>(d_.mask_total) +
@@ -185,6 +222,10 @@ class HomeomorphicAlignment {
   AlignmentLimits limits_;
   PairFilter filter_;
   std::vector<int> pins_;
+  std::vector<std::vector<int>> forbidden_;
+  bool on_endings_ = false;
+  bool keep_all_ = false;
+  double thickness_weight_ = 0.0;
   std::string message_;
 
   Side m_, d_;

@@ -6,7 +6,11 @@
  * What align() does, in order:
  *  1. the optimal homeomorphic alignment of the model with the data tree, a
  *     model edge (part, of) of a coordinate constraint being matched only to
- *     a data path whose end positions satisfy it;
+ *     a data path whose end positions satisfy it with the constraint's
+ *     margin (never to a contracted, zero-length one), every model
+ *     extremity (leaf) on a data ending and none deleted; when no such
+ *     alignment exists, the best one that labels some extremities (still
+ *     each on an ending) makes the frame `partial`, the others `missing`;
  *  2. the threshold: distance > T_d aborts (`distance_above_threshold`);
  *  3. between constraints: the parts of each chain are assigned to the data
  *     branches they were matched to in every order; an order is kept when
@@ -25,7 +29,12 @@
  *     the parts are listed, by increasing data vertex id, whenever that
  *     costs no more than the alignment found (a deterministic rule; the
  *     evaluation compares a symmetric group as a set);
- *  5. parts: every model part matched (or merged by a contraction) to a
+ *  5. confidence: for each labelled part, the best alignment that puts it
+ *     on none of the data vertices its symmetric group holds (a left/right
+ *     swap is not a different labelling); confidence = 1 - d / d_alt (1 when
+ *     there is no alternative). The frame's is the smallest over the
+ *     extremities; below `min_confidence` the frame aborts (`ambiguous`);
+ *  6. parts: every model part matched (or merged by a contraction) to a
  *     data vertex is reported at the limb tip for an extremity with a tip,
  *     else at the vertex; a part inside a merged path (degree 2 in the
  *     model) is placed along the data path at the same fraction of length.
@@ -70,6 +79,15 @@ struct MatchingParameters {
   double between_tolerance = 0.3;  ///< extra normalised cost a constrained order may have
   double base_fraction = 0.2;      ///< where a branch "leaves the palm", along its first edge
   double palm_side_min = 0.1;      ///< bend of the fingers off the hand axis / their length below which the palm side is unknown
+  /** \brief Model extremities only on data endings, none deleted (false:
+   * the paper's alignment, which may put a hand on a junction). */
+  bool extremities_on_endings = true;
+  /** \brief When no alignment keeps every extremity, report the best one
+   * that keeps some as `partial` (false: abort). */
+  bool allow_partial = true;
+  double thickness_weight = 0.0;  ///< lambda of the thickness term (0: the paper's cost)
+  bool confidence = true;         ///< compute the confidences (one more alignment per part)
+  double min_confidence = 0.0;    ///< a frame less confident aborts as `ambiguous`
   AlignmentLimits limits;
 };
 
@@ -121,9 +139,11 @@ class TreeMatchingRegistration {
   static BranchStart branchStart(const SkeletonTree& tree, int vertex);
 
  private:
-  /** \brief The DP with the constraint filter and optional pins. */
+  /** \brief The DP with the constraint filter, optional pins and forbidden pairs. */
   HomeomorphicAlignment::Status run(const std::vector<int>& pins, bool constrained,
-                                    Alignment& out, std::string& why) const;
+                                    Alignment& out, std::string& why,
+                                    const std::vector<std::vector<int>>& forbidden = {}) const;
+  void computeConfidence(FrameResult& result) const;
   /** \brief Base points, hand axis and palm side for the data vertices in `data`. */
   void prepareChainGeometry(const std::vector<int>& data);
   bool chainsHold(const std::vector<int>& model_to_data) const;
@@ -139,6 +159,7 @@ class TreeMatchingRegistration {
   MatchingParameters params_;
   Alignment alignment_;
   BetweenReport between_;
+  bool keep_all_ = true;  ///< the mode of the current alignment (false: partial)
   struct ChainGeometry {
     std::map<int, Eigen::Vector3d> base;  ///< data vertex -> base point (projected when n known)
     std::map<int, Eigen::Vector3d> tip;
