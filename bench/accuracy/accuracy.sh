@@ -93,6 +93,11 @@ missing_file() {
   done
 }
 
+# Copies of the binaries: a rebuild during the run must not mix two builds.
+mkdir -p "$work/bin"
+cp "$after" "$work/bin/after-topopose"; after="$work/bin/after-topopose"
+if [ -n "$before" ]; then cp "$before" "$work/bin/before-topopose"; before="$work/bin/before-topopose"; fi
+
 synth_help="$("$after" synth --help 2>&1 || true)"
 sides=(after)
 [ -n "$before" ] && sides=(before after)
