@@ -105,9 +105,9 @@ std::map<std::string, int> labelEnds(const SkeletonTree& t, const synth::Subject
   return label;
 }
 
-// The leaves on each side of every edge: true when some edge separates
-// exactly `side` from the other leaves (a split of the model tree).
-bool hasSplit(const SkeletonTree& t, const std::set<int>& side, const std::set<int>& leaves) {
+// The leaves on each side of every edge: the first edge that separates
+// exactly `side` from the other leaves (a split of the model tree), or -1.
+int splitEdge(const SkeletonTree& t, const std::set<int>& side, const std::set<int>& leaves) {
   const auto inc = t.incidentEdges();
   for (std::size_t e = 0; e < t.edges.size(); ++e) {
     // Leaves reachable from edge e's end a without crossing e.
@@ -131,9 +131,13 @@ bool hasSplit(const SkeletonTree& t, const std::set<int>& side, const std::set<i
     std::set<int> other;
     std::set_difference(leaves.begin(), leaves.end(), reach.begin(), reach.end(),
                         std::inserter(other, other.begin()));
-    if (reach == side || other == side) return true;
+    if (reach == side || other == side) return int(e);
   }
-  return false;
+  return -1;
+}
+
+bool hasSplit(const SkeletonTree& t, const std::set<int>& side, const std::set<int>& leaves) {
+  return splitEdge(t, side, leaves) >= 0;
 }
 
 // 5 ends, one per extremity, and an edge separating {head, hands} from
@@ -177,6 +181,68 @@ TEST(GraphSynthetic, HumanSolidGivesFiveEndsAndTheHumanTree) {
       EXPECT_EQ(t.cycles_broken, 0);
       expectHumanTree(t, s);
     }
+}
+
+// Edge radii on the human: the head's edge (with the neck) thicker than
+// each arm's, the torso's edge (the one that separates the feet from the
+// rest) thicker than every other edge. Measured at grids 64 and 100 on the
+// poses below: the head 0.041-0.073 m, the arms 0.038-0.054, the torso
+// 0.091-0.110 (the true radii: neck 0.055 and head 0.085-0.105, upper arm
+// 0.048 and forearm 0.040, torso 0.11-0.27); the head's margin over an arm is smallest at grid 64, where
+// the neck (1.5 voxels) and the upper arm (1.3) are both two voxels thick
+// (0.0414 against 0.0410 in the rest pose).
+void expectHumanRadii(const SkeletonTree& t, const synth::Subject& s) {
+  expectHumanTree(t, s);
+  const auto label = labelEnds(t, s, kHumanEnds);
+  ASSERT_EQ(label.size(), 5u);
+  std::set<int> leaves;
+  for (const auto& [n, id] : label) leaves.insert(id);
+  const int torso = splitEdge(t, {label.at("foot_l"), label.at("foot_r")}, leaves);
+  ASSERT_GE(torso, 0);
+  for (const auto& e : t.edges) {
+    EXPECT_GT(e.radius, 0.0);
+    EXPECT_GT(e.radius_a, 0.0);
+    EXPECT_GT(e.radius_b, 0.0);
+  }
+  const auto inc = t.incidentEdges();
+  auto limb = [&](const std::string& end) {
+    return t.edges[std::size_t(inc[std::size_t(label.at(end))].front())].radius;
+  };
+  for (const std::string hand : {"hand_l", "hand_r"})
+    EXPECT_GT(limb("head"), limb(hand)) << "head against " << hand;
+  for (std::size_t e = 0; e < t.edges.size(); ++e)
+    if (int(e) != torso) {
+      EXPECT_GT(t.edges[std::size_t(torso)].radius, t.edges[e].radius) << "torso against edge " << e;
+    }
+}
+
+// The rest pose and 11 random ones on the exact solid, 5 random ones on the
+// visual hull of 9 cameras (closing 1). The poses left out give another
+// tree than the human one at some grid (an extra end), which is not what
+// this test is about.
+TEST(GraphSynthetic, HumanHeadIsThickerThanTheArmsAndTheTorsoThickest) {
+  for (int n : kGrids) {
+    for (unsigned seed : {0u, 2u, 3u, 4u, 5u, 6u, 7u, 8u, 9u, 10u, 11u, 12u}) {
+      SCOPED_TRACE("solid, grid " + std::to_string(n) + ", seed " + std::to_string(seed));
+      synth::PoseOptions pose;
+      pose.preset = seed == 0 ? "rest" : "random";
+      const synth::Subject s = synth::makeSubject(synth::SubjectKind::Human, pose, seed);
+      const Stages st = skeletonOf(solidHull(s, n), 0);
+      TreeOptions o;
+      o.hull = &st.hull;
+      expectHumanRadii(buildTree(st.skeleton, o), s);
+    }
+    for (unsigned seed : {1u, 2u, 3u, 5u, 6u}) {
+      SCOPED_TRACE("visual hull, grid " + std::to_string(n) + ", seed " + std::to_string(seed));
+      synth::PoseOptions pose;
+      pose.preset = "random";
+      const synth::Subject s = synth::makeSubject(synth::SubjectKind::Human, pose, seed);
+      const Stages st = skeletonOf(visualHull(s, n), 1);
+      TreeOptions o;
+      o.hull = &st.hull;
+      expectHumanRadii(buildTree(st.skeleton, o), s);
+    }
+  }
 }
 
 // The tip of every extremity against the subject's true limb end (the top

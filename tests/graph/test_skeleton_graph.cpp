@@ -609,6 +609,173 @@ TEST(AnchorsOnHullBox, EndingOnAFlatCutOfTheHullIsAnAnchor) {
   EXPECT_EQ(anchors[0], V3i(2, 20, 20));  // the thin tip at x = 37 is no anchor
 }
 
+// Voxels within a radius that goes linearly from ra at a to rb at b of the
+// segment a-b (a cone with round ends).
+void drawCone(VoxelGrid& g, const V3d& a, const V3d& b, double ra, double rb) {
+  const V3d ab = b - a;
+  for (int z = 0; z < g.nz(); ++z)
+    for (int y = 0; y < g.ny(); ++y)
+      for (int x = 0; x < g.nx(); ++x) {
+        const V3d p(x, y, z);
+        const double t = std::clamp((p - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0);
+        if ((a + t * ab - p).norm() <= ra + t * (rb - ra)) g.set(x, y, z, 1);
+      }
+}
+
+// The edge's radii in voxels.
+V3d radiiInVoxels(const topopose::TreeEdge& e) { return V3d(e.radius, e.radius_a, e.radius_b) / kS; }
+
+// A capsule of radius r around the skeleton line: the edge's radius is r
+// (the nearest background centre lies just beyond r), along the axes and
+// tilted; near both ends too (round ends keep the distance).
+TEST(EdgeRadius, CylinderGivesItsRadius) {
+  for (const double r : {1.5, 2.0, 3.0, 4.0, 5.5})
+    for (const V3i& dir : {V3i(1, 0, 0), V3i(1, 1, 0), V3i(1, 1, 1)}) {
+      SCOPED_TRACE("r " + std::to_string(r) + ", direction " + std::to_string(dir.x()) +
+                   std::to_string(dir.y()) + std::to_string(dir.z()));
+      VoxelGrid hull = grid(48), skel = grid(48);
+      const V3i a = V3i(10, 10, 10), b = a + 24 * dir;
+      drawCapsule(hull, a.cast<double>(), b.cast<double>(), r);
+      drawLine(skel, a, b);
+      TreeOptions o;
+      o.hull = &hull;
+      const SkeletonTree t = buildTree(skel, o);
+      ASSERT_EQ(t.edges.size(), 1u);
+      const V3d rv = radiiInVoxels(t.edges[0]);
+      EXPECT_NEAR(rv.x(), r, 0.7);
+      EXPECT_NEAR(rv.y(), r, 0.7);
+      EXPECT_NEAR(rv.z(), r, 0.7);
+      // Without a hull: unknown.
+      const SkeletonTree bare = buildTree(skel);
+      ASSERT_EQ(bare.edges.size(), 1u);
+      EXPECT_EQ(bare.edges[0].radius, 0.0);
+      EXPECT_EQ(bare.edges[0].radius_a, 0.0);
+      EXPECT_EQ(bare.edges[0].radius_b, 0.0);
+    }
+}
+
+// A star of four arms of radii 1.5, 2.5, 3.5, 4.5 voxels: the edges' radii
+// come in the order of their arms' (the thick arms widen the start of the
+// thin ones near the junction, which does not change the order).
+TEST(EdgeRadius, StarArmsInTheOrderOfTheirRadii) {
+  VoxelGrid hull = grid(48), skel = grid(48);
+  const V3i c(24, 24, 24);
+  const std::vector<V3i> ends = {V3i(6, 24, 24), V3i(24, 42, 24), V3i(42, 24, 24), V3i(24, 24, 42)};
+  const std::vector<double> radii = {3.5, 1.5, 4.5, 2.5};
+  for (std::size_t i = 0; i < ends.size(); ++i) {
+    drawCapsule(hull, c.cast<double>(), ends[i].cast<double>(), radii[i]);
+    drawLine(skel, c, ends[i]);
+  }
+  TreeOptions o;
+  o.hull = &hull;
+  const SkeletonTree t = buildTree(skel, o);
+  ASSERT_EQ(t.edges.size(), 4u);
+  std::vector<double> by_arm(ends.size(), -1.0);
+  for (const auto& e : t.edges) {
+    const TreeVertex& end = t.vertices[std::size_t(
+        t.vertices[std::size_t(e.a)].kind == VertexKind::Ending ? e.a : e.b)];
+    for (std::size_t i = 0; i < ends.size(); ++i)
+      if ((end.position - world(skel, ends[i])).norm() < 1e-9) by_arm[i] = e.radius / kS;
+  }
+  for (std::size_t i = 0; i < ends.size(); ++i) {
+    ASSERT_GT(by_arm[i], 0.0) << "no edge for arm " << i;
+    EXPECT_NEAR(by_arm[i], radii[i], 1.0) << "arm " << i;
+    for (std::size_t j = 0; j < ends.size(); ++j)
+      if (radii[i] < radii[j]) {
+        EXPECT_LT(by_arm[i], by_arm[j]) << "arms " << i << ", " << j;
+      }
+  }
+}
+
+// A limb that tapers from radius 6 to 2 voxels: the end near the thick
+// base is the thicker one, whichever way the edge is oriented, and the
+// mean lies between.
+TEST(EdgeRadius, TaperingLimbIsThickerAtItsBase) {
+  for (const bool flip : {false, true}) {
+    VoxelGrid hull = grid(48), skel = grid(48);
+    const V3i base(8, 20, 20), end(38, 24, 20);
+    drawCone(hull, base.cast<double>(), end.cast<double>(), 6.0, 2.0);
+    if (flip)
+      drawLine(skel, end, base);
+    else
+      drawLine(skel, base, end);
+    TreeOptions o;
+    o.hull = &hull;
+    const SkeletonTree t = buildTree(skel, o);
+    ASSERT_EQ(t.edges.size(), 1u);
+    const auto& e = t.edges[0];
+    const bool a_is_base = (t.vertices[std::size_t(e.a)].position - world(skel, base)).norm() < 1e-9;
+    const double at_base = (a_is_base ? e.radius_a : e.radius_b) / kS;
+    const double at_end = (a_is_base ? e.radius_b : e.radius_a) / kS;
+    EXPECT_GT(at_base, at_end + 2.0);
+    EXPECT_NEAR(at_base, 5.3, 0.8);  // the mean of 6 .. 4.7 over the first third
+    EXPECT_NEAR(at_end, 2.7, 0.8);
+    EXPECT_GT(e.radius / kS, at_end);
+    EXPECT_LT(e.radius / kS, at_base);
+    EXPECT_NEAR(e.radius / kS, 4.0, 0.7);
+  }
+}
+
+// The halves of a cut cycle, the edges of every alternative tree, edges
+// merged across a vertex and edges without linking voxels all get radii;
+// the radii do not depend on the empty grid around the subject.
+TEST(EdgeRadius, EveryEdgeOfEveryTreeHasRadii) {
+  HandOnHip s;
+  TreeOptions o;
+  o.hull = &s.hull;
+  const auto trees = buildTreeAlternatives(s.skel, o);
+  ASSERT_GE(trees.size(), 2u);
+  for (const auto& t : trees) {
+    ASSERT_EQ(t.cycles_broken, 1);
+    for (const auto& e : t.edges) {
+      EXPECT_GT(e.radius, 0.0);
+      EXPECT_GT(e.radius_a, 0.0);
+      EXPECT_GT(e.radius_b, 0.0);
+    }
+  }
+  // The default tree: the trunk thicker than the arm, the arm's end at the
+  // hand thinner than at the shoulder.
+  const SkeletonTree& t = trees[0];
+  double trunk = 0.0, arm = 0.0;
+  for (const auto& e : t.edges) {
+    const V3d pa = (t.vertices[std::size_t(e.a)].position - s.skel.origin()) / kS;
+    const V3d pb = (t.vertices[std::size_t(e.b)].position - s.skel.origin()) / kS;
+    if (std::abs(pa.x() - 20) < 1.5 && std::abs(pb.x() - 20) < 1.5) trunk = std::max(trunk, e.radius);
+    if (std::max(pa.x(), pb.x()) > 27) {
+      arm = e.radius;
+      const double at_hand = pa.x() > pb.x() ? e.radius_a : e.radius_b;
+      const double at_shoulder = pa.x() > pb.x() ? e.radius_b : e.radius_a;
+      EXPECT_LT(at_hand, at_shoulder);
+      EXPECT_NEAR(at_hand / kS, 2.5, 0.7);
+    }
+  }
+  EXPECT_GT(trunk, 0.0);
+  EXPECT_GT(arm, 0.0);
+  EXPECT_GT(trunk, arm);
+  // Two voxels that touch: a run without linking voxels uses both.
+  VoxelGrid pair = grid(16), blob = grid(16);
+  pair.set(7, 8, 8, 1);
+  pair.set(8, 8, 8, 1);
+  drawCapsule(blob, V3d(7, 8, 8), V3d(8, 8, 8), 3.0);
+  o.hull = &blob;
+  const SkeletonTree two = buildTree(pair, o);
+  ASSERT_EQ(two.edges.size(), 1u);
+  EXPECT_NEAR(two.edges[0].radius / kS, 3.0, 0.7);
+  EXPECT_DOUBLE_EQ(two.edges[0].radius_a, two.edges[0].radius_b);
+  // Padding: the same radii.
+  o.hull = &s.hull;
+  const SkeletonTree a = buildTree(s.skel, o);
+  const VoxelGrid skel = s.skel.padded(5), hull = s.hull.padded(2);
+  o.hull = &hull;
+  const SkeletonTree b = buildTree(skel, o);
+  ASSERT_EQ(a.edges.size(), b.edges.size());
+  for (std::size_t i = 0; i < a.edges.size(); ++i) {
+    EXPECT_NEAR(a.edges[i].radius, b.edges[i].radius, 1e-12);
+    EXPECT_NEAR(a.edges[i].radius_a, b.edges[i].radius_a, 1e-12);
+    EXPECT_NEAR(a.edges[i].radius_b, b.edges[i].radius_b, 1e-12);
+  }
+}
+
 TEST(SkeletonGraphEstimation, LabelsEveryPointAndBuildsTheTree) {
   VoxelGrid g = grid(24);
   drawLine(g, V3i(5, 10, 7), V3i(15, 10, 7));

@@ -131,6 +131,7 @@ class Builder {
   void mergeDegreeTwo();
   void splitLoops();
   SkeletonTree output() const;
+  void setRadii(const std::vector<std::size_t>& path, TreeEdge& e) const;
   void computeTips();
   // Distances through the region (same order as region; infinite where unreached).
   std::vector<double> geodesic(const std::vector<std::size_t>& region, std::size_t root) const;
@@ -759,6 +760,29 @@ std::optional<Eigen::Vector3d> Builder::capTip(const Eigen::Vector3d& from,
   return from + (extent + 0.5) * u;
 }
 
+// The hull radius along a run (the rule is in the header): the distance to
+// the background at the run's voxels strictly between its two vertex voxels
+// (both vertex voxels for a run without any), its mean, and the mean over
+// the third of those voxels nearest each end (at least one).
+void Builder::setRadii(const std::vector<std::size_t>& path, TreeEdge& e) const {
+  const std::size_t first = path.size() > 2 ? 1 : 0;
+  const std::size_t end = path.size() > 2 ? path.size() - 1 : path.size();
+  const std::size_t n = end - first;
+  if (n == 0) return;
+  const std::size_t k = std::max<std::size_t>(1, n / 3);
+  double sum = 0.0, sum_a = 0.0, sum_b = 0.0;
+  for (std::size_t i = first; i < end; ++i) {
+    const double r = std::sqrt(dt2(path[i]));
+    sum += r;
+    if (i - first < k) sum_a += r;
+    if (end - i <= k) sum_b += r;
+  }
+  const double s = skel_.voxelSize();
+  e.radius = s * sum / static_cast<double>(n);
+  e.radius_a = s * sum_a / static_cast<double>(k);
+  e.radius_b = s * sum_b / static_cast<double>(k);
+}
+
 SkeletonTree Builder::output() const {
   // tips_ has one entry per node (computeTips ran last).
   SkeletonTree out;
@@ -791,6 +815,7 @@ SkeletonTree Builder::output() const {
                         (b.kind == VertexKind::Ending ? 1.0 : 0.0);
     e.weight = skel_.voxelSize() * (polylineLength(skel_, arc.path) + ends);
     e.infinite = a.anchor || b.anchor;
+    if (hull_) setRadii(arc.path, e);
     out.edges.push_back(e);
   }
   return out;

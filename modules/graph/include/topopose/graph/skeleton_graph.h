@@ -86,6 +86,24 @@
  *   voxel, 0.95 at worst); quadrupeds 0.37 (1 of 576, 1.21); the skeleton
  *   end is 2.5-7.5 voxels away.
  *   Without a hull the tip is the skeleton end itself.
+ * - Radii (with a hull; without one they stay 0, unknown): every edge of the
+ *   returned tree, including the halves of a cut cycle and the edges of
+ *   every tree of buildTreeAlternatives, gets the Euclidean distance from
+ *   the centre of each voxel of its run to the centre of the nearest
+ *   background voxel of the hull (outside the hull's grid counts as
+ *   background), times the voxel size. The run's voxels are those strictly
+ *   between its two vertex voxels (the linking voxels, and for an edge made
+ *   by merging a vertex away, that vertex's voxels on the run); an edge
+ *   whose two vertex voxels touch directly uses those two voxels. Vertex
+ *   voxels are left out because a junction sits inside the thicker body
+ *   part its branches leave. `radius` is the mean over those n voxels,
+ *   `radius_a` (`radius_b`) the mean over the k = max(1, floor(n / 3)) of
+ *   them nearest vertex a (b); for n < 3 the k voxels are the first and
+ *   the last one. A limb's radius near its junction includes where the run
+ *   crosses the body it leaves, so it is larger than the limb's own radius
+ *   there. On a voxelised cylinder of radius r (voxel centres within r of
+ *   its axis) the radius is a little above r (the nearest background centre
+ *   lies beyond r; 4.12 voxels for r = 4 on an axis-aligned one).
  */
 #pragma once
 
