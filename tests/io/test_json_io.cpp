@@ -41,6 +41,40 @@ TEST(TreeIo, RoundTrip) {
   EXPECT_DOUBLE_EQ(t.edges[0].weight, 0.31);
   EXPECT_TRUE(t.edges[1].infinite);
   EXPECT_EQ(t.cycles_broken, 1);
+  EXPECT_EQ(t.edges[0].radius, 0.0);  // none written: unknown
+}
+
+// Hull radii on an edge: written when known (radius > 0), read back; an
+// edge without them reads as unknown (0).
+TEST(TreeIo, EdgeRadiiRoundTrip) {
+  const std::string dir = topopose::test::scratchDir("tree_radii");
+  topopose::SkeletonTree in = sampleTree();
+  in.edges[0].radius = 0.047;
+  in.edges[0].radius_a = 0.061;
+  in.edges[0].radius_b = 0.0385;
+  io::writeTree(in, dir + "/tree.json");
+  const auto j = io::readJsonFile(dir + "/tree.json");
+  EXPECT_DOUBLE_EQ(j["edges"][0]["radius"].get<double>(), 0.047);
+  EXPECT_DOUBLE_EQ(j["edges"][0]["radius_a"].get<double>(), 0.061);
+  EXPECT_DOUBLE_EQ(j["edges"][0]["radius_b"].get<double>(), 0.0385);
+  EXPECT_FALSE(j["edges"][1].contains("radius"));
+  EXPECT_FALSE(j["edges"][1].contains("radius_a"));
+  const topopose::SkeletonTree t = io::readTree(dir + "/tree.json");
+  ASSERT_EQ(t.edges.size(), 2u);
+  EXPECT_DOUBLE_EQ(t.edges[0].radius, 0.047);
+  EXPECT_DOUBLE_EQ(t.edges[0].radius_a, 0.061);
+  EXPECT_DOUBLE_EQ(t.edges[0].radius_b, 0.0385);
+  EXPECT_EQ(t.edges[1].radius, 0.0);
+  EXPECT_EQ(t.edges[1].radius_a, 0.0);
+  EXPECT_EQ(t.edges[1].radius_b, 0.0);
+  // The same inside a result file.
+  topopose::FrameResult r;
+  r.frame = 4;
+  r.tree = in;
+  io::writeResult(r, dir + "/4.json");
+  const topopose::FrameResult back = io::readResult(dir + "/4.json");
+  ASSERT_TRUE(back.tree.has_value());
+  EXPECT_DOUBLE_EQ(back.tree->edges[0].radius_b, 0.0385);
 }
 
 TEST(TreeIo, RefusesBadTreesNamingTheKey) {
@@ -64,6 +98,12 @@ TEST(TreeIo, RefusesBadTreesNamingTheKey) {
           "edges[0].b");
   refused(R"({"vertices": [{"id": 0, "position": [0,0,0]}, {"id": 1, "position": [0,0,1]}],
               "edges": [{"a": 0, "b": 1, "weight": -1}]})", "edges[0].weight");
+  const std::string two = R"({"vertices": [{"id": 0, "position": [0,0,0]}, {"id": 1, "position": [0,0,1]}],
+                              "edges": [{"a": 0, "b": 1, "weight": 1, )";
+  refused(two + R"("radius": -0.1}]})", "\"edges[0].radius\": expected a radius of 0 or more, got -0.1");
+  refused(two + R"("radius": 0.1, "radius_a": "thick"}]})", "\"edges[0].radius_a\": expected a number");
+  refused(two + R"("radius": 0.1, "radius_b": -2}]})", "\"edges[0].radius_b\"");
+  refused(two + R"("radius": null}]})", "\"edges[0].radius\": expected a number");
 }
 
 TEST(ResultIo, RoundTripOfAMatchedAndAnAbortedFrame) {

@@ -18,8 +18,15 @@ json treeToJson(const SkeletonTree& tree) {
     vertices.push_back(jv);
   }
   json edges = json::array();
-  for (const TreeEdge& e : tree.edges)
-    edges.push_back({{"a", e.a}, {"b", e.b}, {"weight", e.weight}, {"infinite", e.infinite}});
+  for (const TreeEdge& e : tree.edges) {
+    json je = {{"a", e.a}, {"b", e.b}, {"weight", e.weight}, {"infinite", e.infinite}};
+    if (e.radius > 0) {  // 0: unknown (a tree built without its hull)
+      je["radius"] = e.radius;
+      je["radius_a"] = e.radius_a;
+      je["radius_b"] = e.radius_b;
+    }
+    edges.push_back(je);
+  }
   json j = {{"vertices", vertices}, {"edges", edges}};
   if (tree.cycles_broken > 0 || !tree.cycle_cuts.empty()) {
     j["cycles_broken"] = tree.cycles_broken;
@@ -86,6 +93,16 @@ SkeletonTree treeFromJson(const json& j, const std::string& source) {
     } else {
       e.weight = detail::number(w, source, where + ".weight");
       if (e.weight < 0) throw jsonError(source, where + ".weight", "must not be negative");
+    }
+    // Optional hull radii (absent: 0, unknown).
+    for (auto [key, field] : {std::pair<const char*, double*>{"radius", &e.radius},
+                              {"radius_a", &e.radius_a},
+                              {"radius_b", &e.radius_b}}) {
+      if (!je.contains(key)) continue;
+      const std::string at = where + "." + key;
+      *field = detail::number(je[key], source, at);
+      if (*field < 0)
+        throw jsonError(source, at, "expected a radius of 0 or more, got " + je[key].dump());
     }
     tree.edges.push_back(e);
   }
