@@ -7,6 +7,7 @@
 
 #include <Eigen/Core>
 
+#include <map>
 #include <string>
 #include <vector>
 
@@ -45,5 +46,23 @@ Bvh readBvh(const std::string& path);
 
 /** \brief Parses BVH text; `source` names it in error messages. */
 Bvh parseBvh(const std::string& text, const std::string& source);
+
+/** \brief The joint roles topopose looks up in a BVH skeleton, in this
+ * order: head, neck, pelvis, hand_l, hand_r, foot_l, foot_r (the human
+ * model's parts; the hand model uses hand_l or hand_r for its wrist). */
+const std::vector<std::string>& bvhJointRoles();
+
+/** \brief A joint map: role (bvhJointRoles()) -> the rig's joint name. */
+using BvhJointMap = std::map<std::string, std::string>;
+
+/** \brief Parses a joint map file, a JSON object such as
+ * {"hand_l": "LHand", "foot_r": "RFoot"}: keys are roles of bvhJointRoles()
+ * (any subset), values non-empty joint names. Throws InputError naming
+ * `source`, the key and what was expected (not JSON, not an object, an
+ * unknown role, a value that is not a non-empty string). */
+BvhJointMap parseBvhJointMap(const std::string& text, const std::string& source);
+
+/** \brief Reads a joint map file (see parseBvhJointMap). */
+BvhJointMap readBvhJointMap(const std::string& path);
 
 }  // namespace topopose::io
