@@ -2,6 +2,7 @@
 #include "command.h"
 
 #include "topopose/common/error.h"
+#include "topopose/synth/bvh_pose.h"
 #include "topopose/synth/capture.h"
 
 #include <memory>
@@ -13,8 +14,9 @@ namespace {
 TOPOPOSE_COMMAND("synth", "write a synthetic capture (rig.yaml, silhouettes, ground truth)",
                  ([](CLI::App& sub) {
   struct Opts {
-    std::string model, bvh, image_size = "640x480", out, pose = "random", side = "right";
-    int poses = 4, cameras = 8, max_frames = 0;
+    std::string model, bvh, joint_map, image_size = "640x480", out, pose = "random",
+        side = "right";
+    int poses = 4, cameras = 8, max_frames = 0, frame_step = 1;
     unsigned seed = 1;
     bool overhead = false, quiet = false;
   };
@@ -28,12 +30,30 @@ TOPOPOSE_COMMAND("synth", "write a synthetic capture (rig.yaml, silhouettes, gro
       "  OUT/truth/<frame>.json     true part positions (FORMATS.md section 4)\n"
       "Models: human (1.75 m, +z up, volume [-1.2,-1.2,0]..[1.2,1.2,2.2]), hand (fingers\n"
       "towards +z, the forearm leaves the volume through its bottom face), quadruped.\n"
-      "Poses: seeded random plausible poses (default), or the frames of a BVH file\n"
-      "(--bvh; human or hand; units and Y-up axes of the file are converted).\n\n"
+      "Poses: seeded random plausible poses (default), a preset (--pose), or the frames\n"
+      "of a BVH file (--bvh; human or hand; units and Y-up axes of the file are converted).\n\n"
+      "BVH joints: each role below is the first joint whose name is one of its aliases,\n"
+      "ignoring case, a \"prefix:\" (mixamorig:) and the separators _ . - (so Hand_L,\n"
+      "hand.L and HandL are one name); else the shortest name with the role's word and a\n"
+      "left/right mark; --joint-map FILE names them instead. Extremities (head, hand_*,\n"
+      "foot_*) are scored at the farthest end site below their joint.\n" +
+      synth::bvhJointAliasHelp() +
+      "Joint map file: a JSON object from roles (keys: head, neck, pelvis, hand_l, hand_r,\n"
+      "foot_l, foot_r; any subset, the others by alias) to joint names of the file, e.g.\n"
+      "  {\"hand_l\": \"LHand\", \"hand_r\": \"RHand\", \"head\": \"Head\"}\n"
+      "BVH humans are centred per frame: each frame is moved horizontally so that its\n"
+      "pelvis is at x = y = 0 (heights kept; the truth moves with it), because a walk\n"
+      "travels metres and a volume fixed over the take would be mostly empty. The volume\n"
+      "is then the box of the subject over all kept frames plus 0.10 m on every side\n"
+      "(a 1.75 m walker: about 2 m high, voxels of about 2 cm at --grid 100).\n\n"
       "Examples:\n"
       "  topopose synth --model human --poses 10 --out capture\n"
+      "  topopose synth --model human --pose arms_raised --poses 5 --seed 3 --out raised\n"
       "  topopose synth --model hand --side left --cameras 6 --image-size 800x600 --out hand\n"
       "  topopose synth --model human --bvh walk.bvh --max-frames 50 --out walk\n"
+      "  topopose synth --model human --bvh cmu_131_01.bvh --frame-step 12 --cameras 8 \\\n"
+      "      --overhead --out walk10fps     (120 fps file: 10 frames per second)\n"
+      "  topopose synth --model human --bvh rig.bvh --joint-map rig_joints.json --out rig\n"
       "then: topopose run --rig capture/rig.yaml --model human --out res &&\n"
       "      topopose eval --results res --truth capture/truth");
   sub.add_option("--model", o->model, "subject: human, hand or quadruped")->required();
@@ -41,14 +61,27 @@ TOPOPOSE_COMMAND("synth", "write a synthetic capture (rig.yaml, silhouettes, gro
   auto* bvh = sub.add_option("--bvh", o->bvh, "pose the subject by the frames of this BVH file");
   poses->excludes(bvh);
   bvh->excludes(poses);
-  sub.add_option("--max-frames", o->max_frames, "with --bvh: at most this many frames (0 = all)");
+  sub.add_option("--max-frames", o->max_frames,
+                 "with --bvh: at most this many frames, counted after --frame-step (0 = all)");
+  sub.add_option("--frame-step", o->frame_step,
+                 "with --bvh: use every K-th frame of the file (frames 0, K, 2K, ...), default 1")
+      ->needs(bvh);
+  sub.add_option("--joint-map", o->joint_map,
+                 "with --bvh: JSON file mapping roles (head, neck, pelvis, hand_l, hand_r, "
+                 "foot_l, foot_r) to the file's joint names")
+      ->needs(bvh);
   sub.add_option("--cameras", o->cameras, "number of cameras on the ring, default 8");
   sub.add_flag("--overhead", o->overhead, "add one camera above the subject, looking down");
   sub.add_option("--image-size", o->image_size, "image size WxH, default 640x480");
   sub.add_option("--seed", o->seed, "random seed; frame k uses seed + k; default 1");
   sub.add_option("--pose", o->pose,
-                 "pose preset: random (default), rest (A-pose / open hand / standing), "
-                 "hand_on_hip (human: left hand on the hip, a tunnel in the hull)");
+                 "pose preset: random (default), rest (A-pose / open hand / standing); human "
+                 "only: hand_on_hip (left hand on the hip, a tunnel in the hull), arms_raised "
+                 "(both arms up above the head, legs apart: an X), arms_crossed (forearms "
+                 "crossed in front of the chest), hands_on_hips (two tunnels), "
+                 "arms_along_body (arms hanging straight down against the torso); the human "
+                 "presets but rest turn the subject about the up axis by the seed, and the new "
+                 "ones vary their angles by a few degrees");
   sub.add_option("--side", o->side, "hand: right (default) or left");
   sub.add_flag("--quiet", o->quiet, "no progress lines on stderr");
   sub.add_option("--out", o->out, "output folder (created)")->required();
@@ -68,6 +101,8 @@ TOPOPOSE_COMMAND("synth", "write a synthetic capture (rig.yaml, silhouettes, gro
     c.poses = o->poses;
     c.bvh = o->bvh;
     c.max_frames = o->max_frames;
+    c.frame_step = o->frame_step;
+    c.joint_map = o->joint_map;
     c.cameras = o->cameras;
     c.seed = o->seed;
     c.overhead = o->overhead;

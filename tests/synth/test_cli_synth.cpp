@@ -58,3 +58,31 @@ TEST(CliSynth, WritesTheCapture) {
   EXPECT_NE(slurp(out + "/truth/1.json").find("\"tail\""), std::string::npos);
   EXPECT_NE(slurp(dir + "/stderr.txt").find("frame 2/2"), std::string::npos);  // progress
 }
+
+TEST(CliSynth, BvhOptionsAndPresets) {
+  const std::string dir = topopose::test::scratchDir("bvhopts");
+  ASSERT_EQ(topopose::test::runTopopose("synth --help", dir), 0);
+  const std::string help = slurp(dir + "/stdout.txt");
+  for (const char* s : {"--frame-step", "--joint-map", "hand_l", "foot_r", "LHand", "centred per frame",
+                        "arms_raised", "arms_crossed", "hands_on_hips", "arms_along_body"})
+    EXPECT_NE(help.find(s), std::string::npos) << s;
+  // A preset.
+  EXPECT_EQ(topopose::test::runTopopose("synth --model human --pose arms_crossed --poses 1 --cameras 2 "
+                                        "--image-size 64x48 --quiet --out " + dir + "/crossed", dir), 0)
+      << slurp(dir + "/stderr.txt");
+  EXPECT_TRUE(std::filesystem::exists(dir + "/crossed/truth/0.json"));
+  // A bad joint map: one line naming the file and the key.
+  std::ofstream(dir + "/map.json") << R"({"left_hand": "LHand"})";
+  std::ofstream(dir + "/x.bvh") << "HIERARCHY\n";
+  EXPECT_EQ(topopose::test::runTopopose("synth --model human --bvh " + dir + "/x.bvh --joint-map " + dir +
+                                        "/map.json --out " + dir + "/o", dir), 1);
+  const std::string err = slurp(dir + "/stderr.txt");
+  EXPECT_NE(err.find("map.json"), std::string::npos) << err;
+  EXPECT_NE(err.find("\"left_hand\""), std::string::npos) << err;
+  EXPECT_EQ(err.find('\n'), err.size() - 1) << "one line: " << err;
+  // --frame-step needs --bvh, and at least 1.
+  EXPECT_EQ(topopose::test::runTopopose("synth --model human --frame-step 2 --out " + dir + "/o", dir), 1);
+  EXPECT_EQ(topopose::test::runTopopose("synth --model human --bvh " + dir + "/x.bvh --frame-step 0 --out " +
+                                        dir + "/o", dir), 1);
+  EXPECT_NE(slurp(dir + "/stderr.txt").find("--frame-step"), std::string::npos);
+}

@@ -49,24 +49,36 @@ int sideOf(const std::string& name) {
 
 // Radius (metres, for a 1.75 m subject) of the bone from joint `parent` to
 // joint `child`, from their names; negative: no primitive for that bone.
-double boneRadius(const std::string& parent_name, const std::string& child_name, double length) {
+// `whole_body`: a human subject, seen at body scale: fingers are thickened
+// (as if side by side in a mitten) so that the hand, whose truth is a
+// fingertip, shows in a hull of 2 cm voxels; a hand subject keeps them thin.
+double boneRadius(const std::string& parent_name, const std::string& child_name, double length,
+                  bool whole_body) {
   const std::string p = baseName(parent_name), c = baseName(child_name);
   if (has(c, "eye") || has(p, "eye") || has(c, "jaw") || has(c, "tongue")) return -1;
-  if (isFinger(p)) return 0.0085;
+  // CMU: one "Fingers" segment stands for all four fingers: as thick as the hand.
+  if (has(p, "fingers")) return 0.016;
+  if (isFinger(p)) return whole_body ? 0.014 : 0.0085;
   if (has(p, "hand") || has(p, "wrist")) return has(c, "thumb") ? 0.014 : 0.018;
   if (has(c, "shoulder") || has(c, "clavicle") || has(p, "shoulder") || has(p, "clavicle"))
     return 0.05;
   if (has(c, "upleg") || has(c, "thigh") || (has(c, "hip") && !has(p, "hip"))) return 0.08;
+  // CMU: LHipJoint -> LeftHip is the side of the pelvis, LeftHip -> LeftKnee the thigh.
+  if (has(p, "hipjoint")) return 0.09;
+  if ((has(p, "hip") && !has(p, "hips")) || has(p, "femur")) return 0.07;
+  if (has(c, "collar") || has(p, "collar")) return 0.05;
   if (has(c, "neck")) return 0.06;
   if (has(p, "head")) return 0.09;
   if (has(p, "neck")) return 0.055;
   if (has(p, "hips") || has(p, "pelvis") || has(p, "spine") || has(p, "chest") ||
-      has(p, "root") || has(p, "torso"))
+      has(p, "root") || has(p, "torso") || has(p, "back") || has(p, "thorax") ||
+      has(p, "abdomen"))
     return 0.13;
-  if (has(p, "forearm") || has(p, "lowerarm") || has(p, "elbow")) return 0.04;
-  if (has(p, "arm")) return 0.048;
+  if (has(p, "forearm") || has(p, "lowerarm") || has(p, "elbow") || has(p, "radius")) return 0.04;
+  if (has(p, "arm") || has(p, "humerus")) return 0.048;
   if (has(p, "upleg") || has(p, "thigh")) return 0.07;
-  if (has(p, "leg") || has(p, "shin") || has(p, "calf") || has(p, "knee")) return 0.05;
+  if (has(p, "leg") || has(p, "shin") || has(p, "calf") || has(p, "knee") || has(p, "tibia"))
+    return 0.05;
   if (has(p, "toe")) return 0.035;
   if (has(p, "foot") || has(p, "ankle")) return 0.045;
   return std::clamp(0.2 * length, 0.01, 0.06);
@@ -147,20 +159,108 @@ struct Skeleton {
 // Capsules for the bones whose parent joint passes `use`; bones ending at a
 // leaf are shortened by their radius so that the surface tip is the leaf.
 void addBones(const Skeleton& sk, const std::vector<Eigen::Vector3d>& pos, double radius_scale,
-              const std::function<bool(int)>& use, std::vector<Primitive>& out) {
+              bool whole_body, const std::function<bool(int)>& use, std::vector<Primitive>& out) {
   for (std::size_t j = 0; j < sk.bvh.joints.size(); ++j) {
     const int p = sk.bvh.joints[j].parent;
     if (p < 0 || !use(p)) continue;
     const Eigen::Vector3d a = pos[static_cast<std::size_t>(p)], b = pos[j];
     const double len = (b - a).norm();
     if (len < 1e-6) continue;
-    double r = boneRadius(sk.name(p), sk.name(static_cast<int>(j)), len);
+    double r = boneRadius(sk.name(p), sk.name(static_cast<int>(j)), len, whole_body);
     if (r < 0) continue;
     r *= radius_scale;
     Eigen::Vector3d bb = b;
     if (sk.leaf[j]) bb = len > r ? b - r * (b - a) / len : a;
     out.push_back(Primitive::capsule(baseName(sk.name(p)), a, bb, r));
   }
+}
+
+
+// ------------------------------------------------------- joint roles --
+
+// A joint name for comparison with the alias table: lower case, without a
+// namespace prefix ("mixamorig:"), a 3ds Max "Bip01" prefix, or the
+// separators _ . - and spaces (so "Hand_L", "hand.L" and "HandL" are one).
+std::string normalised(const std::string& name) {
+  std::string n;
+  for (char c : baseName(name))
+    if (c != '_' && c != '.' && c != '-' && c != ' ') n += c;
+  for (const char* prefix : {"bip001", "bip01"}) {
+    const std::size_t len = std::char_traits<char>::length(prefix);
+    if (n.size() > len && n.compare(0, len, prefix) == 0) return n.substr(len);
+  }
+  return n;
+}
+
+struct RoleAliases {
+  const char* role;
+  const char* what;                // for error messages
+  std::vector<const char*> names;  // in order of preference
+};
+
+// The documented alias table (bvhJointAliasHelp prints it). The model's
+// neck is the junction between the shoulders: CMU's "Neck" is at the height
+// of its shoulder joints, its "lowerneck" 8 cm below them, hence Neck first.
+// A foot falls back on the ankle, then the toe: its truth is the farthest
+// end below it anyway.
+const std::vector<RoleAliases>& aliasTable() {
+  static const std::vector<RoleAliases> table = {
+      {"head", "the head", {"Head", "HeadTop_End", "HeadTop", "Head_End", "Head1"}},
+      {"neck", "the neck", {"Neck", "Neck1", "Neck_01", "LowerNeck", "UpperNeck"}},
+      {"pelvis", "the pelvis", {"Hips", "Pelvis", "Hip", "Root"}},
+      {"hand_l", "the left hand",
+       {"LeftHand", "LHand", "Hand_L", "Hand_Left", "LeftWrist", "LWrist", "Wrist_L"}},
+      {"hand_r", "the right hand",
+       {"RightHand", "RHand", "Hand_R", "Hand_Right", "RightWrist", "RWrist", "Wrist_R"}},
+      {"foot_l", "the left foot",
+       {"LeftFoot", "LFoot", "Foot_L", "Foot_Left", "LeftAnkle", "LAnkle", "Ankle_L",
+        "LeftToeBase", "LeftToe", "LToes", "LToe", "Toe_L"}},
+      {"foot_r", "the right foot",
+       {"RightFoot", "RFoot", "Foot_R", "Foot_Right", "RightAnkle", "RAnkle", "Ankle_R",
+        "RightToeBase", "RightToe", "RToes", "RToe", "Toe_R"}},
+  };
+  return table;
+}
+
+const RoleAliases& aliasesOf(const std::string& role) {
+  for (const RoleAliases& r : aliasTable())
+    if (role == r.role) return r;
+  throw std::invalid_argument("unknown BVH joint role \"" + role + "\"");
+}
+
+// The older rule, for rigs outside the alias table: the shortest joint name
+// containing the role's word, with a left/right mark for the limbs.
+int legacyJoint(const io::Bvh& bvh, const std::string& role) {
+  auto N = [&](std::size_t j) { return baseName(bvh.joints[j].name); };
+  int best = -1;
+  for (std::size_t j = 0; j < bvh.joints.size(); ++j) {
+    if (bvh.joints[j].end_site) continue;
+    const std::string n = N(j);
+    bool ok = false;
+    if (role == "head") ok = has(n, "head") && !has(n, "end") && !has(n, "top");
+    if (role == "neck") ok = has(n, "neck");
+    if (role == "hand_l" || role == "hand_r")
+      ok = sideOf(bvh.joints[j].name) == (role == "hand_l" ? 1 : -1) && has(n, "hand") &&
+           !isFinger(n);
+    if (role == "foot_l" || role == "foot_r")
+      ok = sideOf(bvh.joints[j].name) == (role == "foot_l" ? 1 : -1) &&
+           (has(n, "foot") || has(n, "ankle"));
+    if (ok && (best < 0 || bvh.joints[j].name.size() <
+                               bvh.joints[static_cast<std::size_t>(best)].name.size()))
+      best = static_cast<int>(j);
+  }
+  return best;
+}
+
+std::string jointList(const io::Bvh& bvh) {
+  std::string out;
+  int n = 0;
+  for (const io::BvhJoint& j : bvh.joints) {
+    if (j.end_site) continue;
+    if (++n > 60) return out + ", ...";
+    out += (out.empty() ? "" : ", ") + j.name;
+  }
+  return out;
 }
 
 }  // namespace
@@ -199,54 +299,146 @@ std::vector<Eigen::Vector3d> bvhJointPositions(const io::Bvh& bvh, int frame) {
   return out;
 }
 
+std::string bvhJointAliasHelp() {
+  std::string out;
+  for (const RoleAliases& r : aliasTable()) {
+    std::string line = std::string("  ") + r.role + ":";
+    line.resize(11, ' ');
+    for (std::size_t i = 0; i < r.names.size(); ++i) {
+      const std::string word = std::string(r.names[i]) + (i + 1 < r.names.size() ? "," : "");
+      if (i > 0 && line.size() + 1 + word.size() > 84) {
+        out += line + "\n";
+        line = std::string(11, ' ') + word;
+      } else {
+        line += (i ? " " : "") + word;
+      }
+    }
+    out += line + "\n";
+  }
+  return out;
+}
+
+int findBvhJoint(const io::Bvh& bvh, const std::string& role, const io::BvhJointMap& joint_map,
+                 const std::string& map_source) {
+  const RoleAliases& aliases = aliasesOf(role);
+  const std::string src = map_source.empty() ? std::string("joint map") : map_source;
+  if (const auto it = joint_map.find(role); it != joint_map.end()) {
+    // The map's name exactly, else case-insensitively when that is unique.
+    if (const int j = bvh.find(it->second); j >= 0) return j;
+    int found = -1, count = 0;
+    for (std::size_t j = 0; j < bvh.joints.size(); ++j)
+      if (lower(bvh.joints[j].name) == lower(it->second)) {
+        found = static_cast<int>(j);
+        ++count;
+      }
+    if (count == 1) return found;
+    throw InputError(src + ": joint map: key \"" + role + "\" (" + aliases.what +
+                     "): no joint named \"" + it->second + "\" in the BVH skeleton" +
+                     (count > 1 ? " (several differ only by case)" : "") +
+                     "; expected one of its joints: " + jointList(bvh));
+  }
+  for (const char* alias : aliases.names) {
+    const std::string want = normalised(alias);
+    for (std::size_t j = 0; j < bvh.joints.size(); ++j)
+      if (!bvh.joints[j].end_site && normalised(bvh.joints[j].name) == want)
+        return static_cast<int>(j);
+  }
+  if (role == "pelvis") {
+    for (std::size_t j = 0; j < bvh.joints.size(); ++j)
+      if (bvh.joints[j].parent < 0) return static_cast<int>(j);
+  } else if (const int j = legacyJoint(bvh, role); j >= 0) {
+    return j;
+  }
+  std::string names;
+  for (std::size_t i = 0; i < aliases.names.size(); ++i)
+    names += (i ? ", " : "") + std::string(aliases.names[i]);
+  throw InputError("BVH skeleton: no joint for " + std::string(aliases.what) + " (role \"" + role +
+                   "\"): no joint is named " + names +
+                   " (ignoring case, a \"prefix:\" and the separators _ . -), nor has a name "
+                   "with the role's word and a left/right mark; name it in a joint map file "
+                   "(--joint-map FILE with {\"" + role + "\": \"<joint name>\"})");
+}
+
+std::map<std::string, int> findBvhJoints(const io::Bvh& bvh, const io::BvhJointMap& joint_map,
+                                         const std::string& map_source) {
+  std::map<std::string, int> out;
+  for (const std::string& role : io::bvhJointRoles())
+    out[role] = findBvhJoint(bvh, role, joint_map, map_source);
+  return out;
+}
+
+std::vector<int> bvhKeptFrames(int frame_count, int frame_step, int max_frames) {
+  if (frame_step < 1)
+    throw InputError("--frame-step " + std::to_string(frame_step) + ": expected at least 1");
+  std::vector<int> out;
+  for (int f = 0; f < frame_count; f += frame_step) {
+    if (max_frames > 0 && static_cast<int>(out.size()) >= max_frames) break;
+    out.push_back(f);
+  }
+  return out;
+}
+
 std::vector<Subject> subjectsFromBvh(SubjectKind kind, const io::Bvh& bvh, int max_frames,
                                      const std::string& side) {
+  BvhPoseOptions o;
+  o.max_frames = max_frames;
+  o.side = side;
+  return subjectsFromBvh(kind, bvh, o);
+}
+
+std::vector<Subject> subjectsFromBvh(SubjectKind kind, const io::Bvh& bvh,
+                                     const BvhPoseOptions& o) {
   if (bvh.joints.empty()) throw InputError("BVH skeleton: no joints");
   if (bvh.frame_count < 1) throw InputError("BVH skeleton: no motion frames");
   if (kind == SubjectKind::Quadruped)
     throw InputError("--bvh: quadruped subjects from BVH files are not supported (human or hand)");
+  const std::string& side = o.side;
   if (side != "right" && side != "left")
     throw InputError("hand side \"" + side + "\": expected right or left");
+  const std::vector<int> frames = bvhKeptFrames(bvh.frame_count, o.frame_step, o.max_frames);
   const Skeleton sk(bvh);
-  const int frames = max_frames > 0 ? std::min(max_frames, bvh.frame_count) : bvh.frame_count;
   const double rscale = std::clamp(sk.height / 1.75, 0.5, 2.0);
   std::vector<Subject> out;
   auto N = [&](int j) { return baseName(sk.name(j)); };
   auto notEye = [&](int j) { return !has(N(j), "eye"); };
+  auto role = [&](const std::string& r) { return findBvhJoint(bvh, r, o.joint_map, o.joint_map_source); };
 
   if (kind == SubjectKind::Human) {
-    const int head = sk.findJoint([&](int j) { return has(N(j), "head") && !has(N(j), "end") && !has(N(j), "top"); }, "the head (a joint named *head*)");
-    const int neck = sk.findJoint([&](int j) { return has(N(j), "neck"); }, "the neck (a joint named *neck*)");
-    const int head_tip = sk.farthestTip(head, notEye);
-    int hand[2], foot[2];
-    for (int s = 0; s < 2; ++s) {
-      const int want = s == 0 ? 1 : -1;
-      const std::string sname = s == 0 ? "left" : "right";
-      const int h = sk.findJoint([&](int j) { return sideOf(sk.name(j)) == want && has(N(j), "hand") && !isFinger(N(j)); }, "the " + sname + " hand (a joint named *hand* with \"" + sname + "\")");
-      const int f = sk.findJoint([&](int j) { return sideOf(sk.name(j)) == want && (has(N(j), "foot") || has(N(j), "ankle")); }, "the " + sname + " foot (a joint named *foot* with \"" + sname + "\")");
-      hand[s] = sk.farthestTip(h, [](int) { return true; });
-      foot[s] = sk.farthestTip(f, [](int) { return true; });
-    }
-    for (int f = 0; f < frames; ++f) {
+    const int head_tip = sk.farthestTip(role("head"), notEye);
+    const int neck = role("neck");
+    const int pelvis = role("pelvis");
+    const int hand_l = sk.farthestTip(role("hand_l"), [](int) { return true; });
+    const int hand_r = sk.farthestTip(role("hand_r"), [](int) { return true; });
+    const int foot_l = sk.farthestTip(role("foot_l"), [](int) { return true; });
+    const int foot_r = sk.farthestTip(role("foot_r"), [](int) { return true; });
+    for (const int f : frames) {
       const auto pos = sk.frame(f);
+      auto P = [&](int j) { return pos[static_cast<std::size_t>(j)]; };
       Subject s;
       s.kind = kind;
-      addBones(sk, pos, rscale, [](int) { return true; }, s.primitives);
-      s.truth["head"] = pos[static_cast<std::size_t>(head_tip)];
-      s.truth["neck"] = pos[static_cast<std::size_t>(neck)];
-      s.truth["pelvis"] = pos[0];
-      s.truth["hand_l"] = pos[static_cast<std::size_t>(hand[0])];
-      s.truth["hand_r"] = pos[static_cast<std::size_t>(hand[1])];
-      s.truth["foot_l"] = pos[static_cast<std::size_t>(foot[0])];
-      s.truth["foot_r"] = pos[static_cast<std::size_t>(foot[1])];
+      addBones(sk, pos, rscale, true, [](int) { return true; }, s.primitives);
+      s.truth["head"] = P(head_tip);
+      s.truth["neck"] = P(neck);
+      s.truth["pelvis"] = P(pelvis);
+      s.truth["hand_l"] = P(hand_l);
+      s.truth["hand_r"] = P(hand_r);
+      s.truth["foot_l"] = P(foot_l);
+      s.truth["foot_r"] = P(foot_r);
+      if (o.centre) {
+        // Per frame: a walk travels metres (CMU 131: 1.7 - 3.3 m), so a
+        // volume fixed over the take would be mostly empty; the rig follows
+        // the subject instead. Height is kept (the floor stays at z = 0).
+        Eigen::Affine3d T = Eigen::Affine3d::Identity();
+        T.translation() = Eigen::Vector3d(-P(pelvis).x(), -P(pelvis).y(), 0.0);
+        s = s.transformed(T);
+      }
       out.push_back(std::move(s));
     }
     return out;
   }
 
   // Hand.
-  const int want = side == "left" ? 1 : -1;
-  const int hand = sk.findJoint([&](int j) { return sideOf(sk.name(j)) == want && has(N(j), "hand") && !isFinger(N(j)); }, "the " + side + " hand (a joint named *hand* with \"" + side + "\")");
+  const int hand = role(side == "left" ? "hand_l" : "hand_r");
   const int parent = bvh.joints[static_cast<std::size_t>(hand)].parent;
   if (parent < 0) throw InputError("BVH skeleton: the hand joint \"" + sk.name(hand) + "\" has no forearm (parent joint)");
   const char* const finger_words[5][2] = {{"thumb", "thumb"}, {"index", "index"}, {"middle", "middle"}, {"ring", "ring"}, {"pinky", "little"}};
@@ -257,12 +449,12 @@ std::vector<Subject> subjectsFromBvh(SubjectKind kind, const io::Bvh& bvh, int m
     base[k] = sk.findJoint([&](int j) { return isK(j) && !isK(bvh.joints[static_cast<std::size_t>(j)].parent); }, std::string("the ") + part_names[k] + " of the " + side + " hand");
     tip[k] = sk.farthestTip(base[k], [](int) { return true; });
   }
-  for (int f = 0; f < frames; ++f) {
+  for (const int f : frames) {
     const auto pos = sk.frame(f);
     auto P = [&](int j) { return pos[static_cast<std::size_t>(j)]; };
     Subject s;
     s.kind = kind;
-    addBones(sk, pos, 1.0, [&](int j) { return sk.isDescendant(j, hand); }, s.primitives);
+    addBones(sk, pos, 1.0, false, [&](int j) { return sk.isDescendant(j, hand); }, s.primitives);
     for (int k = 1; k < 4; ++k) s.primitives.push_back(Primitive::capsule("palm", P(base[k]), P(base[k + 1]), 0.014));
     const Eigen::Vector3d W = P(hand);
     const Eigen::Vector3d fore_dir = (P(parent) - W).normalized();

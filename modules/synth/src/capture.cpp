@@ -30,11 +30,18 @@ Eigen::AlignedBox3d boundsInside(const Subject& s) {
   return box;
 }
 
-Eigen::AlignedBox3d captureVolume(SubjectKind kind, const std::vector<Subject>& subjects) {
+Eigen::AlignedBox3d captureVolume(SubjectKind kind, const std::vector<Subject>& subjects,
+                                  bool fit) {
   Eigen::AlignedBox3d vol = defaultVolume(kind);
   Eigen::AlignedBox3d all;
   all.setEmpty();
   for (const Subject& s : subjects) all.extend(boundsInside(s));
+  if (fit) {
+    // A BVH human (centred per frame): the box of the take plus the margin,
+    // nothing more, so that the voxels of a grid are as small as they can be.
+    const Eigen::Vector3d m = Eigen::Vector3d::Constant(kBvhVolumeMargin);
+    return Eigen::AlignedBox3d(all.min() - m, all.max() + m);
+  }
   const double margin = 0.02 * (vol.max() - vol.min()).maxCoeff();
   Eigen::AlignedBox3d inner(vol.min() + Eigen::Vector3d::Constant(margin),
                             vol.max() - Eigen::Vector3d::Constant(margin));
@@ -85,12 +92,24 @@ void writeCapture(const CaptureOptions& o, const std::string& out_dir) {
   if (o.bvh.empty() && (o.poses < 1 || o.poses > 100000))
     throw InputError("--poses " + std::to_string(o.poses) + ": expected at least 1");
   if (out_dir.empty()) throw InputError("--out: an output folder is required");
+  if (o.bvh.empty() && !o.joint_map.empty())
+    throw InputError("--joint-map " + o.joint_map + ": a joint map is for --bvh only");
 
   std::vector<Subject> subjects;
   if (!o.bvh.empty()) {
+    BvhPoseOptions bo;
+    bo.max_frames = o.max_frames;
+    bo.frame_step = o.frame_step;
+    bo.side = o.side;
+    if (o.frame_step < 1)
+      throw InputError("--frame-step " + std::to_string(o.frame_step) + ": expected at least 1");
+    if (!o.joint_map.empty()) {
+      bo.joint_map = io::readBvhJointMap(o.joint_map);
+      bo.joint_map_source = o.joint_map;
+    }
     const io::Bvh bvh = io::readBvh(o.bvh);
     try {
-      subjects = subjectsFromBvh(o.kind, bvh, o.max_frames, o.side);
+      subjects = subjectsFromBvh(o.kind, bvh, bo);
     } catch (const InputError& e) {
       throw InputError(o.bvh + ": " + e.what());
     }
@@ -100,7 +119,8 @@ void writeCapture(const CaptureOptions& o, const std::string& out_dir) {
     pose.side = o.side;
     for (int k = 0; k < o.poses; ++k) subjects.push_back(makeSubject(o.kind, pose, frameSeed(o.seed, k)));
   }
-  const Eigen::AlignedBox3d vol = captureVolume(o.kind, subjects);
+  const Eigen::AlignedBox3d vol =
+      captureVolume(o.kind, subjects, !o.bvh.empty() && o.kind == SubjectKind::Human);
   if (o.kind == SubjectKind::Hand)
     for (Subject& s : subjects) setForearmTruth(s, vol);
 

@@ -15,7 +15,9 @@ struct CaptureOptions {
   SubjectKind kind = SubjectKind::Human;
   int poses = 4;            ///< frames to write (ignored with bvh: all frames, up to max_frames)
   std::string bvh;          ///< when set: poses from this BVH file instead of presets
-  int max_frames = 0;       ///< bvh: at most this many frames (0 = all)
+  int max_frames = 0;       ///< bvh: at most this many kept frames (0 = all)
+  int frame_step = 1;       ///< bvh: keep every frame_step-th frame of the file (0, K, 2K...)
+  std::string joint_map;    ///< bvh: a joint map file (io::readBvhJointMap), empty: none
   int cameras = 8;
   int width = 640, height = 480;
   unsigned seed = 1;
@@ -27,10 +29,22 @@ struct CaptureOptions {
 
 /** \brief Writes the capture. Frame k of a preset capture is
  * makeSubject(kind, pose, seed + k) (so "--seed" varies every frame). The
- * volume is defaultVolume(kind), grown to contain a BVH subject when needed.
+ * volume is defaultVolume(kind) (grown if a subject does not fit), except
+ * for a BVH human: the subject is centred per frame (BvhPoseOptions::centre)
+ * and the volume is the box of all its frames with kBvhVolumeMargin on
+ * every side, so that it holds every frame and the voxels are as small as
+ * that allows (a BVH hand keeps the hand's default volume).
  * Every file is written atomically. Throws InputError for bad options
  * (cameras < 1, image size < 16, poses < 1, unreadable BVH, ...). */
 void writeCapture(const CaptureOptions& options, const std::string& out_dir);
+
+/** \brief Margin (metres) between a BVH human's box over the take and the
+ * volume: room for the visual hull, which is larger than the subject, so
+ * that it does not touch the volume border. Measured on the CMU 131 clips at
+ * 10 fps, grid 100, 4 and 9 views: no frame's hull touches the border with
+ * 0.05 already; 0.10 leaves room for rigs with fewer or lower-resolution
+ * cameras and costs a few millimetres of voxel size (1.70 - 1.79 cm there). */
+constexpr double kBvhVolumeMargin = 0.10;
 
 /** \brief The frame seed used for frame `frame` of a capture seeded `seed`. */
 unsigned frameSeed(unsigned seed, int frame);
