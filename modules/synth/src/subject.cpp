@@ -70,12 +70,33 @@ struct ArmPose {
 struct LegPose {
   double abduction = 9, flexion = 0, knee = 0;
 };
+// An arm placed by where its wrist goes (a two-bone inverse kinematics, the
+// elbow towards `pole`) instead of by joint angles; body coordinates before
+// the turn (the upper body must not lean).
+struct ArmTarget {
+  bool use = false;
+  Eigen::Vector3d wrist = Eigen::Vector3d::Zero();
+  Eigen::Vector3d tip = Eigen::Vector3d::Zero();  // where the hand's axis ends
+  Eigen::Vector3d pole = Eigen::Vector3d::UnitX();
+};
 struct HumanPose {
   ArmPose arm[2];  // [0] left, [1] right
   LegPose leg[2];
   double head_yaw = 0, head_pitch = 0, lean = 0, turn = 0;
-  bool left_hand_on_hip = false;
+  ArmTarget target[2];
 };
+
+// The left (side 0) or right hand resting on its hip, touching it, so that
+// the visual hull has a tunnel there.
+ArmTarget handOnHip(int side) {
+  const double sx = side == 0 ? 1.0 : -1.0;
+  ArmTarget t;
+  t.use = true;
+  t.wrist = Eigen::Vector3d(sx * 0.172, 0.0, 1.08);
+  t.tip = Eigen::Vector3d(sx * 0.172, -0.03, 0.97);
+  t.pole = Eigen::Vector3d(sx * 1.0, 0.3, 0.0);
+  return t;
+}
 
 constexpr double kUpperArm = 0.29, kForearm = 0.26, kHand = 0.12, kHandR = 0.035;
 constexpr double kThigh = 0.43, kShin = 0.42, kFoot = 0.15, kFootR = 0.04;
@@ -114,16 +135,17 @@ Subject buildHuman(const HumanPose& hp) {
                                    0.05));
     Eigen::Vector3d E, W, tip_dir;
     double hand_len = kHand;
-    if (side == 0 && hp.left_hand_on_hip) {
-      // Hand on the hip: wrist above the hip, the hand pressed against its
-      // side; the elbow from a two-bone inverse kinematics, pointing out.
-      W = Eigen::Vector3d(0.172, 0.0, 1.08);
-      const Eigen::Vector3d T(0.172, -0.03, 0.97);
+    if (hp.target[side].use) {
+      // The wrist where the target says (a hand on the hip: above the hip,
+      // the hand pressed against its side); the elbow from a two-bone
+      // inverse kinematics, towards the pole (out, for a hand on the hip).
+      W = hp.target[side].wrist;
+      const Eigen::Vector3d T = hp.target[side].tip;
       const Eigen::Vector3d u = (W - S).normalized();
       const double d = (W - S).norm();
       const double along = (kUpperArm * kUpperArm - kForearm * kForearm + d * d) / (2 * d);
       const double h = std::sqrt(std::max(0.0, kUpperArm * kUpperArm - along * along));
-      Eigen::Vector3d pole(1.0, 0.3, 0.0);
+      Eigen::Vector3d pole = hp.target[side].pole;
       pole = (pole - pole.dot(u) * u).normalized();
       E = S + along * u + h * pole;
       tip_dir = (T - W).normalized();
@@ -172,6 +194,62 @@ HumanPose randomHumanPose(Rng& r, bool turn) {
   hp.head_yaw = r.uniform(-35, 35);
   hp.head_pitch = r.uniform(-20, 20);
   hp.lean = r.uniform(-8, 12);
+  hp.turn = turn ? r.uniform(0, 360) : 0.0;
+  return hp;
+}
+
+// The human presets besides rest and random. The seed turns the subject
+// about the up axis (as for hand_on_hip) and varies the angles by a few
+// degrees (wrist targets by a centimetre), so that K frames of a preset
+// differ a little; the pose stays what its name says.
+HumanPose presetHumanPose(const std::string& preset, Rng& r, bool turn) {
+  HumanPose hp;
+  auto jitter = [&](double v, double by) { return v + r.uniform(-by, by); };
+  if (preset == "hand_on_hip") {
+    hp.target[0] = handOnHip(0);
+  } else if (preset == "hands_on_hips") {
+    hp.target[0] = handOnHip(0);
+    hp.target[1] = handOnHip(1);
+    for (ArmTarget& t : hp.target) {
+      const Eigen::Vector3d d(0, r.uniform(-0.01, 0.01), r.uniform(-0.01, 0.01));
+      t.wrist += d;
+      t.tip += d;
+    }
+  } else if (preset == "arms_raised") {
+    // Both arms up and out, above the head, the legs apart: an X.
+    for (int side = 0; side < 2; ++side) {
+      hp.arm[side].abduction = jitter(150, 4);
+      hp.arm[side].flexion = jitter(5, 3);
+      hp.arm[side].elbow = jitter(6, 4);
+      hp.leg[side].abduction = jitter(16, 2);
+    }
+  } else if (preset == "arms_along_body") {
+    // Arms hanging straight down, against the sides of the torso.
+    for (int side = 0; side < 2; ++side) {
+      hp.arm[side].abduction = jitter(3, 1.5);
+      hp.arm[side].flexion = jitter(0, 2);
+      hp.arm[side].elbow = jitter(3, 2);
+      hp.leg[side].abduction = jitter(7, 1.5);
+    }
+  } else if (preset == "arms_crossed") {
+    // Forearms crossed in front of the chest, the left one below and in
+    // front of the right one, each hand towards the other arm; the elbows
+    // out and down.
+    for (int side = 0; side < 2; ++side) {
+      const double sx = side == 0 ? 1.0 : -1.0;
+      ArmTarget& t = hp.target[side];
+      t.use = true;
+      t.wrist = side == 0 ? Eigen::Vector3d(-0.10, -0.26, 1.16) : Eigen::Vector3d(0.10, -0.22, 1.24);
+      t.wrist += Eigen::Vector3d(r.uniform(-0.01, 0.01), r.uniform(-0.01, 0.01), r.uniform(-0.01, 0.01));
+      const Eigen::Vector3d along = Eigen::Vector3d(-sx * 0.85, 0.45, 0.08).normalized();
+      t.tip = t.wrist + kHand * along;
+      t.pole = Eigen::Vector3d(sx * 0.8, 0.3, -1.0);
+    }
+  }
+  if (preset != "hand_on_hip") {  // hand_on_hip draws only its turn, as it always did
+    hp.head_yaw = jitter(0, 4);
+    hp.head_pitch = jitter(0, 3);
+  }
   hp.turn = turn ? r.uniform(0, 360) : 0.0;
   return hp;
 }
@@ -381,23 +459,31 @@ Eigen::AlignedBox3d defaultVolume(SubjectKind kind) {
   return {};
 }
 
+std::vector<std::string> posePresetNames() {
+  return {"random", "rest", "hand_on_hip", "arms_raised", "arms_crossed", "hands_on_hips",
+          "arms_along_body"};
+}
+
 Subject makeSubject(SubjectKind kind, const PoseOptions& pose, unsigned seed) {
   const std::string& preset = pose.preset;
-  if (preset != "rest" && preset != "random" && preset != "hand_on_hip")
-    throw InputError("pose preset \"" + preset + "\": expected rest, random or hand_on_hip");
+  const std::vector<std::string> presets = posePresetNames();
+  if (std::find(presets.begin(), presets.end(), preset) == presets.end()) {
+    std::string list;
+    for (std::size_t i = 0; i < presets.size(); ++i)
+      list += (i == 0 ? "" : i + 1 == presets.size() ? " or " : ", ") + presets[i];
+    throw InputError("pose preset \"" + preset + "\": expected " + list);
+  }
   if (pose.side != "right" && pose.side != "left")
     throw InputError("hand side \"" + pose.side + "\": expected right or left");
-  if (preset == "hand_on_hip" && kind != SubjectKind::Human)
-    throw InputError("pose preset \"hand_on_hip\" is for the human model only");
+  if (preset != "rest" && preset != "random" && kind != SubjectKind::Human)
+    throw InputError("pose preset \"" + preset + "\" is for the human model only");
   Rng rng(seed);
   switch (kind) {
     case SubjectKind::Human: {
       HumanPose hp;
       if (preset == "random") hp = randomHumanPose(rng, pose.random_turn);
-      if (preset == "hand_on_hip") {
-        hp.left_hand_on_hip = true;
-        hp.turn = pose.random_turn ? rng.uniform(0, 360) : 0.0;
-      }
+      if (preset != "random" && preset != "rest")
+        hp = presetHumanPose(preset, rng, pose.random_turn);
       return buildHuman(hp);
     }
     case SubjectKind::Hand: {

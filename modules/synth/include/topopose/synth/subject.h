@@ -91,8 +91,19 @@ struct PoseOptions {
   /** \brief "rest": A-pose human, open hand with spread fingers, standing
    * quadruped. "random": seeded, plausible joint angles around a spread pose
    * (limbs stay apart, fingers partly flexed towards the palm, a random turn
-   * about the up axis). "hand_on_hip" (human only): the left hand rests on
-   * the left hip, touching it, so the visual hull has a tunnel there. */
+   * about the up axis). Human only, each turned about the up axis by the
+   * seed when random_turn:
+   *   "hand_on_hip": the left hand rests on the left hip, touching it, so
+   *   the visual hull has a tunnel there;
+   *   "hands_on_hips": both hands so (two tunnels);
+   *   "arms_raised": both arms up and out above the head, the legs apart
+   *   (an X-shaped tree: the hands above the head);
+   *   "arms_crossed": forearms crossed in front of the chest, each hand on
+   *   the other side of the body;
+   *   "arms_along_body": arms hanging straight down against the torso (the
+   *   hands below the pelvis, beside the thighs).
+   * The last four also vary their angles by a few degrees (wrist targets by
+   * about a centimetre) with the seed. */
   std::string preset = "random";
   /** \brief Hand only: "right" or "left" (chirality; a left hand is the mirror image). */
   std::string side = "right";
@@ -103,9 +114,12 @@ struct PoseOptions {
   bool random_turn = true;
 };
 
+/** \brief Every PoseOptions::preset name, "random" first. */
+std::vector<std::string> posePresetNames();
+
 /** \brief Builds and poses a subject. Throws InputError for an unknown
- * preset or side, or "hand_on_hip" for a non-human. The same (kind, pose,
- * seed) always gives the same subject. */
+ * preset or side, or a human-only preset for a non-human. The same (kind,
+ * pose, seed) always gives the same subject. */
 Subject makeSubject(SubjectKind kind, const PoseOptions& pose, unsigned seed);
 
 /** \brief An acquisition volume that contains every pose of makeSubject()
