@@ -34,7 +34,7 @@ using Clock = std::chrono::steady_clock;
 // Defaults, chosen by measurement (docs/ALGORITHMS.md section 7, bench/accuracy).
 const std::vector<int> kSilhouetteClosings{0, 1, 2};
 constexpr double kMinConfidence = 0.0;
-constexpr double kThicknessWeight = 0.0;
+constexpr double kThicknessWeight = 0.5;
 
 double msSince(Clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <numeric>
 #include <sstream>
@@ -472,8 +473,11 @@ bool TreeMatchingRegistration::align(FrameResult& result) {
   result.distance = alignment_.distance;
   fillParts(result);
   const auto deg = model_.degrees();
+  const std::vector<std::string> stubs = dropStubs(result);
   for (std::size_t m = 0; m < model_.parts.size(); ++m)
-    if (deg[m] == 1 && alignment_.model_to_data[m] < 0) result.missing.push_back(model_.parts[m]);
+    if (deg[m] == 1 && (alignment_.model_to_data[m] < 0 ||
+                        std::find(stubs.begin(), stubs.end(), model_.parts[m]) != stubs.end()))
+      result.missing.push_back(model_.parts[m]);
   std::string msg;
   if (result.missing.empty()) {
     result.matched = true;
@@ -487,7 +491,10 @@ bool TreeMatchingRegistration::align(FrameResult& result) {
     std::string names;
     for (const std::string& n : result.missing) names += (names.empty() ? "" : ", ") + n;
     msg = "partial: " + names + " not found: ";
-    if (endings < extremities)
+    if (!stubs.empty())
+      msg += "the branch labelled so is shorter than " + fmt(params_.min_limb_ratio) +
+             " of the model's limb (a stub: the limb may lie along the body)";
+    else if (endings < extremities)
       msg += "the data tree has " + std::to_string(endings) + " endings for the model's " +
              std::to_string(extremities) +
              " extremities (a limb lying along the body or against another one merges into it)";
@@ -512,6 +519,38 @@ bool TreeMatchingRegistration::align(FrameResult& result) {
     }
   }
   return result.matched;
+}
+
+std::vector<std::string> TreeMatchingRegistration::dropStubs(FrameResult& result) const {
+  std::vector<std::string> stubs;
+  if (!(params_.min_limb_ratio > 0)) return stubs;
+  // Shares of each tree's finite length.
+  double mt = 0.0, dt = 0.0;
+  for (const ModelEdge& e : model_.edges)
+    if (!e.infinite) mt += e.length;
+  for (const TreeEdge& e : tree_.edges)
+    if (!e.infinite) dt += e.weight;
+  if (!(mt > 0) || !(dt > 0)) return stubs;
+  const auto deg = model_.degrees();
+  std::map<std::pair<int, int>, double> mlen, dlen;
+  for (const ModelEdge& e : model_.edges)
+    mlen[{e.a, e.b}] = mlen[{e.b, e.a}] = e.infinite ? std::numeric_limits<double>::infinity() : e.length;
+  for (const TreeEdge& e : tree_.edges)
+    dlen[{e.a, e.b}] = dlen[{e.b, e.a}] = e.infinite ? std::numeric_limits<double>::infinity() : e.weight;
+  for (const MergedEdge& me : alignment_.merged) {
+    const int leaf = me.model_path.back();
+    if (deg[static_cast<std::size_t>(leaf)] != 1) continue;
+    double ml = 0.0, dl = 0.0;
+    for (std::size_t k = 0; k + 1 < me.model_path.size(); ++k) ml += mlen.at({me.model_path[k], me.model_path[k + 1]});
+    for (std::size_t k = 0; k + 1 < me.data_path.size(); ++k) dl += dlen.at({me.data_path[k], me.data_path[k + 1]});
+    if (!std::isfinite(ml) || !std::isfinite(dl) || !(ml > 0)) continue;
+    if ((dl / dt) / (ml / mt) >= params_.min_limb_ratio) continue;
+    stubs.push_back(model_.parts[static_cast<std::size_t>(leaf)]);
+    result.parts.erase(std::remove_if(result.parts.begin(), result.parts.end(),
+                                      [&](const LabelledPart& p) { return p.name == stubs.back(); }),
+                       result.parts.end());
+  }
+  return stubs;
 }
 
 void TreeMatchingRegistration::computeConfidence(FrameResult& result) const {

@@ -29,6 +29,8 @@
  *     the parts are listed, by increasing data vertex id, whenever that
  *     costs no more than the alignment found (a deterministic rule; the
  *     evaluation compares a symmetric group as a set);
+ *     An extremity whose data branch is far shorter than its model limb
+ *     (`min_limb_ratio` of the length shares) is a stub, reported missing;
  *  5. confidence: for each labelled part, the best alignment that puts it
  *     on none of the data vertices its symmetric group holds (a left/right
  *     swap is not a different labelling); confidence = 1 - d / d_alt (1 when
@@ -87,6 +89,11 @@ struct MatchingParameters {
   bool allow_partial = true;
   double thickness_weight = 0.0;  ///< lambda of the thickness term (0: the paper's cost)
   bool confidence = true;         ///< compute the confidences (one more alignment per part)
+  /** \brief An extremity whose matched data branch has less than this share
+   * of the data tree's length, relative to its model limb's share of the
+   * model's, is a stub (an elbow, a bump where an arm lies along the body):
+   * it is reported missing, and the frame partial (0: off). */
+  double min_limb_ratio = 0.4;
   double min_confidence = 0.0;    ///< a frame less confident aborts as `ambiguous`
   AlignmentLimits limits;
 };
@@ -144,6 +151,8 @@ class TreeMatchingRegistration {
                                     Alignment& out, std::string& why,
                                     const std::vector<std::vector<int>>& forbidden = {}) const;
   void computeConfidence(FrameResult& result) const;
+  /** \brief Removes the stub extremities (see min_limb_ratio) from the parts; their names. */
+  std::vector<std::string> dropStubs(FrameResult& result) const;
   /** \brief Base points, hand axis and palm side for the data vertices in `data`. */
   void prepareChainGeometry(const std::vector<int>& data);
   bool chainsHold(const std::vector<int>& model_to_data) const;
