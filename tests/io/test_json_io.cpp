@@ -172,3 +172,43 @@ TEST(VolumeIo, RoundTripSnapsToTheLatticeAndRefusesCorruptFiles) {
   EXPECT_THROW(io::readVolume(dir + "/corrupt.pcd", 0.05), InputError);
   EXPECT_THROW(io::readVolume(dir + "/absent.pcd", 0.05), InputError);
 }
+
+TEST(ResultIo, RoundTripOfAPartialFrameWithConfidenceAndHypotheses) {
+  const std::string dir = topopose::test::scratchDir("result_partial");
+  topopose::FrameResult r;
+  r.frame = 7;
+  r.partial = true;
+  r.missing = {"hand_l", "hand_r"};
+  r.distance = 0.31;
+  r.confidence = 0.42;
+  r.model = "human";
+  r.parts = {{"head", {0.0, 0.0, 1.7}, {0.0, 0.0, 1.6}, 2, 0.42}};
+  r.hypotheses = {{"closing 0", "aborted", std::nullopt}, {"closing 1", "partial", 0.31}};
+  r.hypothesis = 1;
+  io::writeResult(r, dir + "/7.json");
+  const auto j = io::readJsonFile(dir + "/7.json");
+  EXPECT_EQ(j["status"], "partial");
+  EXPECT_TRUE(j["reason"].is_null());
+  EXPECT_EQ(j["missing"].dump(), R"(["hand_l","hand_r"])");
+  EXPECT_EQ(j["hypotheses"]["tried"], 2);
+  const topopose::FrameResult back = io::readResult(dir + "/7.json");
+  EXPECT_FALSE(back.matched);
+  EXPECT_TRUE(back.partial);
+  EXPECT_EQ(back.missing, r.missing);
+  ASSERT_TRUE(back.confidence.has_value());
+  EXPECT_DOUBLE_EQ(*back.confidence, 0.42);
+  ASSERT_EQ(back.parts.size(), 1u);
+  ASSERT_TRUE(back.parts[0].confidence.has_value());
+  EXPECT_DOUBLE_EQ(*back.parts[0].confidence, 0.42);
+  ASSERT_EQ(back.hypotheses.size(), 2u);
+  EXPECT_EQ(back.hypothesis, 1);
+  EXPECT_EQ(back.hypotheses[1].status, "partial");
+  // A status that is none of the three is refused naming the key.
+  std::ofstream(dir + "/bad.json") << R"({"frame": 1, "status": "maybe", "parts": []})";
+  try {
+    io::readResult(dir + "/bad.json");
+    FAIL() << "accepted a bad status";
+  } catch (const topopose::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("status"), std::string::npos) << e.what();
+  }
+}

@@ -55,7 +55,10 @@ TEST(ModelFiles, BuiltInModelsLoad) {
   for (const char* p : {"head", "neck", "pelvis", "hand_l", "hand_r", "foot_l", "foot_r"})
     EXPECT_GE(human.partIndex(p), 0) << p;
   EXPECT_TRUE(human.complete);
-  ASSERT_EQ(human.coordinate_constraints.size(), 1u);
+  // The up chain: head > neck > pelvis > each foot, each with a margin.
+  ASSERT_EQ(human.coordinate_constraints.size(), 4u);
+  for (const auto& c : human.coordinate_constraints) EXPECT_GT(c.margin, 0.0);
+  for (const auto& e : human.edges) EXPECT_GT(e.thickness, 0.0);
   EXPECT_EQ(human.symmetric.size(), 2u);
 
   const ModelTree hand = topopose::io::readModel("hand", dirs());

@@ -311,3 +311,145 @@ TEST(TreeMatchingRegistration, LabelsAStandingQuadruped) {
   EXPECT_EQ(std::set<int>({l["foot_fl"], l["foot_fr"]}), std::set<int>({fl, fr}));
   EXPECT_EQ(std::set<int>({l["foot_hl"], l["foot_hr"]}), std::set<int>({hl, hr}));
 }
+
+// Arms lying along the body: the tree has head and feet but no arm branch.
+// The paper's alignment puts the hands somewhere (a junction, or deletes
+// them); the rule reports the frame partial with both hands missing.
+TEST(TreeMatchingRegistration, MissingArmsMakeAPartialFrame) {
+  TreeBuilder b;
+  const int neck = b.vertex({0, 0, 1.45});
+  const int head = b.leaf({0, 0, 1.72});
+  const int pelvis = b.vertex({0, 0, 0.95});
+  const int foot_l = b.leaf({0.15, 0, 0.03});
+  const int foot_r = b.leaf({-0.15, 0, 0.03});
+  b.edge(neck, head);
+  b.edge(neck, pelvis);
+  b.edge(pelvis, foot_l, 0.9);
+  b.edge(pelvis, foot_r, 0.9);
+  (void)head;
+  const FrameResult r = match(builtin("human"), b.tree);
+  EXPECT_FALSE(r.matched);
+  ASSERT_TRUE(r.partial) << r.message;
+  EXPECT_EQ(r.reason, topopose::AbortReason::None);
+  // Three endings for five extremities: two are missing, named in the
+  // message. (Which two is decided by the alignment cost, which by length
+  // alone prefers to drop short limbs: a known weakness, see ALGORITHMS.md.)
+  EXPECT_EQ(r.missing.size(), 2u);
+  for (const std::string& m : r.missing) EXPECT_NE(r.message.find(m), std::string::npos) << r.message;
+  EXPECT_NE(r.message.find("3 endings"), std::string::npos) << r.message;
+  EXPECT_EQ(r.parts.size(), 5u);
+  // Every labelled extremity sits on an ending, and no two on the same one.
+  std::set<int> used;
+  for (const auto& part : r.parts) {
+    if (part.name == "neck" || part.name == "pelvis") continue;
+    EXPECT_EQ(b.tree.vertices[static_cast<std::size_t>(part.vertex)].kind, topopose::VertexKind::Ending)
+        << part.name;
+    EXPECT_TRUE(used.insert(part.vertex).second) << part.name;
+  }
+  EXPECT_EQ(used, std::set<int>({head, foot_l, foot_r}));
+  EXPECT_EQ(labels(r)["pelvis"], pelvis);
+  // Without partial results, it aborts.
+  topopose::matching::MatchingParameters strict;
+  strict.allow_partial = false;
+  const FrameResult s = match(builtin("human"), b.tree, strict);
+  EXPECT_FALSE(s.partial);
+  EXPECT_FALSE(s.matched);
+}
+
+// A short stub where an arm lies against the body is no hand.
+TEST(TreeMatchingRegistration, AStubIsNotAHand) {
+  Person p;
+  p.b.tree.edges[1].weight = 0.08;  // neck - hand_l: 8 cm instead of 95
+  const FrameResult r = match(builtin("human"), p.b.tree);
+  ASSERT_TRUE(r.partial) << r.message;
+  ASSERT_EQ(r.missing.size(), 1u);
+  EXPECT_TRUE(r.missing[0] == "hand_l" || r.missing[0] == "hand_r");
+  EXPECT_NE(r.message.find("stub"), std::string::npos) << r.message;
+  EXPECT_EQ(r.parts.size(), 6u);
+}
+
+// Arms raised: an X-shaped tree (hands above the head, feet below). Upside
+// down, the feet would be hands and the hands feet; the up chain forbids it.
+TEST(TreeMatchingRegistration, UpChainKeepsAnXTheRightWayUp) {
+  TreeBuilder b;
+  const int neck = b.vertex({0, 0, 1.45});
+  const int head = b.leaf({0, 0, 1.62});
+  const int hand_l = b.leaf({0.45, 0, 2.05});
+  const int hand_r = b.leaf({-0.45, 0, 2.05});
+  const int pelvis = b.vertex({0, 0, 0.95});
+  const int foot_l = b.leaf({0.35, 0, 0.05});
+  const int foot_r = b.leaf({-0.35, 0, 0.05});
+  b.edge(neck, head);
+  b.edge(neck, hand_l, 0.8);
+  b.edge(neck, hand_r, 0.8);
+  b.edge(neck, pelvis);
+  b.edge(pelvis, foot_l, 0.95);
+  b.edge(pelvis, foot_r, 0.95);
+  const FrameResult r = match(builtin("human"), b.tree);
+  ASSERT_TRUE(r.matched) << r.message;
+  auto l = labels(r);
+  EXPECT_EQ(l["head"], head);
+  EXPECT_EQ(l["neck"], neck);
+  EXPECT_EQ(l["pelvis"], pelvis);
+  EXPECT_EQ(std::set<int>({l["hand_l"], l["hand_r"]}), std::set<int>({hand_l, hand_r}));
+  // Seen upside down (up = -z) the same tree has no valid labelling.
+  topopose::matching::MatchingParameters down;
+  down.up = -V::UnitZ();
+  const FrameResult d = match(builtin("human"), b.tree, down);
+  EXPECT_FALSE(d.matched);
+}
+
+// Confidence: a clear person is confident; a labelling it must guess is not.
+TEST(TreeMatchingRegistration, ConfidenceOnFrameAndParts) {
+  Person p;
+  const FrameResult r = match(builtin("human"), p.b.tree);
+  ASSERT_TRUE(r.matched);
+  ASSERT_TRUE(r.confidence.has_value());
+  EXPECT_GT(*r.confidence, 0.3);
+  EXPECT_LE(*r.confidence, 1.0);
+  for (const auto& part : r.parts) {
+    ASSERT_TRUE(part.confidence.has_value()) << part.name;
+    EXPECT_GE(*part.confidence, *r.confidence - 1e-12) << part.name;
+  }
+  // A hand raised beside the head, its branch as long as the head's: head
+  // and hand trade places at no cost, and a minimum confidence rejects it.
+  Person q;
+  q.b.tree.vertices[static_cast<std::size_t>(q.hand_l)].position = V(0.27, 0, 1.45 + 0.27);
+  q.b.tree.edges[1].weight = 0.27;
+  q.b.tree.edges[0].weight = 0.27;
+  const FrameResult tie = match(builtin("human"), q.b.tree);
+  ASSERT_TRUE(tie.confidence.has_value()) << tie.message;
+  EXPECT_LT(*tie.confidence, 0.05);
+  topopose::matching::MatchingParameters picky;
+  picky.min_confidence = 0.2;
+  const FrameResult a = match(builtin("human"), q.b.tree, picky);
+  EXPECT_FALSE(a.matched);
+  EXPECT_EQ(a.reason, topopose::AbortReason::Ambiguous);
+  EXPECT_TRUE(a.parts.empty());
+}
+
+// Thickness tells a quadruped's head (thick) from its tail (thin) when they
+// are the same length.
+TEST(TreeMatchingRegistration, ThicknessTellsHeadFromTail) {
+  TreeBuilder b;
+  const int sh = b.vertex({0.5, 0, 0.9});
+  const int hips = b.vertex({-0.5, 0, 0.9});
+  const int tail = b.leaf({1.1, 0, 1.1});    // at the front: a confusing pose
+  const int head = b.leaf({-1.1, 0, 1.1});
+  const int f[4] = {b.leaf({0.5, 0.2, 0}), b.leaf({0.5, -0.2, 0}), b.leaf({-0.5, 0.2, 0}),
+                    b.leaf({-0.5, -0.2, 0})};
+  b.edge(sh, hips, 1.0);
+  b.edge(sh, tail, 0.6);
+  b.edge(hips, head, 0.6);
+  for (int i = 0; i < 4; ++i) b.edge(i < 2 ? sh : hips, f[i], 0.9);
+  for (auto& e : b.tree.edges) {
+    const int leaf = b.tree.vertices[static_cast<std::size_t>(e.b)].kind == topopose::VertexKind::Ending ? e.b : e.a;
+    e.radius = leaf == tail ? 0.02 : leaf == head ? 0.09 : e.b == hips && e.a == sh ? 0.15 : 0.035;
+  }
+  topopose::matching::MatchingParameters with;
+  with.thickness_weight = 0.5;
+  const FrameResult r = match(builtin("quadruped"), b.tree, with);
+  ASSERT_TRUE(r.matched) << r.message;
+  EXPECT_EQ(labels(r)["head"], head);
+  EXPECT_EQ(labels(r)["tail"], tail);
+}

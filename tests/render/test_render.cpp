@@ -217,5 +217,18 @@ TEST(FrameTitle, SaysFrameModelStatusAndDistance) {
   EXPECT_EQ(s.up, Eigen::Vector3d::UnitY());
 }
 
+TEST(FrameTitle, NamesTheMissingPartsOfAPartialFrame) {
+  FrameResult r;
+  r.frame = 3;
+  r.model = "human";
+  r.partial = true;
+  r.missing = {"hand_l", "hand_r"};
+  r.confidence = 0.4;
+  r.message = "partial: hand_l, hand_r not found";
+  EXPECT_EQ(render::frameTitle(r),
+            "frame 3  |  human  |  partial, not found: hand_l hand_r  |  confidence 0.40\n"
+            "partial: hand_l, hand_r not found");
+}
+
 }  // namespace
 }  // namespace topopose

@@ -529,6 +529,9 @@ std::string frameTitle(const FrameResult& r) {
   if (!r.model.empty()) t << "  |  " << r.model;
   if (r.matched) {
     t << "  |  matched";
+  } else if (r.partial) {
+    t << "  |  partial, not found:";
+    for (const std::string& m : r.missing) t << " " << m;
   } else {
     t << "  |  aborted";
     const std::string reason = toString(r.reason);
@@ -538,6 +541,11 @@ std::string frameTitle(const FrameResult& r) {
     char buf[96];
     std::snprintf(buf, sizeof buf, "  |  distance %.3g (threshold %.3g)", *r.distance,
                   r.threshold);
+    t << buf;
+  }
+  if (r.confidence) {
+    char buf[48];
+    std::snprintf(buf, sizeof buf, "  |  confidence %.2f", *r.confidence);
     t << buf;
   }
   if (!r.matched && !r.message.empty()) t << "\n" << r.message;
