@@ -81,8 +81,9 @@ TOPOPOSE_COMMAND("run", "the whole pipeline over every frame of a capture", [](C
       ->check(CLI::Range(0, 8));
   sub.add_option("--pick", o->pipe.pick,
                  "how the hypotheses' winner is chosen: closing (matched first, then the "
-                 "smallest closing, then the lowest distance), distance, or confidence")
-      ->check(CLI::IsMember({"closing", "distance", "confidence"}))
+                 "smallest closing, then the lowest distance) or distance (matched first, then "
+                 "the lowest distance)")
+      ->check(CLI::IsMember({"closing", "distance"}))
       ->capture_default_str();
   sub.add_option("--min-confidence", o->pipe.min_confidence,
                  "a frame whose labelling is less confident than this (0..1) is aborted as "

@@ -34,7 +34,6 @@ using Clock = std::chrono::steady_clock;
 // Defaults, chosen by measurement (docs/ALGORITHMS.md section 7, bench/accuracy).
 const std::vector<int> kSilhouetteClosings{0, 1, 2};
 constexpr double kMinConfidence = 0.0;
-constexpr double kThicknessWeight = 0.5;
 
 double msSince(Clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
@@ -181,10 +180,11 @@ Pipeline::Pipeline(const PipelineInput& input, const PipelineOptions& options)
     m.closings = {options.closing >= 0 ? options.closing : 0};  // the voxelizer closes its own gaps
   }
   m.default_closing = m.closings.size() > 1 ? 1 : m.closings.front();
-  if (options.pick != "closing" && options.pick != "distance" && options.pick != "confidence")
-    throw InputError("--pick: expected closing, distance or confidence, got \"" + options.pick + "\"");
+  if (options.pick != "closing" && options.pick != "distance")
+    throw InputError("--pick: expected closing or distance, got \"" + options.pick + "\"");
   m.min_confidence = options.min_confidence >= 0 ? options.min_confidence : kMinConfidence;
-  m.thickness_weight = options.thickness_weight >= 0 ? options.thickness_weight : kThicknessWeight;
+  m.thickness_weight = options.thickness_weight >= 0 ? options.thickness_weight
+                                                     : matching::MatchingParameters{}.thickness_weight;
   if (m.min_confidence > 1) throw InputError("--min-confidence: expected a number in [0, 1]");
   if (options.up) {
     if (!(options.up->norm() > 0)) throw InputError("--up: expected a non-zero direction");
@@ -240,38 +240,49 @@ FrameResult Pipeline::process(int frame, FrameStages* stages) const {
   reg.setParameters(params);
 
   // 2. Hypotheses: every closing, every way of cutting the loops that remain.
-  struct Hypothesis {
+  // `tried` lists them all (aborted before alignment or not); the aligned
+  // ones are kept with the index of their entry.
+  struct Aligned {
     FrameResult result;
     int closing = 0;
-    std::size_t hull = 0;  // index into hulls
+    std::size_t entry = 0;  // into tried
+    std::size_t stage = 0;  // into kept (when stages are asked for)
   };
-  std::vector<Hypothesis> hyps;
-  std::vector<std::pair<VoxelGrid, VoxelGrid>> hulls;  // (hull, skeleton) per closing
-  std::vector<std::vector<SkeletonTree>> trees_of;
-  std::optional<FrameResult> first_abort;  // of the default closing, when every one aborts
+  std::vector<HypothesisInfo> tried;
+  std::vector<Aligned> aligned;
+  std::vector<FrameStages> kept;
+  std::optional<FrameResult> abort_of_default;  // reported when nothing could be aligned
   double t_hull = 0, t_thin = 0, t_graph = 0, t_match = 0;
-  for (const int closing : m.closings) {
+  for (std::size_t ci = 0; ci < m.closings.size(); ++ci) {
+    const int closing = m.closings[ci];
+    const std::string name = "closing " + std::to_string(closing);
     t0 = Clock::now();
-    VoxelGrid hull = raw;
+    // The last closing may take the raw hull itself.
+    VoxelGrid hull = ci + 1 < m.closings.size() ? raw : std::move(raw);
     hull::PostprocessOptions post;
     post.closing = closing;
     post.incomplete = !m.model.complete;
     const hull::HullReport report = hull::postprocessHull(hull, post);
     t_hull += msSince(t0);
-    FrameResult base = r;
-    auto abortHypothesis = [&](AbortReason why, const std::string& text) {
-      base.abort(why, text);
-      base.hypotheses.push_back({"closing " + std::to_string(closing), "aborted", std::nullopt});
-      if (!first_abort || closing == m.default_closing) first_abort = base;
+    auto abortHypothesis = [&](AbortReason why, const std::string& text,
+                               std::optional<SkeletonTree> tree) {
+      tried.push_back({name, "aborted", std::nullopt});
+      if (abort_of_default && closing != m.default_closing) return;
+      FrameResult a = r;
+      a.tree = std::move(tree);
+      a.abort(why, text);
+      abort_of_default = std::move(a);
     };
     if (report.empty) {
-      abortHypothesis(AbortReason::EmptyHull, "the hull is empty: no voxel is inside every silhouette");
+      abortHypothesis(AbortReason::EmptyHull, "the hull is empty: no voxel is inside every silhouette",
+                      std::nullopt);
       continue;
     }
     if (m.model.complete && report.touches_border) {
       abortHypothesis(AbortReason::HullTouchesBorder,
                       "the hull touches the border of the acquisition volume, but the model '" +
-                          m.model.name + "' is complete (no limb may leave the volume)");
+                          m.model.name + "' is complete (no limb may leave the volume)",
+                      std::nullopt);
       continue;
     }
     t0 = Clock::now();
@@ -289,99 +300,68 @@ FrameResult Pipeline::process(int frame, FrameStages* stages) const {
         m.options.abort_on_cycle ? graph::CyclePolicy::Abort : graph::CyclePolicy::Break;
     std::vector<SkeletonTree> trees = graph::buildTreeAlternatives(skeleton, tree_options);
     t_graph += msSince(t0);
+    if (stages) kept.push_back({std::move(hull), std::move(skeleton)});
     if (trees.front().has_cycle) {
-      base.tree = trees.front();
       abortHypothesis(AbortReason::SkeletonHasCycle,
                       "the skeleton has a cycle (the hull has a tunnel); run without --on-cycle "
-                      "abort to break cycles at their thinnest point");
+                      "abort to break cycles at their thinnest point",
+                      std::move(trees.front()));
       continue;
     }
     t0 = Clock::now();
     for (std::size_t i = 0; i < trees.size(); ++i) {
       reg.setInputTree(trees[i]);
-      Hypothesis h;
+      Aligned h;
       h.result = r;
       reg.align(h.result);
       h.result.cycles_broken = trees[i].cycles_broken;
       h.closing = closing;
-      h.hull = hulls.size();
-      hyps.push_back(std::move(h));
+      h.entry = tried.size();
+      h.stage = kept.empty() ? 0 : kept.size() - 1;
+      tried.push_back({trees.size() > 1 ? name + ", cut " + std::to_string(i) : name,
+                       h.result.status(), h.result.distance});
+      aligned.push_back(std::move(h));
     }
     t_match += msSince(t0);
-    hulls.emplace_back(std::move(hull), std::move(skeleton));
-    trees_of.push_back(std::move(trees));
   }
   r.timings_ms["hull"] += t_hull;
   r.timings_ms["thinning"] = t_thin;
   r.timings_ms["graph"] = t_graph;
 
-  if (hyps.empty()) {
-    FrameResult out = first_abort ? *first_abort : r;
-    out.timings_ms = r.timings_ms;
-    out.timings_ms["matching"] = 0.0;
-    r = std::move(out);
-    return finish();
+  FrameResult out;
+  if (aligned.empty()) {
+    out = abort_of_default ? std::move(*abort_of_default) : r;
+    if (stages && !kept.empty()) *stages = std::move(kept.front());
+  } else {
+    // 3. The winner: matched before partial before aborted; then (--pick
+    // closing, the default) the smaller closing; then the lower distance.
+    // Ties: the earlier hypothesis (the default cut).
+    auto better = [&](const Aligned& a, const Aligned& b) {
+      const int ra = statusRank(a.result), rb = statusRank(b.result);
+      if (ra != rb) return ra < rb;
+      if (m.options.pick == "closing" && a.closing != b.closing) return a.closing < b.closing;
+      return a.result.distance.value_or(std::numeric_limits<double>::infinity()) <
+             b.result.distance.value_or(std::numeric_limits<double>::infinity());
+    };
+    std::size_t best = 0;
+    for (std::size_t i = 1; i < aligned.size(); ++i)
+      if (better(aligned[i], aligned[best])) best = i;
+    // 4. The winner again, now with its confidence (one alignment per part:
+    // only for the one reported).
+    t0 = Clock::now();
+    const Aligned& win = aligned[best];
+    params.confidence = true;
+    reg.setParameters(params);
+    reg.setInputTree(*win.result.tree);
+    out = r;
+    reg.align(out);
+    out.cycles_broken = win.result.cycles_broken;
+    t_match += msSince(t0);
+    out.hypothesis = static_cast<int>(win.entry);
+    if (stages) *stages = std::move(kept[win.stage]);
   }
-
-  // 3. The winner (ties: the earlier hypothesis, i.e. the smaller closing and
-  // the default cut).
-  auto better = [&](const Hypothesis& a, const Hypothesis& b) {
-    const int ra = statusRank(a.result), rb = statusRank(b.result);
-    if (ra != rb) return ra < rb;
-    const double da = a.result.distance.value_or(std::numeric_limits<double>::infinity());
-    const double db = b.result.distance.value_or(std::numeric_limits<double>::infinity());
-    if (m.options.pick == "closing" && a.closing != b.closing) return a.closing < b.closing;
-    return da < db;
-  };
-  std::size_t best = 0;
-  for (std::size_t i = 1; i < hyps.size(); ++i)
-    if (better(hyps[i], hyps[best])) best = i;
-  if (m.options.pick == "confidence") {
-    // Among the hypotheses of the best status: the most confident.
-    double best_c = -1;
-    for (std::size_t i = 0; i < hyps.size(); ++i) {
-      if (statusRank(hyps[i].result) != statusRank(hyps[best].result)) continue;
-      FrameResult c = r;
-      matching::MatchingParameters pc = params;
-      pc.confidence = true;
-      pc.min_confidence = 0.0;
-      reg.setParameters(pc);
-      reg.setInputTree(*hyps[i].result.tree);
-      reg.align(c);
-      const double ci = c.confidence.value_or(0.0);
-      if (ci > best_c + 1e-12) {
-        best_c = ci;
-        best = i;
-      }
-    }
-  }
-
-  // 4. The winner again, with its confidence.
-  t0 = Clock::now();
-  Hypothesis& win = hyps[best];
-  SkeletonTree tree = *win.result.tree;
-  params.confidence = true;
-  reg.setParameters(params);
-  reg.setInputTree(tree);
-  FrameResult out = r;
-  reg.align(out);
-  out.cycles_broken = tree.cycles_broken;
-  t_match += msSince(t0);
-  for (std::size_t i = 0; i < hyps.size(); ++i) {
-    const FrameResult& h = hyps[i].result;
-    std::string name = "closing " + std::to_string(hyps[i].closing);
-    if (trees_of[hyps[i].hull].size() > 1) {
-      std::size_t k = 0;
-      for (std::size_t j = 0; j < i; ++j) k += hyps[j].hull == hyps[i].hull;
-      name += ", cut " + std::to_string(k);
-    }
-    out.hypotheses.push_back({name, h.status(), h.distance});
-  }
-  out.hypothesis = static_cast<int>(best);
-  if (stages) {
-    stages->hull = hulls[win.hull].first;
-    stages->skeleton = hulls[win.hull].second;
-  }
+  if (tried.size() > 1) out.hypotheses = std::move(tried);
+  out.timings_ms = r.timings_ms;
   out.timings_ms["matching"] = t_match;
   r = std::move(out);
   return finish();

@@ -31,7 +31,8 @@ struct PipelineOptions {
   int closing = -1;
   /** \brief How the winner among the hypotheses is chosen: "closing" (the
    * default: the matched hypothesis of the smallest closing, then the
-   * lowest distance), "distance" (the lowest distance), "confidence". */
+   * lowest distance) or "distance" (the lowest distance; docs/ALGORITHMS.md
+   * section 7 has the measurements). */
   std::string pick = "closing";
   double min_confidence = -1.0;    ///< below it a frame is ambiguous (-1: the default)
   double thickness_weight = -1.0;  ///< lambda of the thickness term (-1: the default)

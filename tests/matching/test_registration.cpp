@@ -407,10 +407,13 @@ TEST(TreeMatchingRegistration, ConfidenceOnFrameAndParts) {
   ASSERT_TRUE(r.confidence.has_value());
   EXPECT_GT(*r.confidence, 0.3);
   EXPECT_LE(*r.confidence, 1.0);
+  // The frame's confidence is the smallest of its extremities'.
+  double smallest = 1.0;
   for (const auto& part : r.parts) {
     ASSERT_TRUE(part.confidence.has_value()) << part.name;
-    EXPECT_GE(*part.confidence, *r.confidence - 1e-12) << part.name;
+    if (part.name != "neck" && part.name != "pelvis") smallest = std::min(smallest, *part.confidence);
   }
+  EXPECT_DOUBLE_EQ(*r.confidence, smallest);
   // A hand raised beside the head, its branch as long as the head's: head
   // and hand trade places at no cost, and a minimum confidence rejects it.
   Person q;
@@ -429,27 +432,38 @@ TEST(TreeMatchingRegistration, ConfidenceOnFrameAndParts) {
 }
 
 // Thickness tells a quadruped's head (thick) from its tail (thin) when they
-// are the same length.
+// are the same length: whichever of the two limbs is thick is the head.
+// Without the thickness term the labelling cannot depend on the radii, so it
+// is the same for both, and wrong for one of them.
 TEST(TreeMatchingRegistration, ThicknessTellsHeadFromTail) {
   TreeBuilder b;
   const int sh = b.vertex({0.5, 0, 0.9});
   const int hips = b.vertex({-0.5, 0, 0.9});
-  const int tail = b.leaf({1.1, 0, 1.1});    // at the front: a confusing pose
-  const int head = b.leaf({-1.1, 0, 1.1});
+  const int front = b.leaf({1.1, 0, 1.1});
+  const int back = b.leaf({-1.1, 0, 1.1});
   const int f[4] = {b.leaf({0.5, 0.2, 0}), b.leaf({0.5, -0.2, 0}), b.leaf({-0.5, 0.2, 0}),
                     b.leaf({-0.5, -0.2, 0})};
   b.edge(sh, hips, 1.0);
-  b.edge(sh, tail, 0.6);
-  b.edge(hips, head, 0.6);
+  b.edge(sh, front, 0.6);
+  b.edge(hips, back, 0.6);
   for (int i = 0; i < 4; ++i) b.edge(i < 2 ? sh : hips, f[i], 0.9);
-  for (auto& e : b.tree.edges) {
-    const int leaf = b.tree.vertices[static_cast<std::size_t>(e.b)].kind == topopose::VertexKind::Ending ? e.b : e.a;
-    e.radius = leaf == tail ? 0.02 : leaf == head ? 0.09 : e.b == hips && e.a == sh ? 0.15 : 0.035;
-  }
-  topopose::matching::MatchingParameters with;
+  auto withThickLimb = [&](int thick) {
+    SkeletonTree t = b.tree;
+    for (auto& e : t.edges) {
+      const int end = std::max(e.a, e.b);  // the leaf of a limb edge, hips for the trunk
+      e.radius = end == hips ? 0.15 : end == thick ? 0.09 : (end == front || end == back) ? 0.02 : 0.035;
+    }
+    return t;
+  };
+  topopose::matching::MatchingParameters with, without;
   with.thickness_weight = 0.5;
-  const FrameResult r = match(builtin("quadruped"), b.tree, with);
-  ASSERT_TRUE(r.matched) << r.message;
-  EXPECT_EQ(labels(r)["head"], head);
-  EXPECT_EQ(labels(r)["tail"], tail);
+  without.thickness_weight = 0.0;
+  for (int thick : {front, back}) {
+    const FrameResult r = match(builtin("quadruped"), withThickLimb(thick), with);
+    ASSERT_TRUE(r.matched) << r.message;
+    EXPECT_EQ(labels(r)["head"], thick);
+    EXPECT_EQ(labels(r)["tail"], thick == front ? back : front);
+  }
+  EXPECT_EQ(labels(match(builtin("quadruped"), withThickLimb(front), without))["head"],
+            labels(match(builtin("quadruped"), withThickLimb(back), without))["head"]);
 }

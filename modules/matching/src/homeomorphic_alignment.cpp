@@ -84,11 +84,13 @@ void HomeomorphicAlignment::Side::build(const WeightedTree& t, bool normalize,
     if (!e.infinite) volume += e.weight * e.thickness;
   const double tscale = lambda > 0 && volume > 0 ? lambda / volume : 0.0;
   w.clear();
+  len.clear();
   tau.clear();
   for (std::size_t k = 0; k < t.edges.size(); ++k) {
     const auto& e = t.edges[k];
+    len.push_back(e.infinite ? 0.0 : e.weight * scale);
     tau.push_back(e.infinite ? 0.0 : e.weight * e.thickness * tscale);
-    w.push_back(e.infinite ? kInf : e.weight * scale + tau.back());
+    w.push_back(e.infinite ? kInf : len.back() + tau.back());
     adj[static_cast<std::size_t>(e.a)].push_back({e.b, static_cast<int>(k)});
     adj[static_cast<std::size_t>(e.b)].push_back({e.a, static_cast<int>(k)});
   }
@@ -116,8 +118,7 @@ void HomeomorphicAlignment::Side::build(const WeightedTree& t, bool normalize,
         next[static_cast<std::size_t>(z * n + y)] = x;
         const double we = w[static_cast<std::size_t>(e)];
         path[static_cast<std::size_t>(z * n + y)] =
-            path[static_cast<std::size_t>(x * n + y)] +
-            (std::isinf(we) ? 0.0 : we - tau[static_cast<std::size_t>(e)]);
+            path[static_cast<std::size_t>(x * n + y)] + len[static_cast<std::size_t>(e)];
         path_inf[static_cast<std::size_t>(z * n + y)] =
             path_inf[static_cast<std::size_t>(x * n + y)] || std::isinf(we);
         tpath[static_cast<std::size_t>(z * n + y)] =

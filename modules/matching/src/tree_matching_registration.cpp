@@ -47,6 +47,43 @@ std::vector<std::vector<int>> pathParents(const ModelTree& m) {
   return parent;
 }
 
+// Edge lengths by (a, b) and (b, a); infinite edges are inf.
+using EdgeLengths = std::map<std::pair<int, int>, double>;
+
+EdgeLengths edgeLengths(const ModelTree& m) {
+  EdgeLengths out;
+  for (const ModelEdge& e : m.edges)
+    out[{e.a, e.b}] = out[{e.b, e.a}] = e.infinite ? std::numeric_limits<double>::infinity() : e.length;
+  return out;
+}
+
+EdgeLengths edgeLengths(const SkeletonTree& t) {
+  EdgeLengths out;
+  for (const TreeEdge& e : t.edges)
+    out[{e.a, e.b}] = out[{e.b, e.a}] = e.infinite ? std::numeric_limits<double>::infinity() : e.weight;
+  return out;
+}
+
+double pathLength(const EdgeLengths& len, const std::vector<int>& path) {
+  double sum = 0.0;
+  for (std::size_t k = 0; k + 1 < path.size(); ++k) sum += len.at({path[k], path[k + 1]});
+  return sum;
+}
+
+double finiteTotal(const ModelTree& m) {
+  double sum = 0.0;
+  for (const ModelEdge& e : m.edges)
+    if (!e.infinite) sum += e.length;
+  return sum;
+}
+
+double finiteTotal(const SkeletonTree& t) {
+  double sum = 0.0;
+  for (const TreeEdge& e : t.edges)
+    if (!e.infinite) sum += e.weight;
+  return sum;
+}
+
 }  // namespace
 
 TreeMatchingRegistration::BranchStart TreeMatchingRegistration::branchStart(
@@ -81,69 +118,66 @@ Eigen::Vector3d TreeMatchingRegistration::tipOf(int d) const {
   return v.tip ? *v.tip : v.position;
 }
 
+HomeomorphicAlignment::PairFilter TreeMatchingRegistration::constraintFilter() const {
+  if (model_.coordinate_constraints.empty()) return {};
+  // For every ordered model pair (a, c): the constraints whose two parts lie
+  // on the path a..c, with the sign of their order along it and the
+  // displacement (world units) they need: margin x the edge's share of the
+  // model's length x the data tree's length.
+  const int n = static_cast<int>(model_.parts.size());
+  const auto parent = pathParents(model_);
+  const EdgeLengths mlen = edgeLengths(model_);
+  const double model_total = finiteTotal(model_), data_total = finiteTotal(tree_);
+  struct Need {
+    double sign;
+    Eigen::Vector3d dir;
+    double min;
+  };
+  auto at = std::make_shared<std::vector<std::vector<Need>>>(static_cast<std::size_t>(n * n));
+  for (int a = 0; a < n; ++a)
+    for (int c = 0; c < n; ++c) {
+      if (a == c) continue;
+      std::vector<int> order(static_cast<std::size_t>(n), -1);
+      int k = 0;
+      for (int x = a;; x = parent[static_cast<std::size_t>(c)][static_cast<std::size_t>(x)]) {
+        order[static_cast<std::size_t>(x)] = k++;
+        if (x == c) break;
+      }
+      for (const CoordinateConstraint& cc : model_.coordinate_constraints) {
+        const int op = order[static_cast<std::size_t>(cc.part)];
+        const int oq = order[static_cast<std::size_t>(cc.of)];
+        if (op < 0 || oq < 0) continue;
+        const auto len = mlen.find({cc.part, cc.of});  // not adjacent: no expected length
+        const double share = len != mlen.end() && model_total > 0 && std::isfinite(len->second)
+                                 ? len->second / model_total
+                                 : 0.0;
+        (*at)[static_cast<std::size_t>(a * n + c)].push_back(
+            {oq < op ? 1.0 : -1.0, cc.resolve(params_.up).normalized(), cc.margin * share * data_total});
+      }
+    }
+  std::vector<Eigen::Vector3d> pos;
+  for (const TreeVertex& v : tree_.vertices) pos.push_back(v.position);
+  return [at, pos, n](int a, int c, int b, int d) {
+    for (const Need& need : (*at)[static_cast<std::size_t>(a * n + c)])
+      if (need.sign * (pos[static_cast<std::size_t>(d)] - pos[static_cast<std::size_t>(b)]).dot(need.dir) <=
+          need.min)
+        return false;
+    return true;
+  };
+}
+
 HomeomorphicAlignment::Status TreeMatchingRegistration::run(
     const std::vector<int>& pins, bool constrained, Alignment& out, std::string& why,
     const std::vector<std::vector<int>>& forbidden) const {
   HomeomorphicAlignment ha;
-  ha.setModel(WeightedTree::fromModel(model_));
-  ha.setData(WeightedTree::fromSkeleton(tree_));
+  ha.setModel(weighted_model_);
+  ha.setData(weighted_data_);
   ha.setLimits(params_.limits);
   ha.setPins(pins);
   ha.setForbidden(forbidden);
   ha.setExtremityRule(params_.extremities_on_endings, params_.extremities_on_endings && keep_all_);
   ha.setThicknessWeight(params_.thickness_weight);
-  if (constrained && !model_.coordinate_constraints.empty()) {
-    // For every ordered model pair (a, c): the constraints whose two parts lie
-    // on the path a..c, with the sign of their order along it and the
-    // displacement (world units) they need: margin x the edge's share of the
-    // model's length x the data tree's length.
-    const int n = static_cast<int>(model_.parts.size());
-    const auto parent = pathParents(model_);
-    double model_total = 0.0, data_total = 0.0;
-    for (const ModelEdge& e : model_.edges)
-      if (!e.infinite) model_total += e.length;
-    for (const TreeEdge& e : tree_.edges)
-      if (!e.infinite) data_total += e.weight;
-    auto edgeLength = [&](int p, int q) {
-      for (const ModelEdge& e : model_.edges)
-        if ((e.a == p && e.b == q) || (e.a == q && e.b == p)) return e.infinite ? 0.0 : e.length;
-      return 0.0;
-    };
-    struct Need {
-      double sign;
-      Eigen::Vector3d dir;
-      double min;
-    };
-    auto at = std::make_shared<std::vector<std::vector<Need>>>(static_cast<std::size_t>(n * n));
-    for (int a = 0; a < n; ++a)
-      for (int c = 0; c < n; ++c) {
-        if (a == c) continue;
-        std::vector<int> order(static_cast<std::size_t>(n), -1);
-        int k = 0;
-        for (int x = a;; x = parent[static_cast<std::size_t>(c)][static_cast<std::size_t>(x)]) {
-          order[static_cast<std::size_t>(x)] = k++;
-          if (x == c) break;
-        }
-        for (const CoordinateConstraint& cc : model_.coordinate_constraints) {
-          const int op = order[static_cast<std::size_t>(cc.part)];
-          const int oq = order[static_cast<std::size_t>(cc.of)];
-          if (op < 0 || oq < 0) continue;
-          const double share = model_total > 0 ? edgeLength(cc.part, cc.of) / model_total : 0.0;
-          (*at)[static_cast<std::size_t>(a * n + c)].push_back(
-              {oq < op ? 1.0 : -1.0, cc.resolve(params_.up).normalized(),
-               cc.margin * share * data_total});
-        }
-      }
-    std::vector<Eigen::Vector3d> pos;
-    for (const TreeVertex& v : tree_.vertices) pos.push_back(v.position);
-    ha.setPairFilter([at, pos, n](int a, int c, int b, int d) {
-      for (const Need& need : (*at)[static_cast<std::size_t>(a * n + c)])
-        if (need.sign * (pos[static_cast<std::size_t>(d)] - pos[static_cast<std::size_t>(b)]).dot(need.dir) <=
-            need.min)
-          return false;
-      return true;
-    });
-  }
+  if (constrained) ha.setPairFilter(constraint_filter_);
   const auto status = ha.compute(out);
   why = ha.message();
   return status;
@@ -338,16 +372,8 @@ void TreeMatchingRegistration::settleSymmetric() {
 void TreeMatchingRegistration::fillParts(FrameResult& result) const {
   result.parts.clear();
   const auto deg = model_.degrees();
-  std::map<std::pair<int, int>, double> model_len;
-  for (const ModelEdge& e : model_.edges) {
-    const double l = e.infinite ? std::numeric_limits<double>::infinity() : e.length;
-    model_len[{e.a, e.b}] = model_len[{e.b, e.a}] = l;
-  }
-  std::map<std::pair<int, int>, double> data_len;
-  for (const TreeEdge& e : tree_.edges) {
-    const double l = e.infinite ? std::numeric_limits<double>::infinity() : e.weight;
-    data_len[{e.a, e.b}] = data_len[{e.b, e.a}] = l;
-  }
+  const EdgeLengths model_len = edgeLengths(model_);
+  const EdgeLengths data_len = edgeLengths(tree_);
   auto vpos = [&](int d) { return tree_.vertices[static_cast<std::size_t>(d)].position; };
   for (std::size_t m = 0; m < model_.parts.size(); ++m) {
     LabelledPart part;
@@ -370,9 +396,7 @@ void TreeMatchingRegistration::fillParts(FrameResult& result) const {
         if (me.model_path.begin() + static_cast<long>(k) < it) before += l;
         total += l;
       }
-      double dtotal = 0;
-      for (std::size_t k = 0; k + 1 < me.data_path.size(); ++k)
-        dtotal += data_len.at({me.data_path[k], me.data_path[k + 1]});
+      const double dtotal = pathLength(data_len, me.data_path);
       if (!std::isfinite(total) || !std::isfinite(dtotal) || total <= 0) break;
       const double target = dtotal * before / total;
       double acc = 0;
@@ -412,6 +436,10 @@ bool TreeMatchingRegistration::align(FrameResult& result) {
   result.confidence.reset();
   const std::string problem = model_.check();
   if (!problem.empty()) throw InputError("model \"" + model_.name + "\": " + problem);
+  // What every alignment of this frame shares: both trees and the constraint filter.
+  weighted_model_ = WeightedTree::fromModel(model_);
+  weighted_data_ = WeightedTree::fromSkeleton(tree_);
+  constraint_filter_ = constraintFilter();
   if (tree_.vertices.empty()) {
     result.abort(AbortReason::EmptyHull, "the data tree is empty");
     return false;
@@ -525,24 +553,14 @@ std::vector<std::string> TreeMatchingRegistration::dropStubs(FrameResult& result
   std::vector<std::string> stubs;
   if (!(params_.min_limb_ratio > 0)) return stubs;
   // Shares of each tree's finite length.
-  double mt = 0.0, dt = 0.0;
-  for (const ModelEdge& e : model_.edges)
-    if (!e.infinite) mt += e.length;
-  for (const TreeEdge& e : tree_.edges)
-    if (!e.infinite) dt += e.weight;
+  const double mt = finiteTotal(model_), dt = finiteTotal(tree_);
   if (!(mt > 0) || !(dt > 0)) return stubs;
   const auto deg = model_.degrees();
-  std::map<std::pair<int, int>, double> mlen, dlen;
-  for (const ModelEdge& e : model_.edges)
-    mlen[{e.a, e.b}] = mlen[{e.b, e.a}] = e.infinite ? std::numeric_limits<double>::infinity() : e.length;
-  for (const TreeEdge& e : tree_.edges)
-    dlen[{e.a, e.b}] = dlen[{e.b, e.a}] = e.infinite ? std::numeric_limits<double>::infinity() : e.weight;
+  const EdgeLengths mlen = edgeLengths(model_), dlen = edgeLengths(tree_);
   for (const MergedEdge& me : alignment_.merged) {
     const int leaf = me.model_path.back();
     if (deg[static_cast<std::size_t>(leaf)] != 1) continue;
-    double ml = 0.0, dl = 0.0;
-    for (std::size_t k = 0; k + 1 < me.model_path.size(); ++k) ml += mlen.at({me.model_path[k], me.model_path[k + 1]});
-    for (std::size_t k = 0; k + 1 < me.data_path.size(); ++k) dl += dlen.at({me.data_path[k], me.data_path[k + 1]});
+    const double ml = pathLength(mlen, me.model_path), dl = pathLength(dlen, me.data_path);
     if (!std::isfinite(ml) || !std::isfinite(dl) || !(ml > 0)) continue;
     if ((dl / dt) / (ml / mt) >= params_.min_limb_ratio) continue;
     stubs.push_back(model_.parts[static_cast<std::size_t>(leaf)]);

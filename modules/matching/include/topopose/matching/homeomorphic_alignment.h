@@ -126,7 +126,9 @@ class HomeomorphicAlignment {
   void setNormalize(bool on) { normalize_ = on; }
   void setLimits(const AlignmentLimits& limits) { limits_ = limits; }
   const AlignmentLimits& limits() const { return limits_; }
-  /** \brief Coordinate constraints: a filter on (model path, data path) pairs. */
+  /** \brief Coordinate constraints: a filter on (model path, data path) pairs.
+   * A contraction of model edge (u, s) onto data vertex v asks filter(u, s, v, v):
+   * a constraint that needs a displacement refuses it. */
   void setPairFilter(PairFilter filter) { filter_ = std::move(filter); }
   /** \brief Pins: model vertex i must be matched to data vertex pins[i]
    * (-1: free). A pinned vertex is never deleted nor merged through. */
@@ -165,7 +167,8 @@ class HomeomorphicAlignment {
     int mask_total = 0;
     std::vector<char> pinned_beyond;  ///< per directed slot: a pinned vertex at or beyond y
     std::vector<char> leaf;           ///< degree 1
-    std::vector<double> tau;          ///< per edge: lambda x its share of length x thickness (in w too)
+    std::vector<double> len;          ///< per edge: normalised length (0 for an infinite edge)
+    std::vector<double> tau;          ///< per edge: lambda x its share of length x thickness (w = len + tau)
     std::vector<double> tpath;        ///< n*n: sum of tau along the path
     void build(const WeightedTree& t, bool normalize, const std::vector<int>* pins, double lambda);
     bool isLeaf(int x) const { return leaf[static_cast<std::size_t>(x)] != 0; }

@@ -87,7 +87,10 @@ struct MatchingParameters {
   /** \brief When no alignment keeps every extremity, report the best one
    * that keeps some as `partial` (false: abort). */
   bool allow_partial = true;
-  double thickness_weight = 0.0;  ///< lambda of the thickness term (0: the paper's cost)
+  /** \brief lambda of the thickness term (0: the paper's cost; 0.5 chosen
+   * on the bench, docs/ALGORITHMS.md section 7). Used only when both trees
+   * carry thicknesses (data trees built with their hull). */
+  double thickness_weight = 0.5;
   bool confidence = true;         ///< compute the confidences (one more alignment per part)
   /** \brief An extremity whose matched data branch has less than this share
    * of the data tree's length, relative to its model limb's share of the
@@ -151,6 +154,8 @@ class TreeMatchingRegistration {
                                     Alignment& out, std::string& why,
                                     const std::vector<std::vector<int>>& forbidden = {}) const;
   void computeConfidence(FrameResult& result) const;
+  /** \brief The coordinate constraints as a filter on (model path, data path) pairs. */
+  HomeomorphicAlignment::PairFilter constraintFilter() const;
   /** \brief Removes the stub extremities (see min_limb_ratio) from the parts; their names. */
   std::vector<std::string> dropStubs(FrameResult& result) const;
   /** \brief Base points, hand axis and palm side for the data vertices in `data`. */
@@ -169,6 +174,8 @@ class TreeMatchingRegistration {
   Alignment alignment_;
   BetweenReport between_;
   bool keep_all_ = true;  ///< the mode of the current alignment (false: partial)
+  WeightedTree weighted_model_, weighted_data_;        ///< of the current align()
+  HomeomorphicAlignment::PairFilter constraint_filter_;  ///< of the current align()
   struct ChainGeometry {
     std::map<int, Eigen::Vector3d> base;  ///< data vertex -> base point (projected when n known)
     std::map<int, Eigen::Vector3d> tip;
