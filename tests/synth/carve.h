@@ -3,16 +3,30 @@
 // itself), so that it checks the capture files independently of our readers.
 #pragma once
 
+#include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <fstream>
+#include <map>
 #include <string>
 #include <vector>
 
 namespace carve {
+
+// A truth file read with plain JSON, not with topopose's reader.
+inline std::map<std::string, cv::Vec3d> readTruth(const std::string& file) {
+  std::ifstream in(file);
+  const nlohmann::json j = nlohmann::json::parse(in);
+  std::map<std::string, cv::Vec3d> out;
+  for (auto it = j.at("parts").begin(); it != j.at("parts").end(); ++it)
+    out[it.key()] = cv::Vec3d(it.value()[0].get<double>(), it.value()[1].get<double>(),
+                              it.value()[2].get<double>());
+  return out;
+}
 
 struct Cam {
   cv::Matx33d K, R;

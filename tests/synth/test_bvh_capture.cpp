@@ -20,15 +20,6 @@ using namespace topopose::synth;
 
 namespace {
 
-std::map<std::string, cv::Vec3d> truthOf(const std::string& file) {
-  std::ifstream in(file);
-  const nlohmann::json j = nlohmann::json::parse(in);
-  std::map<std::string, cv::Vec3d> out;
-  for (auto it = j.at("parts").begin(); it != j.at("parts").end(); ++it)
-    out[it.key()] = cv::Vec3d(it.value()[0].get<double>(), it.value()[1].get<double>(),
-                              it.value()[2].get<double>());
-  return out;
-}
 
 // Every `step`-th file frame; TOPOPOSE_BVH_TEST_STEP overrides it (12: all
 // the frames of a 10 fps capture).
@@ -87,7 +78,7 @@ TEST(BvhCaptureRealData, CmuClipsAreCentredInAFittedVolume) {
       ASSERT_TRUE(std::filesystem::exists(dir + "/truth/" + std::to_string(frames - 1) + ".json"));
       ASSERT_FALSE(std::filesystem::exists(dir + "/truth/" + std::to_string(frames) + ".json"));
       for (int f = 0; f < frames; ++f) {
-        const auto truth = truthOf(dir + "/truth/" + std::to_string(f) + ".json");
+        const auto truth = carve::readTruth(dir + "/truth/" + std::to_string(f) + ".json");
         // Centred: the pelvis on the vertical axis of the volume's origin.
         EXPECT_NEAR(truth.at("pelvis")[0], 0.0, 1e-9);
         EXPECT_NEAR(truth.at("pelvis")[1], 0.0, 1e-9);

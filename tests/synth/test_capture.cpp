@@ -7,6 +7,7 @@
 #include "topopose/synth/capture.h"
 
 #include "carve.h"
+#include "synth_fixture.h"
 #include "test_support.h"
 
 #include <gtest/gtest.h>
@@ -26,37 +27,8 @@ constexpr int kPoses = 1;
 constexpr int kPoses = 3;
 #endif
 
-std::string writeTestCapture(SubjectKind kind, const std::string& preset, int poses,
-                             const std::string& name, unsigned seed = 1) {
-  const std::string dir = test::scratchDir(name);
-  CaptureOptions o;
-  o.kind = kind;
-  o.poses = poses;
-  o.cameras = 8;
-  o.width = 400;
-  o.height = 300;
-  o.seed = seed;
-  o.pose_preset = preset;
-  o.progress = false;
-  writeCapture(o, dir);
-  return dir;
-}
-
-// Truth read with plain JSON, not with our reader.
-std::map<std::string, cv::Vec3d> plainTruth(const std::string& file) {
-  std::ifstream in(file);
-  const nlohmann::json j = nlohmann::json::parse(in);
-  std::map<std::string, cv::Vec3d> out;
-  for (auto it = j.at("parts").begin(); it != j.at("parts").end(); ++it)
-    out[it.key()] = cv::Vec3d(it.value()[0].get<double>(), it.value()[1].get<double>(), it.value()[2].get<double>());
-  return out;
-}
-
-Primitive inflated(Primitive p, double by) {
-  p.radius += by;
-  p.radii += Eigen::Vector3d::Constant(by);
-  return p;
-}
+using test::inflated;
+using test::writeTestCapture;
 
 }  // namespace
 
@@ -106,7 +78,7 @@ TEST(Capture, IndependentReaderCarvesAHullContainingTheTruth) {
         const carve::Hull h = carve::carveFrame(cap, f, 48);
         SCOPED_TRACE(std::string(toString(k)) + " " + preset + " frame " + std::to_string(f));
         ASSERT_GT(h.count(), 50u);
-        for (const auto& [name, p] : plainTruth(dir + "/truth/" + std::to_string(f) + ".json"))
+        for (const auto& [name, p] : carve::readTruth(dir + "/truth/" + std::to_string(f) + ".json"))
           EXPECT_TRUE(h.nearOccupied(p)) << name;
         // Complete subjects stay off the border; the hand's forearm leaves the volume.
         EXPECT_EQ(h.touchesBorder(), k == SubjectKind::Hand);
@@ -140,7 +112,7 @@ TEST(Capture, HandOnHipMakesATunnelTheRestPoseHasNone) {
     const std::string dir = writeTestCapture(SubjectKind::Human, preset, 1, preset);
     carve::Capture cap = carve::readCapture(dir);
     const carve::Hull h = carve::carveFrame(cap, 0, 64);
-    for (const auto& [name, p] : plainTruth(dir + "/truth/0.json")) EXPECT_TRUE(h.nearOccupied(p)) << name;
+    for (const auto& [name, p] : carve::readTruth(dir + "/truth/0.json")) EXPECT_TRUE(h.nearOccupied(p)) << name;
     EXPECT_FALSE(h.touchesBorder());
     const carve::Components all = carve::components(h, [](const cv::Vec3d&) { return true; });
     ASSERT_EQ(all.sizes.size(), 1u) << preset;
@@ -158,20 +130,24 @@ TEST(Capture, LimbsOfTheVisualHullAreApart) {
   // Remove the core of the body from the 8-camera hull at grid 64: the
   // extremities of different limbs must then lie in different pieces (the
   // limbs do not merge in the hull, so its skeleton has a branch per limb).
+  // (arms_raised: the hands above the head, an X-shaped tree.)
   struct Kind {
     SubjectKind kind;
     std::vector<std::string> core;
     double inflate;
     std::vector<std::string> tips;
+    std::vector<std::string> presets;
   };
   const std::vector<Kind> kinds = {
       {SubjectKind::Human, {"torso", "pelvis", "neck", "shoulder_l", "shoulder_r"}, 0.10,
-       {"head", "hand_l", "hand_r", "foot_l", "foot_r"}},
-      {SubjectKind::Hand, {"palm"}, 0.02, {"thumb", "index", "middle", "ring", "little", "forearm"}},
-      {SubjectKind::Quadruped, {"body"}, 0.07, {"head", "foot_fl", "foot_fr", "foot_hl", "foot_hr", "tail"}}};
+       {"head", "hand_l", "hand_r", "foot_l", "foot_r"}, {"rest", "random", "arms_raised"}},
+      {SubjectKind::Hand, {"palm"}, 0.02, {"thumb", "index", "middle", "ring", "little", "forearm"},
+       {"rest", "random"}},
+      {SubjectKind::Quadruped, {"body"}, 0.07, {"head", "foot_fl", "foot_fr", "foot_hl", "foot_hr", "tail"},
+       {"rest", "random"}}};
   for (const Kind& kd : kinds) {
-    for (const std::string preset : {"rest", "random"}) {
-      const int poses = preset == "rest" ? 1 : kPoses;
+    for (const std::string& preset : kd.presets) {
+      const int poses = preset == "random" ? kPoses : 1;
       const std::string dir = writeTestCapture(kd.kind, preset, poses, std::string("limbs") + toString(kd.kind) + preset, 5);
       carve::Capture cap = carve::readCapture(dir);
       for (int f = 0; f < poses; ++f) {
@@ -240,7 +216,7 @@ TEST(CaptureRealData, BvhHumanCaptureContainsTheTruth) {
   carve::Capture cap = carve::readCapture(dir);
   for (int f = 0; f < 2; ++f) {
     const carve::Hull h = carve::carveFrame(cap, f, 48);
-    for (const auto& [name, p] : plainTruth(dir + "/truth/" + std::to_string(f) + ".json"))
+    for (const auto& [name, p] : carve::readTruth(dir + "/truth/" + std::to_string(f) + ".json"))
       EXPECT_TRUE(h.nearOccupied(p)) << name << " frame " << f;
     EXPECT_FALSE(h.touchesBorder());
   }

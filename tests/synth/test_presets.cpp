@@ -6,6 +6,7 @@
 #include "topopose/synth/subject.h"
 
 #include "carve.h"
+#include "synth_fixture.h"
 #include "test_support.h"
 
 #include <gtest/gtest.h>
@@ -60,19 +61,7 @@ double segmentDistance(const Eigen::Vector3d& a0, const Eigen::Vector3d& a1,
 }
 
 std::string capture(const std::string& preset_name, int poses, const std::string& name) {
-  const std::string dir = test::scratchDir(name);
-  CaptureOptions o;
-  o.kind = SubjectKind::Human;
-  o.poses = poses;
-  o.cameras = 8;
-  o.overhead = true;
-  o.width = 400;
-  o.height = 300;
-  o.seed = 3;
-  o.pose_preset = preset_name;
-  o.progress = false;
-  writeCapture(o, dir);
-  return dir;
+  return test::writeTestCapture(SubjectKind::Human, preset_name, poses, name, 3, true);
 }
 
 }  // namespace
@@ -232,33 +221,5 @@ TEST(Presets, CapturesContainTheTruth) {
         EXPECT_TRUE(h.nearOccupied(cv::Vec3d(p.x(), p.y(), p.z()))) << k << " frame " << f;
     }
   }
-  // arms_raised: the five limbs stay apart in the hull (an X-shaped tree).
-  const std::string dir = capture("arms_raised", 1, "raisedlimbs");
-  carve::Capture cap = carve::readCapture(dir);
-  const carve::Hull h = carve::carveFrame(cap, 0, 64);
-  PoseOptions po;
-  po.preset = "arms_raised";
-  const Subject s = makeSubject(SubjectKind::Human, po, frameSeed(3, 0));
-  std::vector<Primitive> core;
-  for (const Primitive& p : s.primitives)
-    for (const char* c : {"torso", "pelvis", "neck", "shoulder_l", "shoulder_r"})
-      if (p.part == c) {
-        Primitive q = p;
-        q.radius += 0.10;
-        q.radii += Eigen::Vector3d::Constant(0.10);
-        core.push_back(q);
-      }
-  const carve::Components comp = carve::components(h, [&](const cv::Vec3d& x) {
-    for (const Primitive& c : core)
-      if (c.contains(Eigen::Vector3d(x[0], x[1], x[2]))) return false;
-    return true;
-  });
-  std::set<int> labels;
-  for (const char* tip : {"head", "hand_l", "hand_r", "foot_l", "foot_r"}) {
-    const Eigen::Vector3d p = s.truth.at(tip);
-    const int l = comp.near(h, cv::Vec3d(p.x(), p.y(), p.z()));
-    EXPECT_GE(l, 0) << tip;
-    labels.insert(l);
-  }
-  EXPECT_EQ(labels.size(), 5u);
+  // That arms_raised keeps its five limbs apart in the hull: Capture.LimbsOfTheVisualHullAreApart.
 }

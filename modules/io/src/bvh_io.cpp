@@ -2,6 +2,9 @@
 // that remember their line, so that every error names the line at fault.
 #include "topopose/io/bvh_io.h"
 
+#include "json_util.h"
+#include "topopose/io/result_io.h"
+
 #include "topopose/common/error.h"
 #include "topopose/io/files.h"
 
@@ -212,37 +215,25 @@ const std::vector<std::string>& bvhJointRoles() {
   return roles;
 }
 
-BvhJointMap parseBvhJointMap(const std::string& text, const std::string& source) {
+BvhJointMap readBvhJointMap(const std::string& path) {
   const std::vector<std::string>& roles = bvhJointRoles();
   std::string role_list;
   for (const std::string& r : roles) role_list += (role_list.empty() ? "" : ", ") + r;
-  const std::string expected =
-      "a JSON object mapping joint roles (" + role_list + ") to joint names, e.g. "
-      "{\"hand_l\": \"LHand\", \"hand_r\": \"RHand\"}";
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
-    throw InputError(source + ": joint map: not valid JSON (" + e.what() + "); expected " +
-                     expected);
-  }
-  if (!j.is_object()) throw InputError(source + ": joint map: expected " + expected + ", got " + j.dump());
+  const nlohmann::ordered_json j = readJsonFile(path);  // names the file when it is not JSON
+  if (!j.is_object())
+    throw InputError(path + ": joint map: expected a JSON object mapping joint roles (" + role_list +
+                     ") to joint names, e.g. {\"hand_l\": \"LHand\"}, got " + j.dump());
   BvhJointMap out;
   for (auto it = j.begin(); it != j.end(); ++it) {
     if (std::find(roles.begin(), roles.end(), it.key()) == roles.end())
-      throw InputError(source + ": joint map: key \"" + it.key() +
-                       "\": unknown role (expected one of " + role_list + ")");
+      throw detail::jsonError(path, it.key(), "unknown role (expected one of " + role_list + ")");
     if (!it.value().is_string() || it.value().get<std::string>().empty())
-      throw InputError(source + ": joint map: key \"" + it.key() +
-                       "\": expected the name of a joint of the BVH file (a non-empty string), got " +
-                       it.value().dump());
+      throw detail::jsonError(path, it.key(),
+                              "expected the name of a joint of the BVH file (a non-empty string), got " +
+                                  it.value().dump());
     out[it.key()] = it.value().get<std::string>();
   }
   return out;
-}
-
-BvhJointMap readBvhJointMap(const std::string& path) {
-  return parseBvhJointMap(readTextFile(path), path);
 }
 
 }  // namespace topopose::io

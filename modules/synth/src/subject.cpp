@@ -205,32 +205,43 @@ HumanPose randomHumanPose(Rng& r, bool turn) {
 HumanPose presetHumanPose(const std::string& preset, Rng& r, bool turn) {
   HumanPose hp;
   auto jitter = [&](double v, double by) { return v + r.uniform(-by, by); };
+  // Draws in a fixed order (the order of a constructor's arguments is not).
+  auto jitter3 = [&](double by) {
+    const double x = r.uniform(-by, by);
+    const double y = r.uniform(-by, by);
+    const double z = r.uniform(-by, by);
+    return Eigen::Vector3d(x, y, z);
+  };
+  // Both arms and legs at (mean, spread) angles, in degrees.
+  struct Spread {
+    double mean, by;
+  };
+  auto limbs = [&](Spread abduction, Spread flexion, Spread elbow, Spread legs) {
+    for (int side = 0; side < 2; ++side) {
+      hp.arm[side].abduction = jitter(abduction.mean, abduction.by);
+      hp.arm[side].flexion = jitter(flexion.mean, flexion.by);
+      hp.arm[side].elbow = jitter(elbow.mean, elbow.by);
+      hp.leg[side].abduction = jitter(legs.mean, legs.by);
+    }
+  };
   if (preset == "hand_on_hip") {
     hp.target[0] = handOnHip(0);
   } else if (preset == "hands_on_hips") {
     hp.target[0] = handOnHip(0);
     hp.target[1] = handOnHip(1);
     for (ArmTarget& t : hp.target) {
-      const Eigen::Vector3d d(0, r.uniform(-0.01, 0.01), r.uniform(-0.01, 0.01));
+      const double dy = r.uniform(-0.01, 0.01);
+      const double dz = r.uniform(-0.01, 0.01);
+      const Eigen::Vector3d d(0, dy, dz);
       t.wrist += d;
       t.tip += d;
     }
   } else if (preset == "arms_raised") {
     // Both arms up and out, above the head, the legs apart: an X.
-    for (int side = 0; side < 2; ++side) {
-      hp.arm[side].abduction = jitter(150, 4);
-      hp.arm[side].flexion = jitter(5, 3);
-      hp.arm[side].elbow = jitter(6, 4);
-      hp.leg[side].abduction = jitter(16, 2);
-    }
+    limbs({150, 4}, {5, 3}, {6, 4}, {16, 2});
   } else if (preset == "arms_along_body") {
     // Arms hanging straight down, against the sides of the torso.
-    for (int side = 0; side < 2; ++side) {
-      hp.arm[side].abduction = jitter(3, 1.5);
-      hp.arm[side].flexion = jitter(0, 2);
-      hp.arm[side].elbow = jitter(3, 2);
-      hp.leg[side].abduction = jitter(7, 1.5);
-    }
+    limbs({3, 1.5}, {0, 2}, {3, 2}, {7, 1.5});
   } else if (preset == "arms_crossed") {
     // Forearms crossed in front of the chest, the left one below and in
     // front of the right one, each hand towards the other arm; the elbows
@@ -240,7 +251,7 @@ HumanPose presetHumanPose(const std::string& preset, Rng& r, bool turn) {
       ArmTarget& t = hp.target[side];
       t.use = true;
       t.wrist = side == 0 ? Eigen::Vector3d(-0.10, -0.26, 1.16) : Eigen::Vector3d(0.10, -0.22, 1.24);
-      t.wrist += Eigen::Vector3d(r.uniform(-0.01, 0.01), r.uniform(-0.01, 0.01), r.uniform(-0.01, 0.01));
+      t.wrist += jitter3(0.01);
       const Eigen::Vector3d along = Eigen::Vector3d(-sx * 0.85, 0.45, 0.08).normalized();
       t.tip = t.wrist + kHand * along;
       t.pole = Eigen::Vector3d(sx * 0.8, 0.3, -1.0);

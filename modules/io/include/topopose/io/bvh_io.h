@@ -55,14 +55,11 @@ const std::vector<std::string>& bvhJointRoles();
 /** \brief A joint map: role (bvhJointRoles()) -> the rig's joint name. */
 using BvhJointMap = std::map<std::string, std::string>;
 
-/** \brief Parses a joint map file, a JSON object such as
+/** \brief Reads a joint map file, a JSON object such as
  * {"hand_l": "LHand", "foot_r": "RFoot"}: keys are roles of bvhJointRoles()
- * (any subset), values non-empty joint names. Throws InputError naming
- * `source`, the key and what was expected (not JSON, not an object, an
- * unknown role, a value that is not a non-empty string). */
-BvhJointMap parseBvhJointMap(const std::string& text, const std::string& source);
-
-/** \brief Reads a joint map file (see parseBvhJointMap). */
+ * (any subset), values non-empty joint names. Throws InputError naming the
+ * file, the key and what was expected (not JSON, not an object, an unknown
+ * role, a value that is not a non-empty string). */
 BvhJointMap readBvhJointMap(const std::string& path);
 
 }  // namespace topopose::io
