@@ -60,6 +60,7 @@ py="${PYTHON:-/usr/bin/python3}"
 [ -x "$py" ] || py="$(command -v python3)"
 
 cd "$root"   # the paths of sets.txt are relative to the repository root
+synth_id="$(sha1sum <"$after" | cut -c1-16)"
 mkdir -p "$work/captures" "$work/results"
 manifest="$work/manifest.tsv"
 : >"$manifest"
@@ -123,8 +124,9 @@ while IFS= read -r line || [ -n "$line" ]; do
 
   truth=
   if [ "$synth" != "-" ]; then
-    # The capture, generated once per settings (and kept in the work folder).
-    key="$(printf '%s\n%s\n' "$model" "$synth" | sha1sum | cut -c1-10)"
+    # The capture, generated once per settings and synth binary (a change to
+    # synth changes the subject), and kept in the work folder.
+    key="$(printf '%s\n%s\n%s\n' "$model" "$synth" "$synth_id" | sha1sum | cut -c1-10)"
     cap="$work/captures/$name-$key"
     if [ ! -f "$cap/rig.yaml" ]; then
       # Options this synth does not know yet: say so plainly.
