@@ -89,6 +89,11 @@ TOPOPOSE_COMMAND("run", "the whole pipeline over every frame of a capture", [](C
                  "a frame whose labelling is less confident than this (0..1) is aborted as "
                  "ambiguous (default: see docs/ALGORITHMS.md section 7)")
       ->check(CLI::Range(0.0, 1.0));
+  sub.add_option("--min-part-confidence", o->pipe.min_part_confidence,
+                 "an extremity whose labelling is less confident than this (0..1) is reported "
+                 "missing, the frame partial (default 0: off; docs/ALGORITHMS.md section 7 has "
+                 "what 0.05 does on the bench)")
+      ->check(CLI::Range(0.0, 1.0));
   sub.add_option("--thickness-weight", o->pipe.thickness_weight,
                  "weight of the limb-thickness term of the alignment cost (0: the paper's cost; "
                  "default: see docs/ALGORITHMS.md section 4)")

@@ -16,6 +16,7 @@
 #include "topopose/render/snapshot.h"
 #include "topopose/thinning/thinning.h"
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <functional>
@@ -94,6 +95,7 @@ struct Pipeline::Impl {
   std::vector<int> closings{1};  ///< the hypotheses' closing radii
   int default_closing = 1;       ///< whose abort is reported when every hypothesis aborts
   double min_confidence = 0.0;
+  double min_part_confidence = 0.0;
   double thickness_weight = 0.0;
   double thickness = 0.3;
   std::unique_ptr<Pool<hull::VisualHullSource>> visual;
@@ -152,7 +154,7 @@ Pipeline::Pipeline(const PipelineInput& input, const PipelineOptions& options)
     m.up = rig.up;
     m.frames = io::rigFrames(rig);
     // Silhouette hulls get small handles where limbs touch: close them, at
-    // several radii (hypotheses).
+    // several radii (hypotheses, tried in increasing order).
     m.closings = options.closing >= 0 ? std::vector<int>{options.closing} : kSilhouetteClosings;
     const int grid = options.grid;
     m.visual = std::make_unique<Pool<hull::VisualHullSource>>([rig, grid] {
@@ -185,7 +187,12 @@ Pipeline::Pipeline(const PipelineInput& input, const PipelineOptions& options)
   m.min_confidence = options.min_confidence >= 0 ? options.min_confidence : kMinConfidence;
   m.thickness_weight = options.thickness_weight >= 0 ? options.thickness_weight
                                                      : matching::MatchingParameters{}.thickness_weight;
+  m.min_part_confidence = options.min_part_confidence >= 0
+                              ? options.min_part_confidence
+                              : matching::MatchingParameters{}.min_part_confidence;
   if (m.min_confidence > 1) throw InputError("--min-confidence: expected a number in [0, 1]");
+  if (m.min_part_confidence > 1)
+    throw InputError("--min-part-confidence: expected a number in [0, 1]");
   if (options.up) {
     if (!(options.up->norm() > 0)) throw InputError("--up: expected a non-zero direction");
     m.up = options.up->normalized();
@@ -235,6 +242,7 @@ FrameResult Pipeline::process(int frame, FrameStages* stages) const {
   params.threshold = m.options.threshold;
   params.up = m.up;
   params.min_confidence = m.min_confidence;
+  params.min_part_confidence = m.min_part_confidence;
   params.thickness_weight = m.thickness_weight;
   params.confidence = false;  // for the winner only, below
   reg.setParameters(params);
@@ -323,6 +331,13 @@ FrameResult Pipeline::process(int frame, FrameStages* stages) const {
       aligned.push_back(std::move(h));
     }
     t_match += msSince(t0);
+    // With --pick closing, a matched hypothesis of this closing beats every
+    // one of a larger closing: those need not be computed.
+    if (m.options.pick == "closing" &&
+        std::any_of(aligned.begin(), aligned.end(), [&](const Aligned& a) {
+          return a.closing == closing && a.result.matched;
+        }))
+      break;
   }
   r.timings_ms["hull"] += t_hull;
   r.timings_ms["thinning"] = t_thin;

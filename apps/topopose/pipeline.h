@@ -35,6 +35,7 @@ struct PipelineOptions {
    * section 7 has the measurements). */
   std::string pick = "closing";
   double min_confidence = -1.0;    ///< below it a frame is ambiguous (-1: the default)
+  double min_part_confidence = -1.0;  ///< below it an extremity is missing (-1: the default)
   double thickness_weight = -1.0;  ///< lambda of the thickness term (-1: the default)
   int persistence = 0;          ///< ACK3p persistence (0: ACK3a)
   bool abort_on_cycle = false;  ///< the paper's behaviour: a cyclic skeleton aborts the frame

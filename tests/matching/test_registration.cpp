@@ -429,6 +429,19 @@ TEST(TreeMatchingRegistration, ConfidenceOnFrameAndParts) {
   EXPECT_FALSE(a.matched);
   EXPECT_EQ(a.reason, topopose::AbortReason::Ambiguous);
   EXPECT_TRUE(a.parts.empty());
+  // Per part instead: the head and the raised hand are not reported, the
+  // feet are; the frame is partial.
+  topopose::matching::MatchingParameters per_part;
+  per_part.min_part_confidence = 0.2;
+  const FrameResult pp = match(builtin("human"), q.b.tree, per_part);
+  ASSERT_TRUE(pp.partial) << pp.message;
+  EXPECT_NE(std::find(pp.missing.begin(), pp.missing.end(), "head"), pp.missing.end()) << pp.message;
+  EXPECT_NE(pp.message.find("ambiguous"), std::string::npos) << pp.message;
+  const auto lp = labels(pp);
+  EXPECT_EQ(lp.count("head"), 0u);
+  EXPECT_EQ(std::set<int>({lp.at("foot_l"), lp.at("foot_r")}), std::set<int>({q.foot_l, q.foot_r}));
+  ASSERT_TRUE(pp.confidence.has_value());
+  EXPECT_GE(*pp.confidence, 0.2);
 }
 
 // Thickness tells a quadruped's head (thick) from its tail (thin) when they

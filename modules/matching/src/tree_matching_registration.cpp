@@ -545,8 +545,54 @@ bool TreeMatchingRegistration::align(FrameResult& result) {
       result.confidence = c;
       return false;
     }
+    dropAmbiguousParts(result);
   }
   return result.matched;
+}
+
+void TreeMatchingRegistration::dropAmbiguousParts(FrameResult& result) const {
+  if (!(params_.min_part_confidence > 0)) return;
+  const auto deg = model_.degrees();
+  std::vector<std::string> dropped;
+  for (const LabelledPart& p : result.parts) {
+    const int m = model_.partIndex(p.name);
+    if (m >= 0 && deg[static_cast<std::size_t>(m)] == 1 && p.confidence &&
+        *p.confidence < params_.min_part_confidence)
+      dropped.push_back(p.name);
+  }
+  if (dropped.empty()) return;
+  std::string names;
+  for (const std::string& n : dropped) names += (names.empty() ? "" : ", ") + n;
+  const std::string why = names + " ambiguous: another labelling puts " +
+                          (dropped.size() == 1 ? "it" : "them") +
+                          " elsewhere at nearly the same cost (confidence below " +
+                          fmt(params_.min_part_confidence) + ")";
+  result.parts.erase(std::remove_if(result.parts.begin(), result.parts.end(),
+                                    [&](const LabelledPart& p) {
+                                      return std::find(dropped.begin(), dropped.end(), p.name) !=
+                                             dropped.end();
+                                    }),
+                     result.parts.end());
+  result.missing.insert(result.missing.end(), dropped.begin(), dropped.end());
+  // The frame's confidence is now that of the extremities it still labels.
+  std::optional<double> frame;
+  for (const LabelledPart& p : result.parts) {
+    const int m = model_.partIndex(p.name);
+    if (m >= 0 && deg[static_cast<std::size_t>(m)] == 1 && p.confidence)
+      frame = frame ? std::min(*frame, *p.confidence) : *p.confidence;
+  }
+  if (!frame) {
+    result.abort(AbortReason::Ambiguous, "ambiguous: " + why);
+    return;
+  }
+  result.confidence = frame;
+  if (result.matched) {
+    result.matched = false;
+    result.partial = true;
+    result.message = "partial: " + why + "; distance " + fmt(alignment_.distance);
+  } else {
+    result.message += "; " + why;
+  }
 }
 
 std::vector<std::string> TreeMatchingRegistration::dropStubs(FrameResult& result) const {
@@ -583,6 +629,16 @@ void TreeMatchingRegistration::computeConfidence(FrameResult& result) const {
   for (const auto& g : model_.symmetric) join(g);
   if (params_.between_constraints)
     for (const auto& c : model_.between_constraints) join(c);
+  // "Elsewhere" is farther than a tenth of the tree's extent (the scoring
+  // tolerance of FORMATS.md section 4): a labelling that moves a part by
+  // less is the same labelling.
+  const std::size_t nv = tree_.vertices.size();
+  std::vector<Eigen::Vector3d> where(nv);
+  double extent = 0.0;
+  for (std::size_t v = 0; v < nv; ++v) where[v] = tipOf(static_cast<int>(v));
+  for (std::size_t a = 0; a < nv; ++a)
+    for (std::size_t b = a + 1; b < nv; ++b) extent = std::max(extent, (where[a] - where[b]).norm());
+  const double near = 0.1 * extent;
   const auto deg = model_.degrees();
   const double d = alignment_.distance;
   std::optional<double> frame;
@@ -592,7 +648,10 @@ void TreeMatchingRegistration::computeConfidence(FrameResult& result) const {
     std::vector<std::vector<int>> forbidden(n);
     for (int p : peers[static_cast<std::size_t>(m)]) {
       const int dp = alignment_.model_to_data[static_cast<std::size_t>(p)];
-      if (dp >= 0) forbidden[static_cast<std::size_t>(m)].push_back(dp);
+      if (dp < 0) continue;
+      for (std::size_t v = 0; v < nv; ++v)
+        if ((where[v] - where[static_cast<std::size_t>(dp)]).norm() <= near)
+          forbidden[static_cast<std::size_t>(m)].push_back(static_cast<int>(v));
     }
     Alignment alt;
     std::string why;

@@ -32,10 +32,13 @@
  *     An extremity whose data branch is far shorter than its model limb
  *     (`min_limb_ratio` of the length shares) is a stub, reported missing;
  *  5. confidence: for each labelled part, the best alignment that puts it
- *     on none of the data vertices its symmetric group holds (a left/right
+ *     farther than a tenth of the tree's extent from every data vertex its
+ *     symmetric group holds (a left/right
  *     swap is not a different labelling); confidence = 1 - d / d_alt (1 when
  *     there is no alternative). The frame's is the smallest over the
- *     extremities; below `min_confidence` the frame aborts (`ambiguous`);
+ *     extremities; below `min_confidence` the frame aborts (`ambiguous`),
+ *     and an extremity below `min_part_confidence` is reported missing
+ *     instead (the frame partial);
  *  6. parts: every model part matched (or merged by a contraction) to a
  *     data vertex is reported at the limb tip for an extremity with a tip,
  *     else at the vertex; a part inside a merged path (degree 2 in the
@@ -98,6 +101,11 @@ struct MatchingParameters {
    * it is reported missing, and the frame partial (0: off). */
   double min_limb_ratio = 0.4;
   double min_confidence = 0.0;    ///< a frame less confident aborts as `ambiguous`
+  /** \brief An extremity less confident than this is not reported: it is
+   * missing and the frame partial (`... ambiguous` in the message). Off (0)
+   * by default: on the bench it trades right labels of real scans for
+   * fewer wrong ones on real motion (docs/ALGORITHMS.md section 7). */
+  double min_part_confidence = 0.0;
   AlignmentLimits limits;
 };
 
@@ -154,6 +162,8 @@ class TreeMatchingRegistration {
                                     Alignment& out, std::string& why,
                                     const std::vector<std::vector<int>>& forbidden = {}) const;
   void computeConfidence(FrameResult& result) const;
+  /** \brief Moves the extremities below min_part_confidence to `missing`. */
+  void dropAmbiguousParts(FrameResult& result) const;
   /** \brief The coordinate constraints as a filter on (model path, data path) pairs. */
   HomeomorphicAlignment::PairFilter constraintFilter() const;
   /** \brief Removes the stub extremities (see min_limb_ratio) from the parts; their names. */
