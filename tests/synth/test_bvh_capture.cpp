@@ -91,14 +91,22 @@ TEST(BvhCaptureRealData, CmuClipsAreCentredInAFittedVolume) {
             EXPECT_LT(p[i], cap.vmax[i] - 0.05) << name << " frame " << f;
           }
           EXPECT_TRUE(h.nearOccupied(p)) << name << " frame " << f;
-          all.extend(Eigen::Vector3d(p[0], p[1], p[2]));
         }
+        // The body as the cameras see it (the volume is fitted to the
+        // subject's surface, not to its joints).
+        for (int z = 0; z < h.dims[2]; ++z)
+          for (int y = 0; y < h.dims[1]; ++y)
+            for (int x = 0; x < h.dims[0]; ++x)
+              if (h.at(x, y, z)) {
+                const cv::Vec3d c = h.centre(x, y, z);
+                all.extend(Eigen::Vector3d(c[0], c[1], c[2]));
+              }
       }
-      // As small as the margin allows: the truth spans the volume but for
-      // the margin, the limbs' radii and the hull's overhang.
+      // As small as the margin allows: the hull spans the volume but for the
+      // margin (and a voxel or two of the carving's lattice).
       for (int i = 0; i < 3; ++i) {
-        EXPECT_LT(all.min()[i] - cap.vmin[i], kBvhVolumeMargin + 0.12) << "axis " << i;
-        EXPECT_LT(cap.vmax[i] - all.max()[i], kBvhVolumeMargin + 0.12) << "axis " << i;
+        EXPECT_LT(all.min()[i] - cap.vmin[i], kBvhVolumeMargin + 0.05) << "axis " << i;
+        EXPECT_LT(cap.vmax[i] - all.max()[i], kBvhVolumeMargin + 0.05) << "axis " << i;
       }
     }
   }
