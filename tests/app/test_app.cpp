@@ -184,7 +184,22 @@ TEST(Cli, BadInputGivesExitOneAndNamesTheFault) {
   struct Case {
     std::string args, needle;
   };
+  // A number beyond double's range in each JSON the tool reads (issue 15).
+  std::ofstream(dir + "/huge_tree.json") << R"({"vertices": [{"id": 0, "position": [0, 0, 1e400]}], "edges": []})";
+  std::ofstream(dir + "/huge_model.json") << R"({"name": "m", "scale": 1e400})";
+  fs::create_directories(dir + "/truth");
+  std::ofstream(dir + "/truth/0.json") << R"({"frame": 0, "parts": {"head": [0, 1e400, 0]}})";
+  topopose::FrameResult aborted;
+  aborted.frame = 0;
+  topopose::io::writeResult(aborted, dir + "/res/frames/0.json");
   const std::vector<Case> cases = {
+      {"match --model human --tree " + dir + "/huge_tree.json --out " + dir + "/r.json",
+       dir + "/huge_tree.json: not valid JSON at line 1, column 44, key \"vertices[0].position[2]\": "
+             "number overflow parsing '1e400'"},
+      {"run --rig " + dir + "/absent.yaml --model " + dir + "/huge_model.json --out " + dir + "/o",
+       dir + "/huge_model.json: not valid JSON at line 1, column 24, key \"scale\": number overflow"},
+      {"eval --results " + dir + "/res --truth " + dir + "/truth",
+       dir + "/truth/0.json: not valid JSON at line 1, column 36, key \"parts.head[1]\": number overflow"},
       {"run --rig " + dir + "/absent.yaml --model human --out " + dir + "/o", "absent.yaml"},
       {"run --rig " + dir + "/absent.yaml --model nosuchmodel --out " + dir + "/o", "nosuchmodel"},
       {"run --model human --out " + dir + "/o", "rig"},

@@ -93,7 +93,13 @@ FrameResult resultFromJson(const json& j, const std::string& source) {
     GridInfo gi;
     const json& dims = need(g, "dims", source, "grid");
     if (!dims.is_array() || dims.size() != 3) throw jsonError(source, "grid.dims", "expected [nx, ny, nz]");
-    for (int i = 0; i < 3; ++i) gi.dims[i] = static_cast<int>(detail::number(dims[static_cast<std::size_t>(i)], source, "grid.dims"));
+    for (int i = 0; i < 3; ++i) {
+      const double d = detail::number(dims[static_cast<std::size_t>(i)], source, "grid.dims");
+      // Range first: a double beyond int's converts to nothing defined.
+      if (!(d >= 0 && d <= 1e6) || d != std::floor(d))
+        throw jsonError(source, "grid.dims", "expected three integers 0..1000000, got " + dims.dump());
+      gi.dims[i] = static_cast<int>(d);
+    }
     gi.voxel_size = detail::number(need(g, "voxel_size", source, "grid"), source, "grid.voxel_size");
     gi.origin = detail::vec3(need(g, "origin", source, "grid"), source, "grid.origin");
     r.grid = gi;
@@ -139,12 +145,7 @@ FrameResult resultFromJson(const json& j, const std::string& source) {
 }
 
 json readJsonFile(const std::string& path) {
-  const std::string text = readTextFile(path);
-  try {
-    return json::parse(text);
-  } catch (const json::parse_error& e) {
-    throw InputError(path + ": not valid JSON (" + e.what() + ")");
-  }
+  return detail::parseJson<json>(readTextFile(path, kMaxJsonFileBytes), path);
 }
 
 void writeJsonFile(const json& j, const std::string& path) {

@@ -1,6 +1,8 @@
 // Ground truth files (FORMATS.md section 4), validated on reading.
 #include "topopose/io/truth_io.h"
 
+#include "json_util.h"
+
 #include "topopose/common/error.h"
 #include "topopose/io/files.h"
 
@@ -50,14 +52,8 @@ Truth truthFromJson(const nlohmann::json& j, const std::string& source) {
 }
 
 Truth readTruth(const std::string& path) {
-  const std::string text = readTextFile(path);
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
-    throw InputError(path + ": not valid JSON: " + e.what());
-  }
-  return truthFromJson(j, path);
+  return truthFromJson(detail::parseJson<nlohmann::json>(readTextFile(path, kMaxJsonFileBytes), path),
+                       path);
 }
 
 void writeTruth(const Truth& truth, const std::string& path) {

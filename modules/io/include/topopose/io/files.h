@@ -5,13 +5,24 @@
  */
 #pragma once
 
+#include <cstdint>
 #include <functional>
 #include <string>
 
 namespace topopose::io {
 
-/** \brief The whole content of a text file; InputError naming it when unreadable. */
-std::string readTextFile(const std::string& path);
+/** \brief The largest JSON file (model, tree, result, truth, joint map) the
+ * readers accept: the largest we write is a few hundred kB. */
+constexpr std::uintmax_t kMaxJsonFileBytes = 64u << 20;
+
+/** \brief The whole content of a text file; InputError naming it when
+ * unreadable or larger than `max_bytes` (checked before reading it). */
+std::string readTextFile(const std::string& path, std::uintmax_t max_bytes = UINTMAX_MAX);
+
+/** \brief The size of a regular file in bytes; InputError naming it when it is
+ * missing or not a regular file. For the readers' size checks: a size a
+ * header declares is compared with the file's before anything is allocated. */
+std::uintmax_t fileSize(const std::string& path);
 
 /** \brief Writes `content` to `path` atomically, creating parent folders. */
 void writeFileAtomic(const std::string& path, const std::string& content);

@@ -1,0 +1,114 @@
+// Hostile input for the readers (issue 15): every malformed file is one
+// InputError naming the file and, where there is one, the key; a size that a
+// file declares is checked against the file before anything is allocated.
+#include "topopose/common/error.h"
+#include "topopose/io/bvh_io.h"
+#include "topopose/io/files.h"
+#include "topopose/io/model_io.h"
+#include "topopose/io/result_io.h"
+#include "topopose/io/tree_io.h"
+#include "topopose/io/truth_io.h"
+
+#include "test_support.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <string>
+
+namespace fs = std::filesystem;
+using topopose::InputError;
+namespace io = topopose::io;
+
+namespace {
+
+// The message of the InputError that `read` throws ("" and a failure when it
+// throws nothing or something else).
+std::string inputErrorOf(const std::function<void()>& read) {
+  try {
+    read();
+  } catch (const InputError& e) {
+    return e.what();
+  } catch (const std::exception& e) {
+    ADD_FAILURE() << "not an InputError: " << e.what();
+    return "";
+  }
+  ADD_FAILURE() << "accepted";
+  return "";
+}
+
+void write(const std::string& path, const std::string& text) {
+  std::ofstream(path, std::ios::binary) << text;
+}
+
+}  // namespace
+
+// 1e400 is beyond double's range: nlohmann reports it as out_of_range.406,
+// which used to reach the tool's boundary as an "internal error" naming no
+// file. Each JSON reader now says which file, where and which key.
+TEST(JsonReaders, ANumberBeyondDoubleIsAnInputErrorNamingFileLineAndKey) {
+  const std::string dir = topopose::test::scratchDir("overflow");
+  struct Case {
+    std::string file, text, key;
+    std::function<void(const std::string&)> read;
+  };
+  const std::vector<Case> cases = {
+      {"tree.json", "{\"vertices\": [{\"id\": 0,\n \"position\": [0, 1e400, 0]}], \"edges\": []}",
+       "vertices[0].position[1]", [](const std::string& p) { io::readTree(p); }},
+      {"truth.json", "{\"frame\": 0, \"parts\": {\"head\": [0, 0,\n\n -1e400]}}", "parts.head[2]",
+       [](const std::string& p) { io::readTruth(p); }},
+      {"model.json", "{\"name\": \"m\", \"vertices\": [{\"name\": \"a\", \"x\": 1e400}]}",
+       "vertices[0].x", [](const std::string& p) { io::readModelFile(p); }},
+      {"result.json", "{\"frame\": 1e400}", "frame",
+       [](const std::string& p) { io::readResult(p); }},
+      {"map.json", "{\"hand_l\": 1e400}", "hand_l",
+       [](const std::string& p) { io::readBvhJointMap(p); }},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.file);
+    const std::string path = dir + "/" + c.file;
+    write(path, c.text);
+    const std::string err = inputErrorOf([&] { c.read(path); });
+    EXPECT_EQ(err.rfind(path + ": not valid JSON at line ", 0), 0u) << err;
+    EXPECT_NE(err.find("key \"" + c.key + "\""), std::string::npos) << err;
+    EXPECT_NE(err.find("number overflow"), std::string::npos) << err;
+    EXPECT_NE(err.find("1e400"), std::string::npos) << err;
+    EXPECT_EQ(err.find("json.exception"), std::string::npos) << err;
+  }
+  // The line is the one holding the number.
+  EXPECT_NE(inputErrorOf([&] { io::readTruth(dir + "/truth.json"); }).find("at line 3,"),
+            std::string::npos);
+}
+
+// A syntax error names the line, the column and the key too, once.
+TEST(JsonReaders, ASyntaxErrorNamesLineColumnAndKey) {
+  const std::string dir = topopose::test::scratchDir("syntax");
+  write(dir + "/t.json", "{\"vertices\": [\n  {\"id\": 0, \"position\": [0, 0, x]}]}");
+  const std::string err = inputErrorOf([&] { io::readTree(dir + "/t.json"); });
+  EXPECT_EQ(err.rfind(dir + "/t.json: not valid JSON at line 2, column ", 0), 0u) << err;
+  EXPECT_NE(err.find("key \"vertices[0].position[2]\""), std::string::npos) << err;
+  EXPECT_NE(err.find("syntax error"), std::string::npos) << err;
+  EXPECT_EQ(err.find("parse error at line"), std::string::npos) << err;
+}
+
+// Nesting deep enough to exhaust the stack of the recursive dump() and
+// destructors is refused while parsing.
+TEST(JsonReaders, NestingTooDeepIsRefused) {
+  const std::string dir = topopose::test::scratchDir("deep");
+  write(dir + "/t.json", "{\"vertices\": " + std::string(100000, '[') + std::string(100000, ']') + "}");
+  const std::string err = inputErrorOf([&] { io::readTree(dir + "/t.json"); });
+  EXPECT_EQ(err.rfind(dir + "/t.json: not valid JSON", 0), 0u) << err;
+  EXPECT_NE(err.find("nested deeper than 512"), std::string::npos) << err;
+}
+
+// A JSON file larger than any we write is refused from its size, unread (a
+// sparse file: no disk space is used).
+TEST(JsonReaders, AFileFarLargerThanAnyWeWriteIsRefusedUnread) {
+  const std::string dir = topopose::test::scratchDir("huge");
+  write(dir + "/t.json", "{");
+  fs::resize_file(dir + "/t.json", std::uintmax_t(8) << 30);
+  const std::string err = inputErrorOf([&] { io::readTree(dir + "/t.json"); });
+  EXPECT_EQ(err.rfind(dir + "/t.json: 8589934592 bytes, larger than the", 0), 0u) << err;
+}
