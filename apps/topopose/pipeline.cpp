@@ -96,6 +96,8 @@ struct Pipeline::Impl {
   int default_closing = 1;       ///< whose abort is reported when every hypothesis aborts
   double min_confidence = 0.0;
   double min_part_confidence = 0.0;
+  double min_limb_ratio = 0.0;
+  bool drop_resting_ends = false;
   double thickness_weight = 0.0;
   double thickness = 0.3;
   std::unique_ptr<Pool<hull::VisualHullSource>> visual;
@@ -190,6 +192,14 @@ Pipeline::Pipeline(const PipelineInput& input, const PipelineOptions& options)
   m.min_part_confidence = options.min_part_confidence >= 0
                               ? options.min_part_confidence
                               : matching::MatchingParameters{}.min_part_confidence;
+  m.min_limb_ratio = options.min_limb_ratio >= 0 ? options.min_limb_ratio
+                                                 : matching::MatchingParameters{}.min_limb_ratio;
+  if (!options.resting_ends.empty() && options.resting_ends != "keep" &&
+      options.resting_ends != "drop")
+    throw InputError("--resting-ends: expected keep or drop, got \"" + options.resting_ends + "\"");
+  m.drop_resting_ends = options.resting_ends.empty()
+                            ? matching::MatchingParameters{}.drop_resting_ends
+                            : options.resting_ends == "drop";
   if (m.min_confidence > 1) throw InputError("--min-confidence: expected a number in [0, 1]");
   if (m.min_part_confidence > 1)
     throw InputError("--min-part-confidence: expected a number in [0, 1]");
@@ -243,6 +253,12 @@ FrameResult Pipeline::process(int frame, FrameStages* stages) const {
   params.up = m.up;
   params.min_confidence = m.min_confidence;
   params.min_part_confidence = m.min_part_confidence;
+  // Stubs and resting ends do not rank the hypotheses (a hypothesis whose
+  // only fault is a short limb would lose to a matched one of a larger
+  // closing, which is more often wrong: docs/ALGORITHMS.md section 7); the
+  // winner is checked below.
+  params.min_limb_ratio = 0;
+  params.drop_resting_ends = false;
   params.thickness_weight = m.thickness_weight;
   params.confidence = false;  // for the winner only, below
   reg.setParameters(params);
@@ -361,11 +377,13 @@ FrameResult Pipeline::process(int frame, FrameStages* stages) const {
     std::size_t best = 0;
     for (std::size_t i = 1; i < aligned.size(); ++i)
       if (better(aligned[i], aligned[best])) best = i;
-    // 4. The winner again, now with its confidence (one alignment per part:
-    // only for the one reported).
+    // 4. The winner again, now with its stubs and its confidence (one
+    // alignment per part: only for the one reported).
     t0 = Clock::now();
     const Aligned& win = aligned[best];
     params.confidence = true;
+    params.min_limb_ratio = m.min_limb_ratio;
+    params.drop_resting_ends = m.drop_resting_ends;
     reg.setParameters(params);
     reg.setInputTree(*win.result.tree);
     out = r;

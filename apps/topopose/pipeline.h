@@ -36,6 +36,10 @@ struct PipelineOptions {
   std::string pick = "closing";
   double min_confidence = -1.0;    ///< below it a frame is ambiguous (-1: the default)
   double min_part_confidence = -1.0;  ///< below it an extremity is missing (-1: the default)
+  double min_limb_ratio = -1.0;  ///< a shorter limb is a stub, missing (-1: the default)
+  /** \brief "keep" or "drop" the extremities on cut ends that rest on the
+   * body (MatchingParameters::drop_resting_ends; empty: the default). */
+  std::string resting_ends;
   double thickness_weight = -1.0;  ///< lambda of the thickness term (-1: the default)
   int persistence = 0;          ///< ACK3p persistence (0: ACK3a)
   bool abort_on_cycle = false;  ///< the paper's behaviour: a cyclic skeleton aborts the frame

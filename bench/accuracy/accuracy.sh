@@ -12,6 +12,9 @@
 #   --before BIN  the topopose binary before the change (default: none, one
 #                 column set)
 #   --after BIN   the binary after the change (default: build/apps/topopose/topopose)
+#   --synth BIN   the binary that generates the captures (default: the after
+#                 binary); a fixed one measures changes of run alone on the
+#                 same cached captures
 #   --sets LIST   only these sets (names of sets.txt, comma separated)
 #   --work DIR    work folder: captures (kept between calls), results, the
 #                 table (accuracy.txt) and the plot (default:
@@ -39,6 +42,7 @@ while [ $# -gt 0 ]; do
   case "$1" in
     --before) before="$(abspath "$2")"; shift 2 ;;
     --after) after="$(abspath "$2")"; shift 2 ;;
+    --synth) synth_bin="$(abspath "$2")"; shift 2 ;;
     --sets) only="$2"; shift 2 ;;
     --work) work="$(abspath "$2")"; shift 2 ;;
     --grid) grid="$2"; shift 2 ;;
@@ -48,7 +52,8 @@ while [ $# -gt 0 ]; do
     *) echo "accuracy: unknown argument $1 (see --help)" >&2; exit 1 ;;
   esac
 done
-for b in "$after" ${before:+"$before"}; do
+synth_bin="${synth_bin:-$after}"
+for b in "$after" "$synth_bin" ${before:+"$before"}; do
   [ -x "$b" ] || { echo "accuracy: $b is not an executable" >&2; exit 1; }
 done
 [ -f "$sets_file" ] || { echo "accuracy: no $sets_file" >&2; exit 1; }
@@ -60,7 +65,7 @@ py="${PYTHON:-/usr/bin/python3}"
 [ -x "$py" ] || py="$(command -v python3)"
 
 cd "$root"   # the paths of sets.txt are relative to the repository root
-synth_id="$(sha1sum <"$after" | cut -c1-16)"
+synth_id="$(sha1sum <"$synth_bin" | cut -c1-16)"
 mkdir -p "$work/captures" "$work/results"
 manifest="$work/manifest.tsv"
 : >"$manifest"
@@ -99,7 +104,7 @@ mkdir -p "$work/bin"
 cp "$after" "$work/bin/after-topopose"; after="$work/bin/after-topopose"
 if [ -n "$before" ]; then cp "$before" "$work/bin/before-topopose"; before="$work/bin/before-topopose"; fi
 
-synth_help="$("$after" synth --help 2>&1 || true)"
+synth_help="$("$synth_bin" synth --help 2>&1 || true)"
 sides=(after)
 [ -n "$before" ] && sides=(before after)
 declare -A wanted=()
@@ -136,7 +141,7 @@ while IFS= read -r line || [ -n "$line" ]; do
       done
       say "$name: generating the capture (synth $synth)"
       rm -rf "$cap.tmp"
-      if ! "$after" synth --model "$model" "${sargs[@]}" --quiet --out "$cap.tmp" 2>"$work/synth-$name.err" >/dev/null; then
+      if ! "$synth_bin" synth --model "$model" "${sargs[@]}" --quiet --out "$cap.tmp" 2>"$work/synth-$name.err" >/dev/null; then
         why="$(last_line "$work/synth-$name.err")"
         [ -n "$unknown" ] && why="this synth has no${unknown}: $why"
         say "$name: NOT GENERATED: synth failed: $why"

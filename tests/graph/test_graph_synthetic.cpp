@@ -3,6 +3,7 @@
 // homeomorphic to the human model; a hand resting on the hip (a tunnel in
 // the visual hull) gives, after tunnel closing or cycle breaking, the hand on
 // the arm's end; limb tips are on the subject's true limb ends.
+#include "topopose/common/distance_transform.h"
 #include "topopose/graph/skeleton_graph.h"
 #include "topopose/hull/postprocess.h"
 #include "topopose/hull/visual_hull.h"
@@ -375,6 +376,15 @@ TEST(GraphSynthetic, HandOnHipGivesTheHandOnTheArmsEnd) {
   // height at worst, within the evaluation's default tolerance (10% of the
   // body's height).
   EXPECT_LE((*hand.tip - s.truth.at("hand_l")).norm(), 0.18);
+  // Its end was made by the cut, and its tip is at most two of its radii
+  // (the distance to the background at the end) beyond it: the hull past a
+  // cut is the body the hand rests on.
+  EXPECT_TRUE(hand.cut);
+  const auto dt = topopose::squaredDistanceToBackground(st.hull);
+  const Eigen::Vector3i end = st.hull.toVoxel(hand.position);
+  ASSERT_TRUE(st.hull.contains(end));
+  const double radius = st.hull.voxelSize() * std::sqrt(double(dt[st.hull.index(end)]));
+  EXPECT_LE((*hand.tip - hand.position).norm(), 2 * radius + 1e-9);
   const auto inc = t.incidentEdges();
   ASSERT_EQ(inc[std::size_t(hand.id)].size(), 1u);
   const auto& e = t.edges[std::size_t(inc[std::size_t(hand.id)][0])];

@@ -115,10 +115,11 @@ TEST(BuildTree, StraightLineIsOneEdgeOfItsLengthPlusOneVoxelPerEnd) {
   EXPECT_FALSE(t.edges[0].infinite);
   EXPECT_TRUE(t.isTree());
   EXPECT_EQ(t.cycles_broken, 0);
-  // Without a hull the tip is the skeleton end itself.
+  // Without a hull the tip is the skeleton end itself; no cycle was cut.
   for (const auto& v : t.vertices) {
     ASSERT_TRUE(v.tip.has_value());
     EXPECT_TRUE(v.tip->isApprox(v.position));
+    EXPECT_FALSE(v.cut);
   }
 }
 
@@ -269,8 +270,9 @@ TEST(BuildTree, BrokenClosedCurveIsALineOneVoxelShorter) {
   const double ring = 40 + 4 * std::sqrt(2.0);
   EXPECT_GE(t.edges[0].weight, kS * (ring - 2 * std::sqrt(2.0) + 2) - 1e-12);
   EXPECT_LE(t.edges[0].weight, kS * (ring - 2 + 2) + 1e-12);
-  // The two new ends are next to the cut, on either side of it.
+  // The two new ends are next to the cut, on either side of it, and say so.
   for (const auto& v : t.vertices) {
+    EXPECT_TRUE(v.cut);
     EXPECT_GE((v.position - t.cycle_cuts[0]).norm(), kS - 1e-12);
     EXPECT_LE((v.position - t.cycle_cuts[0]).norm(), std::sqrt(2.0) * kS + 1e-12);
   }

@@ -42,6 +42,26 @@ TEST(TreeIo, RoundTrip) {
   EXPECT_TRUE(t.edges[1].infinite);
   EXPECT_EQ(t.cycles_broken, 1);
   EXPECT_EQ(t.edges[0].radius, 0.0);  // none written: unknown
+  EXPECT_FALSE(t.vertices[0].cut);
+}
+
+// An ending made by cutting a cycle says so, and reads back.
+TEST(TreeIo, CutEndingsRoundTrip) {
+  const std::string dir = topopose::test::scratchDir("tree_cut");
+  topopose::SkeletonTree in = sampleTree();
+  in.vertices[0].cut = true;
+  in.vertices[0].tip_capped = true;
+  io::writeTree(in, dir + "/tree.json");
+  const auto j = io::readJsonFile(dir + "/tree.json");
+  EXPECT_TRUE(j["vertices"][0]["cut"].get<bool>());
+  EXPECT_TRUE(j["vertices"][0]["tip_capped"].get<bool>());
+  EXPECT_FALSE(j["vertices"][1].contains("cut"));
+  EXPECT_FALSE(j["vertices"][1].contains("tip_capped"));
+  const topopose::SkeletonTree t = io::readTree(dir + "/tree.json");
+  EXPECT_TRUE(t.vertices[0].cut);
+  EXPECT_TRUE(t.vertices[0].tip_capped);
+  EXPECT_FALSE(t.vertices[2].cut);
+  EXPECT_FALSE(t.vertices[2].tip_capped);
 }
 
 // Hull radii on an edge: written when known (radius > 0), read back; an

@@ -368,6 +368,54 @@ TEST(TreeMatchingRegistration, AStubIsNotAHand) {
   EXPECT_EQ(r.parts.size(), 6u);
 }
 
+// A limb is measured from its junction to its tip: the model's lengths reach
+// the surface, the skeleton's branch stops about a radius short of it.
+TEST(TreeMatchingRegistration, AStubIsMeasuredToItsTip) {
+  // Finite total 3.42 + 0.5 = 3.92 m; the model's arm is 0.569 / 2.668 of
+  // its length. The branch alone: 0.5 / 3.92 / 0.2133 = 0.598 of that share,
+  // a stub at the default 0.65; with a 0.1 m tip, 0.6 / 3.92 / 0.2133 = 0.718.
+  Person p;
+  p.b.tree.edges[1].weight = 0.5;
+  const FrameResult stub = match(builtin("human"), p.b.tree);
+  ASSERT_TRUE(stub.partial) << stub.message;
+  ASSERT_EQ(stub.missing.size(), 1u);
+  EXPECT_NE(stub.message.find("stub"), std::string::npos) << stub.message;
+  auto& v = p.b.tree.vertices[static_cast<std::size_t>(p.hand_l)];
+  v.tip = v.position + Eigen::Vector3d(0.1, 0, 0);
+  const FrameResult arm = match(builtin("human"), p.b.tree);
+  EXPECT_TRUE(arm.matched) << arm.message;
+  // The threshold is the parameter: 0.75 makes it a stub again, 0 turns the rule off.
+  topopose::matching::MatchingParameters strict;
+  strict.min_limb_ratio = 0.75;
+  EXPECT_TRUE(match(builtin("human"), p.b.tree, strict).partial);
+  p.b.tree.edges[1].weight = 0.01;
+  topopose::matching::MatchingParameters off;
+  off.min_limb_ratio = 0;
+  EXPECT_TRUE(match(builtin("human"), p.b.tree, off).matched);
+}
+
+// A hand on a cut end whose hull goes on past it (its tip was capped) rests
+// on the body: with drop_resting_ends it is missing, not guessed.
+TEST(TreeMatchingRegistration, AHandRestingOnTheBodyIsMissing) {
+  Person p;
+  auto& v = p.b.tree.vertices[static_cast<std::size_t>(p.hand_l)];
+  v.cut = true;
+  v.tip_capped = true;
+  topopose::matching::MatchingParameters drop;
+  drop.drop_resting_ends = true;
+  const FrameResult r = match(builtin("human"), p.b.tree, drop);
+  ASSERT_TRUE(r.partial) << r.message;
+  ASSERT_EQ(r.missing.size(), 1u);
+  EXPECT_TRUE(r.missing[0] == "hand_l" || r.missing[0] == "hand_r");
+  EXPECT_NE(r.message.find("rests on the body"), std::string::npos) << r.message;
+  EXPECT_EQ(r.parts.size(), 6u);
+  for (const auto& part : r.parts) EXPECT_NE(part.vertex, p.hand_l) << part.name;
+  // A cut end whose tip was not capped, or the rule off: matched.
+  EXPECT_TRUE(match(builtin("human"), p.b.tree).matched);
+  v.tip_capped = false;
+  EXPECT_TRUE(match(builtin("human"), p.b.tree, drop).matched);
+}
+
 // Arms raised: an X-shaped tree (hands above the head, feet below). Upside
 // down, the feet would be hands and the hands feet; the up chain forbids it.
 TEST(TreeMatchingRegistration, UpChainKeepsAnXTheRightWayUp) {

@@ -96,6 +96,7 @@ struct Node {
   std::vector<std::size_t> voxels;  // skeleton grid indices
   VertexKind kind = VertexKind::Ending;
   bool anchor = false;
+  bool cut = false;  // an ending made by cutting a cycle
   bool alive = true;
 };
 
@@ -206,6 +207,7 @@ class Builder {
   std::vector<std::vector<int>> inc_;
   SkeletonTree tree_;
   std::vector<std::optional<Eigen::Vector3d>> tips_;
+  std::vector<bool> capped_;  // per node: a cut end whose tip was kept within reach
   std::vector<int> variants_;
 };
 
@@ -487,6 +489,7 @@ void Builder::breakCycles() {
     if (m >= 2) {
       Node end;
       end.kind = VertexKind::Ending;
+      end.cut = true;
       end.voxels = {p[m - 1]};
       const int id = addNode(std::move(end));
       const int h = addArc(arc.a, id, std::vector<std::size_t>(p.begin(), p.begin() + static_cast<long>(m)));
@@ -495,6 +498,7 @@ void Builder::breakCycles() {
     if (m + 2 <= last) {
       Node end;
       end.kind = VertexKind::Ending;
+      end.cut = true;
       end.voxels = {p[m + 1]};
       const int id = addNode(std::move(end));
       std::vector<std::size_t> q(p.begin() + static_cast<long>(m) + 1, p.end());
@@ -571,12 +575,16 @@ void Builder::mergeDegreeTwo() {
   }
 }
 
+// How far beyond a cut end (in radii: its distance to the background) its tip may be.
+constexpr double kCutTipRadii = 2.0;
+
 // Limb tips (the rules are in the header): per free ending, its region of
 // the hull, the geodesic distances through it from the branch point k
 // voxels back, and the apex of the limb's cap seen from the limb's
 // cross-section a few geodesic voxels before its farthest voxel.
 void Builder::computeTips() {
   tips_.assign(nodes_.size(), std::nullopt);
+  capped_.assign(nodes_.size(), false);
   if (!hull_) return;
   struct EndInfo {
     int node;
@@ -677,7 +685,23 @@ void Builder::computeTips() {
     if (cut > 0.0 && n > 0) tip = capTip(centre / n, cap);
     // A limb end too short for a cross-section: seen from the branch point.
     if (!tip) tip = capTip(end.back, end.region);
-    if (tip) tips_[static_cast<std::size_t>(end.node)] = hull_->origin() + hull_->voxelSize() * *tip;
+    if (!tip) continue;
+    Eigen::Vector3d world = hull_->origin() + hull_->voxelSize() * *tip;
+    const Node& node = nodes_[static_cast<std::size_t>(end.node)];
+    if (node.cut) {
+      // A cut end is where a limb touched the body: the hull beyond it may
+      // be the body, through which the cap is found far away. A free limb
+      // end's tip is 1-2 of its radii beyond the skeleton's end (measured on
+      // hands, feet and heads): a cut end's is kept within 2.
+      const Eigen::Vector3d from = nodePosition(node);
+      const double reach = kCutTipRadii * skel_.voxelSize() * std::sqrt(dt2(node.voxels.front()));
+      const double d = (world - from).norm();
+      if (d > reach) {
+        world = from + (world - from) * (reach / d);
+        capped_[static_cast<std::size_t>(end.node)] = true;
+      }
+    }
+    tips_[static_cast<std::size_t>(end.node)] = world;
   }
 }
 
@@ -799,6 +823,8 @@ SkeletonTree Builder::output() const {
     v.position = nodePosition(node);
     v.kind = node.kind;
     v.anchor = node.anchor;
+    v.cut = node.cut && node.kind == VertexKind::Ending;
+    v.tip_capped = v.cut && n < capped_.size() && capped_[n];
     if (node.kind == VertexKind::Ending && !node.anchor) {
       v.tip = tips_[n] ? tips_[n] : std::optional<Eigen::Vector3d>(skel_.toWorld(node.voxels.front()));
     }

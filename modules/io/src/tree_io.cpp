@@ -14,6 +14,8 @@ json treeToJson(const SkeletonTree& tree) {
   for (const TreeVertex& v : tree.vertices) {
     json jv = {{"id", v.id}, {"position", detail::toJson(v.position)}, {"kind", toString(v.kind)}};
     if (v.anchor) jv["anchor"] = true;
+    if (v.cut) jv["cut"] = true;
+    if (v.tip_capped) jv["tip_capped"] = true;
     if (v.tip) jv["tip"] = detail::toJson(*v.tip);
     vertices.push_back(jv);
   }
@@ -63,6 +65,15 @@ SkeletonTree treeFromJson(const json& j, const std::string& source) {
     if (jv.contains("anchor")) {
       if (!jv["anchor"].is_boolean()) throw jsonError(source, where + ".anchor", "expected a boolean");
       v.anchor = jv["anchor"].get<bool>();
+    }
+    if (jv.contains("cut")) {
+      if (!jv["cut"].is_boolean()) throw jsonError(source, where + ".cut", "expected a boolean");
+      v.cut = jv["cut"].get<bool>();
+    }
+    if (jv.contains("tip_capped")) {
+      if (!jv["tip_capped"].is_boolean())
+        throw jsonError(source, where + ".tip_capped", "expected a boolean");
+      v.tip_capped = jv["tip_capped"].get<bool>();
     }
     if (jv.contains("tip") && !jv["tip"].is_null())
       v.tip = detail::vec3(jv["tip"], source, where + ".tip");

@@ -502,9 +502,13 @@ bool TreeMatchingRegistration::align(FrameResult& result) {
   fillParts(result);
   const auto deg = model_.degrees();
   const std::vector<std::string> stubs = dropStubs(result);
+  const std::vector<std::string> resting = dropRestingEnds(result);
+  auto listed = [](const std::vector<std::string>& l, const std::string& n) {
+    return std::find(l.begin(), l.end(), n) != l.end();
+  };
   for (std::size_t m = 0; m < model_.parts.size(); ++m)
-    if (deg[m] == 1 && (alignment_.model_to_data[m] < 0 ||
-                        std::find(stubs.begin(), stubs.end(), model_.parts[m]) != stubs.end()))
+    if (deg[m] == 1 && (alignment_.model_to_data[m] < 0 || listed(stubs, model_.parts[m]) ||
+                        listed(resting, model_.parts[m])))
       result.missing.push_back(model_.parts[m]);
   std::string msg;
   if (result.missing.empty()) {
@@ -522,6 +526,9 @@ bool TreeMatchingRegistration::align(FrameResult& result) {
     if (!stubs.empty())
       msg += "the branch labelled so is shorter than " + fmt(params_.min_limb_ratio) +
              " of the model's limb (a stub: the limb may lie along the body)";
+    else if (!resting.empty())
+      msg += "the branch labelled so ends where a loop of the skeleton was cut, and the hull "
+             "goes on past it (the limb rests on the body: where it ends is unknown)";
     else if (endings < extremities)
       msg += "the data tree has " + std::to_string(endings) + " endings for the model's " +
              std::to_string(extremities) +
@@ -606,15 +613,41 @@ std::vector<std::string> TreeMatchingRegistration::dropStubs(FrameResult& result
   for (const MergedEdge& me : alignment_.merged) {
     const int leaf = me.model_path.back();
     if (deg[static_cast<std::size_t>(leaf)] != 1) continue;
-    const double ml = pathLength(mlen, me.model_path), dl = pathLength(dlen, me.data_path);
+    const double ml = pathLength(mlen, me.model_path);
+    double dl = pathLength(dlen, me.data_path);
     if (!std::isfinite(ml) || !std::isfinite(dl) || !(ml > 0)) continue;
+    // The model's limb reaches the surface; the skeleton's branch stops about
+    // a radius short of it: the limb is measured to its tip.
+    const std::string& name = model_.parts[static_cast<std::size_t>(leaf)];
+    for (const LabelledPart& p : result.parts)
+      if (p.name == name) dl += (p.position - p.skeleton_position).norm();
     if ((dl / dt) / (ml / mt) >= params_.min_limb_ratio) continue;
-    stubs.push_back(model_.parts[static_cast<std::size_t>(leaf)]);
+    stubs.push_back(name);
     result.parts.erase(std::remove_if(result.parts.begin(), result.parts.end(),
                                       [&](const LabelledPart& p) { return p.name == stubs.back(); }),
                        result.parts.end());
   }
   return stubs;
+}
+
+std::vector<std::string> TreeMatchingRegistration::dropRestingEnds(FrameResult& result) const {
+  std::vector<std::string> resting;
+  if (!params_.drop_resting_ends) return resting;
+  const auto deg = model_.degrees();
+  for (const LabelledPart& p : result.parts) {
+    const int m = model_.partIndex(p.name);
+    if (m < 0 || deg[static_cast<std::size_t>(m)] != 1 || p.vertex < 0 ||
+        static_cast<std::size_t>(p.vertex) >= tree_.vertices.size())
+      continue;
+    if (tree_.vertices[static_cast<std::size_t>(p.vertex)].tip_capped) resting.push_back(p.name);
+  }
+  result.parts.erase(std::remove_if(result.parts.begin(), result.parts.end(),
+                                    [&](const LabelledPart& p) {
+                                      return std::find(resting.begin(), resting.end(), p.name) !=
+                                             resting.end();
+                                    }),
+                     result.parts.end());
+  return resting;
 }
 
 void TreeMatchingRegistration::computeConfidence(FrameResult& result) const {

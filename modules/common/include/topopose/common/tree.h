@@ -36,6 +36,12 @@ struct TreeVertex {
   /** \brief Limb tip on the hull for an ending vertex (where the extremity
    * really is, about a limb radius beyond the skeleton end). */
   std::optional<Eigen::Vector3d> tip;
+  /** \brief An ending made by cutting a cycle of the skeleton: where a limb
+   * touched the body (its tip is uncertain: graph module). */
+  bool cut = false;
+  /** \brief A cut end whose hull reaches farther than its tip was kept
+   * (within two radii of the end): where the limb really ends is unknown. */
+  bool tip_capped = false;
 };
 
 struct TreeEdge {

@@ -78,6 +78,10 @@
  *   cap's extent along u plus half a voxel (the surface lies between the
  *   last centre inside and the first outside). A limb end too short for a
  *   cross-section is seen the same way from the branch point k voxels back.
+ *   An ending made by a cycle cut (`TreeVertex::cut`) is where a limb
+ *   touched the body: the hull past it may be that body, so its tip is kept
+ *   within 2 x its distance to the background (`tip_capped` when it had to
+ *   be; docs/ALGORITHMS.md section 7).
  *   Measured on synthetic subjects (exact solids, grids 64 and 100, 48
  *   poses each; test_graph_synthetic runs 24 of them): humans 0.42 voxel
  *   from the true limb end on average, 7 of 480 tips beyond one voxel, 1.27

@@ -95,11 +95,17 @@ struct MatchingParameters {
    * carry thicknesses (data trees built with their hull). */
   double thickness_weight = 0.5;
   bool confidence = true;         ///< compute the confidences (one more alignment per part)
-  /** \brief An extremity whose matched data branch has less than this share
+  /** \brief An extremity whose matched data limb (the branch from its
+   * junction, plus the tip beyond the branch's end) has less than this share
    * of the data tree's length, relative to its model limb's share of the
-   * model's, is a stub (an elbow, a bump where an arm lies along the body):
-   * it is reported missing, and the frame partial (0: off). */
-  double min_limb_ratio = 0.4;
+   * model's, is a stub (an elbow, a hand merged with the hip where an arm
+   * lies along the body): it is reported missing, and the frame partial (0:
+   * off; the default is measured in docs/ALGORITHMS.md section 7). */
+  double min_limb_ratio = 0.65;
+  /** \brief An extremity on a cut end whose tip was capped (the hull goes on
+   * past it: the limb rests on the body, TreeVertex::tip_capped) is reported
+   * missing, and the frame partial. */
+  bool drop_resting_ends = false;
   double min_confidence = 0.0;    ///< a frame less confident aborts as `ambiguous`
   /** \brief An extremity less confident than this is not reported: it is
    * missing and the frame partial (`... ambiguous` in the message). Off (0)
@@ -166,6 +172,8 @@ class TreeMatchingRegistration {
   void dropAmbiguousParts(FrameResult& result) const;
   /** \brief The coordinate constraints as a filter on (model path, data path) pairs. */
   HomeomorphicAlignment::PairFilter constraintFilter() const;
+  /** \brief Removes the extremities on capped cut ends (see drop_resting_ends); their names. */
+  std::vector<std::string> dropRestingEnds(FrameResult& result) const;
   /** \brief Removes the stub extremities (see min_limb_ratio) from the parts; their names. */
   std::vector<std::string> dropStubs(FrameResult& result) const;
   /** \brief Base points, hand axis and palm side for the data vertices in `data`. */
