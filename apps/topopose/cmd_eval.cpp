@@ -10,8 +10,12 @@
 #include "topopose/io/result_io.h"
 #include "topopose/io/truth_io.h"
 
-#include <filesystem>
+#include "topopose/io/model_io.h"
+
+#include <algorithm>
 #include <cstdio>
+#include <filesystem>
+#include <set>
 #include <iostream>
 #include <sstream>
 
@@ -33,6 +37,53 @@ std::vector<FrameResult> atThreshold(std::vector<FrameResult> results, double th
   return results;
 }
 
+// The model the results were made with: the one named in them (one name
+// only), or --model, which may differ (a note says so). A name that is not
+// built in needs its file.
+std::string resultsModel(const std::vector<FrameResult>& results, const std::string& dir,
+                         const std::string& given) {
+  std::set<std::string> names;
+  for (const auto& r : results)
+    if (!r.model.empty()) names.insert(r.model);
+  std::string list;
+  for (const auto& n : names) list += (list.empty() ? "" : ", ") + ("\"" + n + "\"");
+  if (!given.empty()) {
+    const std::string name = loadModel(given).name;
+    if (!names.empty() && !names.count(name))
+      std::cerr << "eval: note: scoring results of model " << list << " with model \"" << name
+                << "\" (--model " << given << ")\n";
+    return given;
+  }
+  if (names.empty()) throw InputError(dir + ": the results name no model: give --model");
+  if (names.size() > 1)
+    throw InputError(dir + ": the results were made with several models (" + list +
+                     "): give --model to score them with one");
+  const std::string& name = *names.begin();
+  const auto& builtin = io::builtinModelNames();
+  if (std::find(builtin.begin(), builtin.end(), name) == builtin.end())
+    throw InputError(dir + ": the results were made with model \"" + name +
+                     "\", which is not built in: give --model with the file `run` was given");
+  return name;
+}
+
+// Truth and model must share an extremity, or nothing can be scored.
+void checkScorable(const std::map<int, io::Truth>& truth, const ScoringSpec& spec,
+                   const std::string& model, const std::string& truth_dir) {
+  std::set<std::string> parts;
+  for (const auto& [f, t] : truth)
+    for (const auto& [name, pos] : t.parts) parts.insert(name);
+  for (const auto& p : parts)
+    if (spec.extremities.count(p)) return;
+  auto join = [](const std::set<std::string>& s) {
+    std::string out;
+    for (const auto& x : s) out += (out.empty() ? "" : ", ") + x;
+    return out.empty() ? std::string("none") : out;
+  };
+  throw InputError(truth_dir + ": the truth and the model \"" + model +
+                   "\" share no extremity, so nothing can be scored (truth parts: " + join(parts) +
+                   "; the model's extremities: " + join(spec.extremities) + ")");
+}
+
 struct SweepOptions {
   PipelineInput input;
   std::vector<std::string> clouds;
@@ -46,6 +97,7 @@ nlohmann::ordered_json runSweep(const SweepOptions& sw, const std::string& model
                                 const std::string& out_dir, const std::map<int, io::Truth>& truth,
                                 const EvalOptions& eval_options, std::ostream& table) {
   const ScoringSpec spec = scoringSpec(loadModel(model));
+  checkScorable(truth, spec, model, "--truth");
   nlohmann::ordered_json j = nlohmann::ordered_json::array();
   char line[160];
   std::snprintf(line, sizeof line, "%-8s", "grid");
@@ -114,8 +166,17 @@ TOPOPOSE_COMMAND("eval", "score results against ground truth", [](CLI::App& sub)
                  "model the parts belong to (human, hand, quadruped or a .json); default: the "
                  "model named in the results");
   sub.add_option("--tolerance", o->tolerance,
-                 "distance in world units beyond which a part is out of place; default: 10% of "
-                 "the largest distance between two truth parts of the frame");
+                 "distance in world units (> 0) beyond which a part is out of place; default: "
+                 "10% of the largest distance between two truth parts of the frame")
+      ->check(CLI::Validator(
+          [](std::string& s) {
+            try {
+              if (std::stod(s) > 0) return std::string();
+            } catch (const std::exception&) {
+            }
+            return "expected a distance > 0, got " + s;
+          },
+          "DISTANCE > 0"));
   sub.add_flag("--all-parts", o->all_parts,
                "internal parts (neck, pelvis, palm...) decide false positives too");
   sub.add_flag("--sweep", o->sweep,
@@ -135,7 +196,7 @@ TOPOPOSE_COMMAND("eval", "score results against ground truth", [](CLI::App& sub)
       for (double g : parseNumbers(o->grids, 0, "--grids")) o->sw.grids.push_back(static_cast<int>(g));
       o->sw.thresholds = parseNumbers(o->thresholds, 0, "--thresholds");
       EvalOptions opts;
-      if (o->tolerance >= 0) opts.tolerance = o->tolerance;
+      if (o->tolerance > 0) opts.tolerance = o->tolerance;
       opts.all_parts = o->all_parts;
       std::ostringstream table;
       auto j = runSweep(o->sw, o->model, o->results, truth, opts, table);
@@ -146,24 +207,18 @@ TOPOPOSE_COMMAND("eval", "score results against ground truth", [](CLI::App& sub)
       return 0;
     }
     const std::vector<FrameResult> results = readResults(o->results);
-    std::string model_name = o->model;
-    if (model_name.empty()) {
-      for (const auto& r : results)
-        if (!r.model.empty()) {
-          model_name = r.model;
-          break;
-        }
-      if (model_name.empty())
-        throw InputError(o->results + ": the results name no model: give --model");
-    }
+    const std::string model_name = resultsModel(results, o->results, o->model);
+    const ModelTree model = loadModel(model_name);
+    const ScoringSpec spec = scoringSpec(model);
+    checkScorable(truth, spec, model.name, o->truth);
     EvalOptions opts;
-    if (o->tolerance >= 0) opts.tolerance = o->tolerance;
+    if (o->tolerance > 0) opts.tolerance = o->tolerance;
     opts.all_parts = o->all_parts;
-    const EvalReport report = evaluate(results, truth, scoringSpec(loadModel(model_name)), opts);
+    const EvalReport report = evaluate(results, truth, spec, opts);
     std::cout << reportToText(report);
     const std::string path = (fs::path(o->results) / "eval.json").string();
     auto j = reportToJson(report, opts);
-    j["model"] = model_name;
+    j["model"] = model.name;
     io::writeJsonFile(j, path);
     std::cout << "written: " << path << "\n";
     return 0;

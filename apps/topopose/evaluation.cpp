@@ -164,9 +164,11 @@ nlohmann::ordered_json reportToJson(const EvalReport& r, const EvalOptions& opti
   j["partial"] = r.partial;
   j["partial_extremities_labelled"] = r.partial_extremities_labelled;
   j["partial_extremities_right"] = r.partial_extremities_right;
-  j["right"] = r.matched - r.false_positives - r.without_truth;
+  j["scored"] = r.scored();
+  j["right"] = r.scored() - r.false_positives;
   j["tolerance"] = options.tolerance ? nlohmann::ordered_json(*options.tolerance)
-                                     : nlohmann::ordered_json("10% of the truth extent per frame");
+                                     : nlohmann::ordered_json(nullptr);
+  j["tolerance_rule"] = options.tolerance ? "fixed" : "10% of the truth extent per frame";
   j["all_parts"] = options.all_parts;
   nlohmann::ordered_json reasons = nlohmann::ordered_json::object();
   for (const auto& [k, v] : r.aborted_by_reason) reasons[k] = v;
@@ -183,9 +185,10 @@ nlohmann::ordered_json reportToJson(const EvalReport& r, const EvalOptions& opti
 std::string reportToText(const EvalReport& r) {
   std::ostringstream out;
   char line[256];
-  std::snprintf(line, sizeof line, "frames %d, matched %d (%.1f%%), false positives %d (%.1f%% of matched)\n",
+  std::snprintf(line, sizeof line,
+                "frames %d, matched %d (%.1f%%), false positives %d (%.1f%% of %d scored)\n",
                 r.frames, r.matched, 100.0 * r.matchingRate(), r.false_positives,
-                100.0 * r.falsePositiveRate());
+                100.0 * r.falsePositiveRate(), r.scored());
   out << line;
   if (r.partial) {
     std::snprintf(line, sizeof line,

@@ -48,8 +48,12 @@ struct EvalReport {
   std::map<std::string, int> aborted_by_reason;
   std::map<std::string, PartStats> parts;
   double matchingRate() const { return frames ? static_cast<double>(matched) / frames : 0.0; }
+  /** \brief Matched frames that have a truth: those scored. */
+  int scored() const { return matched - without_truth; }
+  /** \brief False positives as a share of the scored frames (a frame without
+   * truth is neither right nor wrong). */
   double falsePositiveRate() const {
-    return matched ? static_cast<double>(false_positives) / matched : 0.0;
+    return scored() ? static_cast<double>(false_positives) / scored() : 0.0;
   }
   std::vector<int> false_positive_frames;
 };

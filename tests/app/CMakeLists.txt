@@ -6,3 +6,6 @@ add_dependencies(test_app topopose)
 topopose_add_test(test_app_real SOURCES test_app_real.cpp
   DEPS topopose::io nlohmann_json::nlohmann_json LABELS e2e shared_data)
 add_dependencies(test_app_real topopose)
+topopose_add_test(test_eval_cli SOURCES test_eval_cli.cpp
+  DEPS topopose::io nlohmann_json::nlohmann_json LABELS e2e)
+add_dependencies(test_eval_cli topopose)
