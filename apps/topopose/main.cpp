@@ -24,6 +24,7 @@ const std::vector<std::pair<std::string, std::string>> kAllCommands = {
     {"demo", "synthesise a human and a hand capture, run, evaluate and draw them"},
     {"run", "the whole pipeline over every frame of a capture"},
     {"eval", "score results against ground truth (matching rate, false positives)"},
+    {"export", "write a run's labelled parts as trajectories (TRC marker file, CSV)"},
     {"synth", "write a synthetic capture (rig.yaml, silhouettes, ground truth)"},
     {"hull", "stage 1: the voxel hull of one frame (silhouettes, depth images, point clouds)"},
     {"skeletonize", "stage 2: the curvilinear skeleton of a hull (ACK3a thinning)"},

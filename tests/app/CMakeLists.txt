@@ -9,3 +9,6 @@ add_dependencies(test_app_real topopose)
 topopose_add_test(test_eval_cli SOURCES test_eval_cli.cpp
   DEPS topopose::io nlohmann_json::nlohmann_json LABELS e2e)
 add_dependencies(test_eval_cli topopose)
+topopose_add_test(test_export_cli SOURCES test_export_cli.cpp
+  DEPS topopose::io nlohmann_json::nlohmann_json LABELS e2e)
+add_dependencies(test_export_cli topopose)
