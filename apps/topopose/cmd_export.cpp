@@ -119,8 +119,8 @@ std::function<int()> setup(CLI::App& sub) {
       "then x, y, z of each part). Every part of the model is a column; a part a frame\n"
       "does not label (partial or aborted frames) has empty cells. Positions are the\n"
       "`position` of FORMATS.md section 3 (limb tips), in the rig's world units.\n"
-      "Each frame is labelled alone: `_l` and `_r` are the two sides of a symmetric\n"
-      "pair, not the subject's left and right, and may trade places between frames.\n\n"
+      "`_l` and `_r` are the two sides of a symmetric pair, kept through the take by\n"
+      "the sequence pass (topopose track), not necessarily the subject's left and right.\n\n"
       "Examples:\n"
       "  topopose export out --trc take.trc --fps 30\n"
       "  topopose export out --csv take.csv");

@@ -100,6 +100,9 @@ TOPOPOSE_COMMAND("run", "the whole pipeline over every frame of a capture", [](C
                  "reported missing, the frame partial (0: off; default: see docs/ALGORITHMS.md "
                  "section 7)")
       ->check(CLI::Range(0.0, 1.0));
+  sub.add_flag("--no-track", [o](std::int64_t) { o->pipe.track = false; },
+               "keep each frame's own left/right labelling (no sequence pass at the end; "
+               "see topopose track --help)");
   sub.add_option("--resting-ends", o->pipe.resting_ends,
                  "an extremity on an end made by cutting a loop of the skeleton, where the hull "
                  "goes on past it (a hand resting on the hip), is reported missing (drop) or "

@@ -24,6 +24,7 @@ const std::vector<std::pair<std::string, std::string>> kAllCommands = {
     {"demo", "synthesise a human and a hand capture, run, evaluate and draw them"},
     {"run", "the whole pipeline over every frame of a capture"},
     {"eval", "score results against ground truth (matching rate, false positives)"},
+    {"track", "keep left and right through a take (the sequence pass)"},
     {"export", "write a run's labelled parts as trajectories (TRC marker file, CSV)"},
     {"synth", "write a synthetic capture (rig.yaml, silhouettes, ground truth)"},
     {"hull", "stage 1: the voxel hull of one frame (silhouettes, depth images, point clouds)"},

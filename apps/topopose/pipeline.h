@@ -40,6 +40,8 @@ struct PipelineOptions {
   /** \brief "keep" or "drop" the extremities on cut ends that rest on the
    * body (MatchingParameters::drop_resting_ends; empty: the default). */
   std::string resting_ends;
+  bool track = true;      ///< run: the sequence pass at the end of an unsharded run
+  int track_max_gap = 5;  ///< its gap bridged, in frame numbers
   double thickness_weight = -1.0;  ///< lambda of the thickness term (-1: the default)
   int persistence = 0;          ///< ACK3p persistence (0: ACK3a)
   bool abort_on_cycle = false;  ///< the paper's behaviour: a cyclic skeleton aborts the frame

@@ -1,5 +1,7 @@
 #include "run_job.h"
 
+#include "track_job.h"
+
 #include "topopose/common/error.h"
 #include "topopose/io/rig_io.h"
 #include "topopose/io/volume_io.h"
@@ -56,7 +58,16 @@ BatchReport runJob(const PipelineInput& input, const PipelineOptions& options,
       }
       return r;
     };
-    return runBatch(frames, process, batch);
+    const BatchReport report = runBatch(frames, process, batch);
+    // The sequence pass needs every frame: not on a shard (topopose track
+    // runs it after them), not on an interrupted run.
+    if (options.track && batch.shard_count == 1 && !report.interrupted) {
+      const TrackSummary t = trackRun(batch.out_dir, options.model, options.track_max_gap);
+      if (!batch.quiet)
+        std::cerr << "topopose run: left/right kept through the take: " << t.changed
+                  << " frame(s) relabelled (" << batch.out_dir << "/track.json)\n";
+    }
+    return report;
 }
 
 }  // namespace topopose::app

@@ -170,6 +170,11 @@ TEST_F(EndToEnd, ShardsRunWithGnuParallelUnionToASingleRun) {
   const std::string cmd = "parallel -j2 --halt now,fail=1 '" + std::string(TOPOPOSE_BINARY) + "' " + args +
                           sharded + " --shard {}/3 ::: 1 2 3 >" + sharded + "/parallel.txt 2>&1";
   ASSERT_EQ(std::system(cmd.c_str()), 0);
+  // Shards leave the sequence pass to `topopose track`, once all are done.
+  EXPECT_FALSE(fs::exists(sharded + "/track.json"));
+  EXPECT_TRUE(fs::exists(single + "/track.json"));
+  ASSERT_EQ(runTopopose("track " + sharded, sharded), 0);
+  EXPECT_EQ(readJson(single + "/track.json").dump(), readJson(sharded + "/track.json").dump());
   std::set<std::string> a, b;
   for (const auto& e : fs::directory_iterator(single + "/frames")) a.insert(e.path().filename());
   for (const auto& e : fs::directory_iterator(sharded + "/frames")) b.insert(e.path().filename());

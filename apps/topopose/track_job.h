@@ -1,0 +1,24 @@
+/** \file track_job.h
+ * \brief The sequence pass over a run's folder: identities of the symmetric
+ * parts kept from frame to frame (topopose track, and the end of an
+ * unsharded topopose run).
+ */
+#pragma once
+
+#include <string>
+
+namespace topopose::app {
+
+struct TrackSummary {
+  int frames = 0;    ///< results read
+  int changed = 0;   ///< frames whose symmetric pairs were swapped
+  int segments = 0;  ///< runs of labelled frames bridged together
+};
+
+/** \brief Reads OUT/frames, keeps left/right identities through the take
+ * (sequence::trackIdentities), rewrites the frames it changed and writes
+ * OUT/track.json (FORMATS.md section 3). `model` is a built-in name or file;
+ * empty: the model the results name. */
+TrackSummary trackRun(const std::string& out_dir, const std::string& model, int max_gap);
+
+}  // namespace topopose::app

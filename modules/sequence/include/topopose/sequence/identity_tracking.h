@@ -1,0 +1,49 @@
+/** \file identity_tracking.h
+ * \brief Left and right kept through a take. Shape cannot tell a subject's
+ * left hand from its right, so each frame's labelling picks one of the two
+ * sides of every symmetric pair of the model (hand_l/hand_r, foot_l/foot_r)
+ * arbitrarily, at the same alignment cost. This pass chooses, for every
+ * labelled frame, which pairs to swap so that the parts move least from
+ * frame to frame: a dynamic programme over the frames (Viterbi), whose
+ * states are the 2^g swap patterns of the model's g pairs and whose cost is
+ * the sum over consecutive labelled frames of each part's displacement.
+ * The first frame of a segment keeps its own labelling; frames without parts
+ * (aborted) are bridged when the gap is at most `max_gap` frame numbers, and
+ * a longer gap starts a new segment. Symmetric groups of more than two parts
+ * are left as they are. Deterministic (ties: fewer swaps, then the lower
+ * pattern); linear in the frames.
+ */
+#pragma once
+
+#include "topopose/common/model.h"
+#include "topopose/common/result.h"
+
+#include <string>
+#include <vector>
+
+namespace topopose::sequence {
+
+struct TrackOptions {
+  int max_gap = 5;  ///< frame numbers between two labelled frames still bridged
+};
+
+/** \brief What the pass did to one frame. */
+struct FrameTrack {
+  int frame = 0;
+  bool changed = false;              ///< some pair was swapped
+  std::vector<std::string> swapped;  ///< "hand_l/hand_r" for each swapped pair
+  std::string why;                   ///< "motion", "segment start", "no parts"
+};
+
+struct TrackReport {
+  std::vector<FrameTrack> frames;  ///< one per result, in frame order
+  int changed = 0;                 ///< frames whose labelling was swapped
+  int segments = 0;                ///< runs of labelled frames bridged together
+};
+
+/** \brief Swaps the symmetric pairs of `results` (sorted by frame first) so
+ * that identities hold through the take; returns what changed. */
+TrackReport trackIdentities(std::vector<FrameResult>& results, const ModelTree& model,
+                            const TrackOptions& options = {});
+
+}  // namespace topopose::sequence

@@ -1,0 +1,140 @@
+#include "topopose/sequence/identity_tracking.h"
+
+#include <algorithm>
+#include <bitset>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <optional>
+
+namespace topopose::sequence {
+
+namespace {
+
+struct Pair {
+  std::string a, b;
+};
+
+// Where each part of a frame is once the pairs of `pattern` are swapped.
+std::map<std::string, Eigen::Vector3d> positions(const FrameResult& r, const std::vector<Pair>& pairs,
+                                                 unsigned pattern) {
+  std::map<std::string, Eigen::Vector3d> at;
+  for (const LabelledPart& p : r.parts) at[p.name] = p.position;
+  for (std::size_t k = 0; k < pairs.size(); ++k) {
+    if (!(pattern >> k & 1u)) continue;
+    auto ia = at.find(pairs[k].a), ib = at.find(pairs[k].b);
+    std::optional<Eigen::Vector3d> pa, pb;
+    if (ia != at.end()) pa = ia->second;
+    if (ib != at.end()) pb = ib->second;
+    at.erase(pairs[k].a);
+    at.erase(pairs[k].b);
+    if (pa) at[pairs[k].b] = *pa;
+    if (pb) at[pairs[k].a] = *pb;
+  }
+  return at;
+}
+
+double motion(const std::map<std::string, Eigen::Vector3d>& from,
+              const std::map<std::string, Eigen::Vector3d>& to) {
+  double d = 0.0;
+  for (const auto& [name, p] : to) {
+    auto it = from.find(name);
+    if (it != from.end()) d += (p - it->second).norm();
+  }
+  return d;
+}
+
+std::string renamed(const std::string& name, const std::vector<Pair>& pairs, unsigned pattern) {
+  for (std::size_t k = 0; k < pairs.size(); ++k) {
+    if (!(pattern >> k & 1u)) continue;
+    if (name == pairs[k].a) return pairs[k].b;
+    if (name == pairs[k].b) return pairs[k].a;
+  }
+  return name;
+}
+
+void apply(FrameResult& r, const std::vector<Pair>& pairs, unsigned pattern) {
+  for (LabelledPart& p : r.parts) p.name = renamed(p.name, pairs, pattern);
+  for (std::string& m : r.missing) m = renamed(m, pairs, pattern);
+}
+
+}  // namespace
+
+TrackReport trackIdentities(std::vector<FrameResult>& results, const ModelTree& model,
+                            const TrackOptions& options) {
+  std::stable_sort(results.begin(), results.end(),
+                   [](const FrameResult& a, const FrameResult& b) { return a.frame < b.frame; });
+  std::vector<Pair> pairs;
+  for (const auto& g : model.symmetric)
+    if (g.size() == 2)
+      pairs.push_back({model.parts[static_cast<std::size_t>(g[0])],
+                       model.parts[static_cast<std::size_t>(g[1])]});
+  pairs.resize(std::min<std::size_t>(pairs.size(), 8));  // 256 patterns at most
+  const unsigned patterns = 1u << pairs.size();
+
+  TrackReport report;
+  report.frames.resize(results.size());
+  for (std::size_t i = 0; i < results.size(); ++i) {
+    report.frames[i].frame = results[i].frame;
+    report.frames[i].why = "no parts";
+  }
+  // Segments of labelled frames whose gaps are at most max_gap.
+  std::vector<std::vector<std::size_t>> segments;
+  int last = std::numeric_limits<int>::min();
+  for (std::size_t i = 0; i < results.size(); ++i) {
+    if (results[i].parts.empty()) continue;
+    if (segments.empty() || results[i].frame - last > options.max_gap) segments.emplace_back();
+    segments.back().push_back(i);
+    last = results[i].frame;
+  }
+  report.segments = static_cast<int>(segments.size());
+  auto swaps = [](unsigned s) { return static_cast<int>(std::bitset<32>(s).count()); };
+  for (const auto& seg : segments) {
+    // Viterbi: cost[s] of the best labelling of the segment so far that
+    // ends with pattern s; the segment's first frame keeps its own (s = 0).
+    const double inf = std::numeric_limits<double>::infinity();
+    std::vector<std::vector<unsigned>> back(seg.size(), std::vector<unsigned>(patterns, 0));
+    std::vector<double> cost(patterns, inf);
+    cost[0] = 0.0;
+    std::vector<std::map<std::string, Eigen::Vector3d>> prev(patterns);
+    for (unsigned s = 0; s < patterns; ++s) prev[s] = positions(results[seg[0]], pairs, s);
+    for (std::size_t t = 1; t < seg.size(); ++t) {
+      std::vector<std::map<std::string, Eigen::Vector3d>> cur(patterns);
+      std::vector<double> next(patterns, inf);
+      for (unsigned s = 0; s < patterns; ++s) {
+        cur[s] = positions(results[seg[t]], pairs, s);
+        for (unsigned q = 0; q < patterns; ++q) {
+          if (cost[q] == inf) continue;
+          const double c = cost[q] + motion(prev[q], cur[s]);
+          if (c < next[s] - 1e-12) {
+            next[s] = c;
+            back[t][s] = q;
+          }
+        }
+      }
+      cost.swap(next);
+      prev.swap(cur);
+    }
+    unsigned best = 0;
+    for (unsigned s = 1; s < patterns; ++s)
+      if (cost[s] < cost[best] - 1e-12 ||
+          (std::abs(cost[s] - cost[best]) <= 1e-12 && swaps(s) < swaps(best)))
+        best = s;
+    for (std::size_t t = seg.size(); t-- > 0;) {
+      const std::size_t i = seg[t];
+      FrameTrack& ft = report.frames[i];
+      ft.why = t == 0 ? "segment start" : "motion";
+      if (best != 0) {
+        ft.changed = true;
+        ++report.changed;
+        for (std::size_t k = 0; k < pairs.size(); ++k)
+          if (best >> k & 1u) ft.swapped.push_back(pairs[k].a + "/" + pairs[k].b);
+        apply(results[i], pairs, best);
+      }
+      best = back[t][best];
+    }
+  }
+  return report;
+}
+
+}  // namespace topopose::sequence

@@ -1,0 +1,146 @@
+// The sequence pass keeps left and right through a take: known answers on
+// hand-made walks whose frames label the sides at random.
+#include "topopose/sequence/identity_tracking.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <random>
+
+using topopose::FrameResult;
+using topopose::LabelledPart;
+using topopose::ModelTree;
+namespace sequence = topopose::sequence;
+
+namespace {
+
+ModelTree human() {
+  ModelTree m;
+  m.name = "human";
+  m.parts = {"head", "neck", "pelvis", "hand_l", "hand_r", "foot_l", "foot_r"};
+  m.symmetric = {{3, 4}, {5, 6}};
+  return m;
+}
+
+// The true position of each part at frame f: a walk along x, the hands
+// 0.4 m apart swinging, the feet 0.2 m apart stepping.
+Eigen::Vector3d truth(const std::string& name, int f) {
+  const double x = 0.05 * f, s = 0.15 * std::sin(0.5 * f);
+  if (name == "head") return {x, 0, 1.7};
+  if (name == "neck") return {x, 0, 1.45};
+  if (name == "pelvis") return {x, 0, 0.95};
+  if (name == "hand_l") return {x + s, 0.2, 0.9};
+  if (name == "hand_r") return {x - s, -0.2, 0.9};
+  if (name == "foot_l") return {x - s, 0.1, 0.05};
+  return {x + s, -0.1, 0.05};  // foot_r
+}
+
+// Frame f labelled with the sides of each pair swapped when the bit says so.
+FrameResult frame(int f, bool swap_hands, bool swap_feet) {
+  FrameResult r;
+  r.frame = f;
+  r.matched = true;
+  r.model = "human";
+  for (const std::string& name : human().parts) {
+    LabelledPart p;
+    p.name = name;
+    std::string truth_name = name;
+    if (swap_hands && name.rfind("hand", 0) == 0) truth_name = name == "hand_l" ? "hand_r" : "hand_l";
+    if (swap_feet && name.rfind("foot", 0) == 0) truth_name = name == "foot_l" ? "foot_r" : "foot_l";
+    p.position = truth(truth_name, f);
+    r.parts.push_back(p);
+  }
+  return r;
+}
+
+const LabelledPart& part(const FrameResult& r, const std::string& name) {
+  for (const auto& p : r.parts)
+    if (p.name == name) return p;
+  throw std::runtime_error("no part " + name);
+}
+
+// Whether the frame's labels are the truth's sides (true) or the mirror.
+bool straight(const FrameResult& r, const std::string& a) {
+  return (part(r, a).position - truth(a, r.frame)).norm() < 1e-9;
+}
+
+}  // namespace
+
+TEST(IdentityTracking, RandomSidesComeOutConsistent) {
+  std::mt19937 rng(11);
+  std::bernoulli_distribution coin(0.5);
+  std::vector<FrameResult> take;
+  for (int f = 0; f < 60; ++f) take.push_back(frame(f, coin(rng), coin(rng)));
+  // Shuffled: the pass orders the frames itself.
+  std::shuffle(take.begin(), take.end(), rng);
+  const auto report = sequence::trackIdentities(take, human());
+  ASSERT_EQ(report.frames.size(), 60u);
+  EXPECT_EQ(report.segments, 1);
+  for (std::size_t i = 0; i < take.size(); ++i) EXPECT_EQ(take[i].frame, static_cast<int>(i));
+  // Every frame has the first frame's sides, pair by pair.
+  const bool hands = straight(take[0], "hand_l"), feet = straight(take[0], "foot_l");
+  int changed = 0;
+  for (const FrameResult& r : take) {
+    EXPECT_EQ(straight(r, "hand_l"), hands) << "frame " << r.frame;
+    EXPECT_EQ(straight(r, "hand_r"), hands) << "frame " << r.frame;
+    EXPECT_EQ(straight(r, "foot_l"), feet) << "frame " << r.frame;
+    EXPECT_EQ(part(r, "head").position, truth("head", r.frame));
+    changed += report.frames[static_cast<std::size_t>(r.frame)].changed;
+  }
+  EXPECT_EQ(changed, report.changed);
+  EXPECT_GT(report.changed, 10);
+  EXPECT_EQ(report.frames[0].why, "segment start");
+  EXPECT_FALSE(report.frames[0].changed);
+  // Run again: nothing to change.
+  EXPECT_EQ(sequence::trackIdentities(take, human()).changed, 0);
+}
+
+// A partial frame that lost one hand: the other keeps its side; the missing
+// list follows the swap.
+TEST(IdentityTracking, APartialFrameFollowsItsNeighbours) {
+  std::vector<FrameResult> take = {frame(0, false, false), frame(1, true, false), frame(2, false, false)};
+  FrameResult& p = take[1];
+  p.matched = false;
+  p.partial = true;
+  // Frame 1 labels the true left hand "hand_r" (swapped) and lost the other.
+  p.parts.erase(std::remove_if(p.parts.begin(), p.parts.end(),
+                               [](const LabelledPart& x) { return x.name == "hand_l"; }),
+                p.parts.end());
+  p.missing = {"hand_l"};
+  const auto report = sequence::trackIdentities(take, human());
+  EXPECT_TRUE(report.frames[1].changed);
+  ASSERT_EQ(report.frames[1].swapped, std::vector<std::string>({"hand_l/hand_r"}));
+  EXPECT_EQ(take[1].missing, std::vector<std::string>({"hand_r"}));
+  EXPECT_EQ(part(take[1], "hand_l").position, truth("hand_l", 1));
+  EXPECT_FALSE(report.frames[0].changed);
+  EXPECT_FALSE(report.frames[2].changed);
+}
+
+// Aborted frames are bridged up to max_gap frame numbers; a longer gap
+// starts a new segment, whose first frame keeps its own labelling.
+TEST(IdentityTracking, GapsAreBridgedOrStartASegment) {
+  std::vector<FrameResult> take = {frame(0, false, false), frame(1, false, false)};
+  FrameResult aborted;
+  aborted.frame = 2;
+  aborted.abort(topopose::AbortReason::EmptyHull, "empty");
+  take.push_back(aborted);
+  take.push_back(frame(4, true, true));    // gap of 3: bridged, swapped back
+  take.push_back(frame(20, true, true));   // gap of 16: a new segment
+  take.push_back(frame(21, false, false)); // follows frame 20's sides
+  const auto report = sequence::trackIdentities(take, human());
+  EXPECT_EQ(report.segments, 2);
+  EXPECT_EQ(report.frames[2].why, "no parts");
+  EXPECT_TRUE(report.frames[3].changed);
+  EXPECT_TRUE(straight(take[3], "hand_l"));
+  EXPECT_EQ(report.frames[4].why, "segment start");
+  EXPECT_FALSE(report.frames[4].changed);
+  EXPECT_TRUE(report.frames[5].changed);
+  EXPECT_FALSE(straight(take[5], "hand_l"));
+  EXPECT_FALSE(straight(take[5], "foot_l"));
+  sequence::TrackOptions wide;
+  wide.max_gap = 20;
+  std::vector<FrameResult> again = take;
+  EXPECT_EQ(sequence::trackIdentities(again, human(), wide).segments, 1);
+}
