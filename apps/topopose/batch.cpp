@@ -25,14 +25,23 @@ namespace topopose::app {
 namespace {
 
 std::atomic<bool> g_interrupted{false};
+// The signal that asked the run to stop (0: none): SIGINT from Ctrl-C,
+// SIGTERM from a scheduler (Slurm, systemd, kill); the exit status says which.
+std::atomic<int> g_stop_signal{0};
+static_assert(std::atomic<int>::is_always_lock_free, "set from a signal handler");
 
-extern "C" void onInterrupt(int) { g_interrupted = true; }
+extern "C" void onInterrupt(int sig) {
+  int none = 0;
+  g_stop_signal.compare_exchange_strong(none, sig);
+  g_interrupted = true;
+}
 
 // Restores the previous SIGINT/SIGTERM handlers when the batch ends.
 class InterruptGuard {
  public:
   InterruptGuard() {
     g_interrupted = false;
+    g_stop_signal = 0;
     old_int_ = std::signal(SIGINT, onInterrupt);
     old_term_ = std::signal(SIGTERM, onInterrupt);
   }
@@ -120,6 +129,21 @@ std::vector<int> shardFrames(const std::vector<int>& frames, int shard_index, in
   return out;
 }
 
+int exitStatus(const BatchReport& report) {
+  if (!report.interrupted) return 0;
+  return 128 + (report.stop_signal > 0 ? report.stop_signal : SIGINT);
+}
+
+std::string stoppedMessage(const BatchReport& report) {
+  const int sig = report.stop_signal > 0 ? report.stop_signal : SIGINT;
+  const std::string name = sig == SIGINT    ? "SIGINT (Ctrl-C)"
+                           : sig == SIGTERM ? "SIGTERM"
+                                            : "signal " + std::to_string(sig);
+  return "stopped by " + name + " after " + std::to_string(report.done) +
+         " frame(s) of this run; every result written is whole: the same command again "
+         "resumes the run (frames that have a result are skipped)";
+}
+
 std::string resultPath(const std::string& out_dir, int frame) {
   return (fs::path(out_dir) / "frames" / (std::to_string(frame) + ".json")).string();
 }
@@ -179,6 +203,7 @@ BatchReport runBatch(const std::vector<int>& all_frames,
   report.done = done;
   report.matched = matched;
   report.interrupted = g_interrupted && !error;
+  if (report.interrupted) report.stop_signal = g_stop_signal;
   writeSummary(options.out_dir);
   if (error) std::rethrow_exception(error);
   return report;

@@ -2,7 +2,8 @@
  * \brief Running a per-frame job over many frames: a thread pool, resumable
  * (frames whose result exists are skipped unless forced), shardable (every
  * N-th frame), with progress on stderr, atomic result files, a summary, and
- * a clean stop on Ctrl-C (running frames finish, nothing is half-written).
+ * a clean stop on Ctrl-C or SIGTERM (running frames finish, nothing is
+ * half-written; the exit status tells which signal).
  */
 #pragma once
 
@@ -38,7 +39,16 @@ struct BatchReport {
   int skipped = 0;    ///< already had a result
   int matched = 0;    ///< among those computed
   bool interrupted = false;
+  int stop_signal = 0;  ///< the signal that stopped it (SIGINT, SIGTERM), when interrupted
 };
+
+/** \brief The exit status of a run that `report` describes: 0 when it ran to
+ * the end, 128 + the signal when a signal stopped it (130 for SIGINT, 143
+ * for SIGTERM, as a shell reports a process the signal killed). */
+int exitStatus(const BatchReport& report);
+
+/** \brief The line telling that a run was stopped and how to resume it. */
+std::string stoppedMessage(const BatchReport& report);
 
 /** \brief Calls `process(frame)` for every frame (in parallel), writes each
  * result atomically as soon as it is known, then writes out_dir/summary.json

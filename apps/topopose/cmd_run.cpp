@@ -138,7 +138,10 @@ TOPOPOSE_COMMAND("run", "the whole pipeline over every frame of a capture", [](C
                 << (fs::path(o->batch.out_dir) / "frames").string() << ", summary in "
                 << (fs::path(o->batch.out_dir) / "summary.json").string() << "\n";
     }
-    return rep.interrupted ? 130 : 0;
+    // Said even with --quiet: a scheduler's log must tell a stopped job from
+    // a finished one.
+    if (rep.interrupted) std::cerr << "topopose run: " << stoppedMessage(rep) << "\n";
+    return exitStatus(rep);
   };
 });
 

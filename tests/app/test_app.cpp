@@ -6,10 +6,14 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <map>
 #include <set>
+#include <csignal>
+#include <sys/wait.h>
 #include <unistd.h>
 
 namespace fs = std::filesystem;
@@ -182,6 +186,98 @@ TEST_F(EndToEnd, ShardsRunWithGnuParallelUnionToASingleRun) {
   EXPECT_EQ(a.size(), 4u);
   for (const auto& name : a)
     EXPECT_EQ(withoutTimings(single + "/frames/" + name), withoutTimings(sharded + "/frames/" + name));
+}
+
+namespace {
+
+// Starts `topopose args` as a child (stdout and stderr to files in out_dir);
+// the returned pid is topopose's own (the shell execs it).
+pid_t startTopopose(const std::string& args, const std::string& out_dir) {
+  const std::string cmd = std::string("exec \"") + TOPOPOSE_BINARY + "\" " + args + " >\"" + out_dir +
+                          "/stdout.txt\" 2>\"" + out_dir + "/stderr.txt\"";
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    ::execl("/bin/sh", "sh", "-c", cmd.c_str(), static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  return pid;
+}
+
+std::vector<std::string> resultFiles(const std::string& out) {
+  std::vector<std::string> names;
+  if (!fs::is_directory(out + "/frames")) return names;
+  for (const auto& e : fs::directory_iterator(out + "/frames")) {
+    const std::string name = e.path().filename().string();
+    if (name[0] != '.' && e.path().extension() == ".json") names.push_back(name);
+  }
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+std::vector<std::string> temporaries(const std::string& out) {
+  std::vector<std::string> names;
+  for (const auto& e : fs::recursive_directory_iterator(out))
+    if (e.path().filename().string().find(".tmp.") != std::string::npos)
+      names.push_back(e.path().string());
+  return names;
+}
+
+}  // namespace
+
+// A run stopped part-way by a signal (Ctrl-C: SIGINT; a scheduler: SIGTERM;
+// the out-of-memory killer or a scheduler's last word: SIGKILL) leaves only
+// whole results, and the same command again finishes it with the results of
+// a run never stopped. SIGINT and SIGTERM are caught: the frames running
+// finish, nothing is left half-written, the log says the run can be
+// resumed and the exit status is the shell's for that signal (130, 143).
+TEST_F(EndToEnd, ARunStoppedBySignalResumesToTheResultsOfACleanRun) {
+  const std::string cap = root() + "/ten";
+  fs::create_directories(root());
+  ASSERT_EQ(runTopopose("synth --model human --poses 10 --cameras 6 --seed 3 --out " + cap, root()), 0)
+      << stderrOf(root());
+  const std::string args =
+      "run --rig " + cap + "/rig.yaml --model human --grid 40 --threads 1 --quiet --out ";
+  const std::string clean = topopose::test::scratchDir("clean");
+  ASSERT_EQ(runTopopose(args + clean, clean), 0) << stderrOf(clean);
+  ASSERT_EQ(resultFiles(clean).size(), 10u);
+
+  for (const int sig : {SIGINT, SIGTERM, SIGKILL}) {
+    SCOPED_TRACE(strsignal(sig));
+    const std::string out = topopose::test::scratchDir("sig" + std::to_string(sig));
+    const pid_t pid = startTopopose(args + out, out);
+    ASSERT_GT(pid, 0);
+    // Part-way: once the first result is written. The bound only keeps a
+    // broken tool from hanging the test.
+    for (int i = 0; i < 60000 && resultFiles(out).empty(); ++i) ::usleep(2000);
+    ASSERT_EQ(::kill(pid, sig), 0);
+    int status = 0;
+    ASSERT_EQ(::waitpid(pid, &status, 0), pid);
+    const std::size_t written = resultFiles(out).size();
+    ASSERT_GE(written, 1u);
+    ASSERT_LT(written, 10u) << "the run ended before the signal: not a test of stopping";
+    if (sig == SIGKILL) {
+      EXPECT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL);
+    } else {
+      ASSERT_TRUE(WIFEXITED(status)) << "killed instead of stopping cleanly";
+      EXPECT_EQ(WEXITSTATUS(status), 128 + sig);
+      const std::string err = stderrOf(out);
+      EXPECT_NE(err.find(std::string("stopped by ") + (sig == SIGTERM ? "SIGTERM" : "SIGINT")),
+                std::string::npos)
+          << err;
+      EXPECT_NE(err.find("the same command again resumes the run"), std::string::npos) << err;
+      EXPECT_EQ(temporaries(out), std::vector<std::string>{});
+      EXPECT_TRUE(fs::exists(out + "/summary.json"));
+    }
+    // Resume: only the missing frames are computed.
+    ASSERT_EQ(runTopopose(args + out, out), 0) << stderrOf(out);
+    ASSERT_EQ(resultFiles(out), resultFiles(clean));
+    for (const std::string& name : resultFiles(clean))
+      EXPECT_EQ(withoutTimings(out + "/frames/" + name), withoutTimings(clean + "/frames/" + name))
+          << name;
+    const auto summary = readJson(out + "/summary.json");
+    EXPECT_EQ(summary["frames"], 10);
+    EXPECT_EQ(summary["by_status"], readJson(clean + "/summary.json")["by_status"]);
+  }
 }
 
 TEST(Cli, BadInputGivesExitOneAndNamesTheFault) {
