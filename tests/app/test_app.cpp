@@ -280,6 +280,59 @@ TEST_F(EndToEnd, ARunStoppedBySignalResumesToTheResultsOfACleanRun) {
   }
 }
 
+// The two cases, from the command line: a PCD declaring 2,000,000,000
+// points over 1 kB of data (23 GB before it was checked), and a PNG
+// silhouette declaring 30000x30000 pixels for a 640x480 camera (957 MB
+// decoded). Each is an aborted frame naming the file, and the tool's peak
+// memory stays within 200 MB of what listing its models takes.
+TEST(Cli, DeclaredSizesBeyondTheFileAreAbortedFramesInBoundedMemory) {
+  const std::string dir = topopose::test::scratchDir("sizes");
+  double baseline = 0, peak = 0;
+  ASSERT_EQ(topopose::test::runTopoposeMeasured("models", dir, baseline), 0) << stderrOf(dir);
+  {
+    std::ofstream f(dir + "/big.pcd");
+    f << "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\n"
+         "WIDTH 2000000000\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 2000000000\nDATA ascii\n";
+    for (int i = 0; i < 85; ++i) f << "0.5 1.5 2.5\n";
+  }
+  ASSERT_EQ(topopose::test::runTopoposeMeasured("run --cloud " + dir + "/big.pcd --model human --out " +
+                                                    dir + "/cloud",
+                                                dir, peak),
+            0)
+      << stderrOf(dir);
+  auto r = topopose::io::readResult(dir + "/cloud/frames/0.json");
+  EXPECT_EQ(r.status(), "aborted");
+  EXPECT_NE(r.message.find(dir + "/big.pcd: its header declares 2000000000 points"), std::string::npos)
+      << r.message;
+  EXPECT_LE(peak, baseline + 200) << "baseline " << baseline << " MB";
+
+  auto be32 = [](std::uint32_t v) {
+    return std::string{char(v >> 24), char((v >> 16) & 0xff), char((v >> 8) & 0xff), char(v & 0xff)};
+  };
+  std::ofstream(dir + "/0.png", std::ios::binary)
+      << std::string("\x89PNG\r\n\x1a\n", 8) + be32(13) + "IHDR" + be32(30000) + be32(30000) +
+             std::string("\x08\x00\x00\x00\x00", 5) + be32(0) + be32(900000) + "IDAT" +
+             std::string(900000, '\x78');
+  std::ofstream(dir + "/rig.yaml")
+      << "%YAML:1.0\n---\nvolume:\n   min: [-1., -1., 0.]\n   max: [1., 1., 2.]\nframes: \"0:0\"\n"
+         "cameras:\n   - name: cam00\n     image_size: [640, 480]\n"
+         "     K: !!opencv-matrix {rows: 3, cols: 3, dt: d, data: [500., 0., 320., 0., 500., 240., 0., 0., 1.]}\n"
+         "     R: !!opencv-matrix {rows: 3, cols: 1, dt: d, data: [0., 0., 0.]}\n"
+         "     t: !!opencv-matrix {rows: 3, cols: 1, dt: d, data: [0., 0., 3.]}\n"
+         "     silhouettes: \"%d.png\"\n";
+  ASSERT_EQ(topopose::test::runTopoposeMeasured(
+                "run --rig " + dir + "/rig.yaml --model human --out " + dir + "/png", dir, peak),
+            0)
+      << stderrOf(dir);
+  r = topopose::io::readResult(dir + "/png/frames/0.json");
+  EXPECT_EQ(r.status(), "aborted");
+  EXPECT_NE(r.message.find(dir + "/0.png: image is 30000x30000 (from its header) but camera cam00 "
+                                 "declares image_size [640, 480]"),
+            std::string::npos)
+      << r.message;
+  EXPECT_LE(peak, baseline + 200) << "baseline " << baseline << " MB";
+}
+
 TEST(Cli, BadInputGivesExitOneAndNamesTheFault) {
   const std::string dir = topopose::test::scratchDir("bad");
   struct Case {

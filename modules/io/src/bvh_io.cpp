@@ -110,7 +110,12 @@ class BvhParser {
     return o;
   }
 
-  void parseJoint(int parent, bool end_site) {
+  void parseJoint(int parent, bool end_site, int depth = 0) {
+    // The parser recurses on the hierarchy: bound it far beyond a skeleton's
+    // (CMU's is 9 deep) and far below what exhausts the stack.
+    constexpr int kMaxDepth = 256;
+    if (depth > kMaxDepth)
+      fail(at(), "joints nested more than " + std::to_string(kMaxDepth) + " deep");
     BvhJoint j;
     j.parent = parent;
     j.end_site = end_site;
@@ -153,10 +158,10 @@ class BvhParser {
       if (t.text == "}") return;
       if (end_site) fail(t, "expected \"}\" closing the End Site of \"" + j.name + "\"");
       if (u == "JOINT") {
-        parseJoint(self, false);
+        parseJoint(self, false, depth + 1);
       } else if (u == "END") {
         expectWord("SITE");
-        parseJoint(self, true);
+        parseJoint(self, true, depth + 1);
       } else {
         fail(t, "expected JOINT, End Site or \"}\" in joint \"" + j.name + "\", got \"" + t.text +
                     "\"");
@@ -168,7 +173,10 @@ class BvhParser {
     // Motion lines: one frame per non-empty line after "Frame Time:".
     if (pos_ < tokens_.size() && tokens_[pos_].line == after_line)
       fail(tokens_[pos_], "unexpected \"" + tokens_[pos_].text + "\" after the frame time");
-    bvh_.motion.setZero(bvh_.frame_count, channels_);
+    // The values are kept as they are read, and the matrix is made at the
+    // end: a short file declaring 1e8 frames ("Frames:") is refused without
+    // allocating what it declares.
+    std::vector<double> motion;
     int frame = 0;
     for (std::size_t li = static_cast<std::size_t>(after_line); li < lines_.size(); ++li) {
       std::istringstream ls(lines_[li]);
@@ -184,13 +192,14 @@ class BvhParser {
                         " values, expected " + std::to_string(channels_) +
                         " (the total number of CHANNELS in the hierarchy)");
       for (int c = 0; c < channels_; ++c)
-        bvh_.motion(frame, c) =
-            number({values[static_cast<std::size_t>(c)], where.line}, "a motion value");
+        motion.push_back(number({values[static_cast<std::size_t>(c)], where.line}, "a motion value"));
       ++frame;
     }
     if (frame < bvh_.frame_count)
       failEof(std::to_string(bvh_.frame_count) + " motion lines (\"Frames: " +
               std::to_string(bvh_.frame_count) + "\"), found " + std::to_string(frame));
+    bvh_.motion = Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
+        motion.data(), bvh_.frame_count, channels_);
   }
 
   std::string source_;

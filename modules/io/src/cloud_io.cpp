@@ -1,6 +1,7 @@
 #include "topopose/io/cloud_io.h"
 
 #include "topopose/common/error.h"
+#include "topopose/io/size_checks.h"
 
 #include <pcl/PCLPointCloud2.h>
 #include <pcl/conversions.h>
@@ -37,40 +38,6 @@ bool hasField(const pcl::PCLPointCloud2& blob, const std::string& name) {
                      [&](const pcl::PCLPointField& f) { return f.name == name; });
 }
 
-// PCL's PCD reader trusts the header and reads past the end of a truncated
-// binary file: check the sizes against the file before letting it read.
-void checkPcdSizes(const std::string& path) {
-  pcl::PCLPointCloud2 header;
-  Eigen::Vector4f origin;
-  Eigen::Quaternionf orientation;
-  int version = 0, data_type = 0;
-  unsigned int data_idx = 0;
-  pcl::PCDReader reader;
-  if (reader.readHeader(path, header, origin, orientation, version, data_type, data_idx) < 0)
-    throw InputError(path + ": corrupt PCD header");
-  if (header.fields.empty() || data_idx == 0)
-    throw InputError(path + ": not a PCD file (no FIELDS / DATA header)");
-  if (data_type < 0 || data_type > 2) throw InputError(path + ": corrupt PCD header (DATA)");
-  std::size_t point_step = 0;
-  for (const auto& f : header.fields)
-    point_step += static_cast<std::size_t>(pcl::getFieldSize(f.datatype)) * std::max(1u, f.count);
-  const std::size_t expected = static_cast<std::size_t>(header.width) * header.height * point_step;
-  const std::uintmax_t file_size = std::filesystem::file_size(path);
-  if (data_type == 1 && file_size < data_idx + expected)
-    throw InputError(path + ": corrupt PCD file (binary data shorter than its header says: " +
-                     std::to_string(file_size - std::min<std::uintmax_t>(file_size, data_idx)) +
-                     " bytes for " + std::to_string(expected) + ")");
-  if (data_type == 2) {
-    std::ifstream in(path, std::ios::binary);
-    in.seekg(data_idx);
-    std::uint32_t sizes[2] = {0, 0};
-    in.read(reinterpret_cast<char*>(sizes), sizeof sizes);
-    if (!in || file_size < data_idx + 8 + static_cast<std::uintmax_t>(sizes[0]) ||
-        sizes[1] != expected)
-      throw InputError(path + ": corrupt PCD file (compressed data does not match its header)");
-  }
-}
-
 }  // namespace
 
 pcl::PointCloud<pcl::PointXYZ> readCloud(const std::string& path) {
@@ -84,8 +51,10 @@ pcl::PointCloud<pcl::PointXYZ> readCloud(const std::string& path) {
   {
     QuietPcl quiet;
     try {
+      // PCL's readers trust the header: a few bytes declaring billions of
+      // points make them allocate gigabytes, or read past the file's end.
+      checkCloudSizes(path);
       if (ext == ".pcd") {
-        checkPcdSizes(path);
         pcl::PCDReader reader;
         int version = 0;
         rc = reader.read(path, blob, origin, orientation, version);

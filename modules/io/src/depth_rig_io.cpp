@@ -3,6 +3,7 @@
 #include "topopose/common/error.h"
 #include "topopose/io/files.h"
 #include "topopose/io/rig_io.h"
+#include "topopose/io/size_checks.h"
 #include "topopose/io/yaml_util.h"
 
 #include <filesystem>
@@ -22,9 +23,13 @@ DepthCamera readDepthCamera(const YamlContext& ctx, const cv::FileNode& node, st
   cam.name = readString(ctx.child(cam.name), node, "name", cam.name);
   const YamlContext c = ctx.child("depth camera " + cam.name);
   const Eigen::VectorXd size = readVector(c, node, "image_size", 2);
+  // Range first: a double beyond int's converts to nothing defined.
+  if (!(size[0] >= 1 && size[1] >= 1 && size[0] <= kMaxImageSide && size[1] <= kMaxImageSide))
+    throw c.error("image_size", "expected two integers [width, height] of 1 to " +
+                                    std::to_string(kMaxImageSide));
   cam.width = static_cast<int>(size[0]);
   cam.height = static_cast<int>(size[1]);
-  if (cam.width <= 0 || cam.height <= 0 || size[0] != cam.width || size[1] != cam.height)
+  if (size[0] != cam.width || size[1] != cam.height)
     throw c.error("image_size", "expected two positive integers [width, height]");
   cam.K = readMatrix(c, node, "K", 3, 3);
   if (!(cam.K(0, 0) > 0 && cam.K(1, 1) > 0))

@@ -3,6 +3,7 @@
 #include "topopose/common/error.h"
 #include "topopose/common/voxel_grid_pcl.h"
 #include "topopose/io/files.h"
+#include "topopose/io/size_checks.h"
 
 #include <pcl/io/pcd_io.h>
 #include <pcl/io/ply_io.h>
@@ -29,6 +30,7 @@ VoxelGrid readVolume(const std::string& path, double voxel_size,
   pcl::PointCloud<pcl::PointXYZ> cloud;
   const std::string ext = std::filesystem::path(path).extension().string();
   int rc = -1;
+  checkCloudSizes(path);  // before PCL allocates what the header declares
   try {
     if (ext == ".ply" || ext == ".PLY") {
       pcl::PLYReader reader;

@@ -1,6 +1,7 @@
 #include "topopose/io/yaml_util.h"
 
 #include "topopose/common/error.h"
+#include "topopose/io/files.h"
 
 #include <cmath>
 #include <filesystem>
@@ -15,10 +16,69 @@ InputError YamlContext::error(const std::string& key, const std::string& what) c
   return InputError(msg);
 }
 
+namespace {
+
+// OpenCV's YAML parser builds the whole file in memory and recurses on its
+// nesting; bound both before it sees the file. The largest rig we know
+// (9 cameras) is 6 kB and 3 levels deep.
+constexpr std::size_t kMaxYamlBytes = 1u << 20;
+constexpr int kMaxYamlFlowDepth = 16;  // [ and { inside one another
+constexpr std::size_t kMaxYamlIndent = 128;
+
+// Nesting, without parsing: flow brackets outside quotes and comments, and
+// the indentation of block lines.
+void checkYamlNesting(const std::string& path, const std::string& text) {
+  int depth = 0, line = 1;
+  char quote = 0;
+  bool comment = false, line_start = true;
+  std::size_t indent = 0;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (c == '\n') {
+      ++line;
+      comment = false;
+      line_start = true;
+      indent = 0;
+      if (quote == '\'') quote = 0;  // OpenCV's single-quoted scalars end at the line
+      continue;
+    }
+    if (line_start) {
+      if (c == ' ') {
+        if (++indent > kMaxYamlIndent)
+          throw InputError(path + ": line " + std::to_string(line) + ": indented more than " +
+                           std::to_string(kMaxYamlIndent) + " spaces (nested too deep for a rig file)");
+        continue;
+      }
+      line_start = false;
+    }
+    if (comment) continue;
+    if (quote) {
+      if (c == '\\' && quote == '"') ++i;
+      else if (c == quote) quote = 0;
+      continue;
+    }
+    if (c == '#') comment = true;
+    else if (c == '"' || c == '\'') quote = c;
+    else if (c == '[' || c == '{') {
+      if (++depth > kMaxYamlFlowDepth)
+        throw InputError(path + ": line " + std::to_string(line) + ": more than " +
+                         std::to_string(kMaxYamlFlowDepth) +
+                         " [ or { inside one another (nested too deep for a rig file)");
+    } else if ((c == ']' || c == '}') && depth > 0) {
+      --depth;
+    }
+  }
+}
+
+}  // namespace
+
 cv::FileStorage openYaml(const std::string& path) {
   if (!std::filesystem::exists(path)) throw InputError(path + ": no such file");
+  const std::string text = readTextFile(path, kMaxYamlBytes);
+  checkYamlNesting(path, text);
   try {
-    cv::FileStorage fs(path, cv::FileStorage::READ | cv::FileStorage::FORMAT_YAML);
+    cv::FileStorage fs(text, cv::FileStorage::READ | cv::FileStorage::MEMORY |
+                                 cv::FileStorage::FORMAT_YAML);
     if (!fs.isOpened()) throw InputError(path + ": cannot read as YAML");
     return fs;
   } catch (const cv::Exception& e) {
@@ -49,6 +109,25 @@ Eigen::MatrixXd toEigen(const YamlContext& ctx, const std::string& key, const cv
     }
     return m;
   }
+  // OpenCV allocates rows x cols before reading the data: check that the
+  // data is there, and that the size is one of a camera's matrices (3x4 at
+  // most; distortion 1x14), before it does.
+  if (!n.isMap()) throw ctx.error(key, "expected an opencv-matrix or a list of numbers");
+  const cv::FileNode rows = n["rows"], cols = n["cols"], data = n["data"], dt = n["dt"];
+  if (!rows.isInt() || !cols.isInt() || !data.isSeq() || !dt.isString())
+    throw ctx.error(key, "expected an opencv-matrix {rows, cols, dt, data}");
+  const int r = static_cast<int>(rows), cl = static_cast<int>(cols);
+  constexpr int kMaxSide = 64;
+  if (r < 1 || cl < 1 || r > kMaxSide || cl > kMaxSide)
+    throw ctx.error(key, "an opencv-matrix of " + std::to_string(r) + "x" + std::to_string(cl) +
+                             " (expected 1 to " + std::to_string(kMaxSide) + " rows and columns)");
+  const std::string type = static_cast<std::string>(dt);
+  if (type.size() != 1 || std::string("ucwsifd").find(type[0]) == std::string::npos)
+    throw ctx.error(key, "an opencv-matrix of dt \"" + type +
+                             "\" (expected one channel of u, c, w, s, i, f or d)");
+  if (data.size() != static_cast<std::size_t>(r) * static_cast<std::size_t>(cl))
+    throw ctx.error(key, "an opencv-matrix of " + std::to_string(r) + "x" + std::to_string(cl) +
+                             " with " + std::to_string(data.size()) + " values in data");
   cv::Mat mat;
   try {
     n >> mat;
