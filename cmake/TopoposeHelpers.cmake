@@ -36,6 +36,13 @@ endfunction()
 
 # topopose_add_test(<name> SOURCES <src...> DEPS <targets...> [LABELS <labels...>])
 # A gtest executable registered with ctest through gtest_discover_tests.
+# Labels (default: unit): unit (CI runs them under ASan + UBSan, with leak
+# checking), unit-vtk (unit tests that start the topopose tool, whose VTK,
+# Mesa and OpenCV libraries keep allocations for the life of the process: CI
+# runs them under ASan + UBSan without leak checking; `ctest -L unit` takes
+# a regular expression, so it runs both), e2e, render, data, app. One label
+# a test: gtest_discover_tests flattens the list of its properties, so a
+# second label would become a property of its own.
 function(topopose_add_test name)
   cmake_parse_arguments(ARG "" "" "SOURCES;DEPS;LABELS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})

@@ -7,7 +7,8 @@ topopose_add_test(test_skeleton_graph
 if(TARGET topopose_io)
   topopose_add_test(test_cmd_tree
     SOURCES test_cmd_tree.cpp
-    DEPS topopose::graph topopose::io)
+    DEPS topopose::graph topopose::io
+    LABELS unit-vtk)
   add_dependencies(test_cmd_tree topopose)
 endif()
 

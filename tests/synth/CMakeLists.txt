@@ -4,5 +4,5 @@ topopose_add_test(test_synth
           test_presets.cpp
   DEPS topopose::synth topopose::io)
 # The `topopose synth` command: runs the binary.
-topopose_add_test(test_cmd_synth SOURCES test_cli_synth.cpp DEPS topopose::common)
+topopose_add_test(test_cmd_synth SOURCES test_cli_synth.cpp DEPS topopose::common LABELS unit-vtk)
 add_dependencies(test_cmd_synth topopose)
