@@ -2,7 +2,10 @@
 // TOPOPOSE_FUZZ_READER: the input bytes become a file that the reader parses.
 // Bad input must end in topopose::InputError, never in a crash or a hang.
 #include "topopose/common/error.h"
+#include "topopose/io/bvh_io.h"
+#include "topopose/io/cloud_io.h"
 #include "topopose/io/depth_rig_io.h"
+#include "topopose/io/image_io.h"
 #include "topopose/io/model_io.h"
 #include "topopose/io/result_io.h"
 #include "topopose/io/rig_io.h"
@@ -20,8 +23,10 @@ namespace {
 const std::string& scratchFile() {
   static const std::string path = [] {
     const char* dir = std::getenv("TMPDIR");
+    // The extension chooses the parser where the readers go by it (.pcd,
+    // .ply); images and the rest are recognised by their content.
     return std::string(dir ? dir : "/tmp") + "/topopose-fuzz-" + std::to_string(::getpid()) +
-           (TOPOPOSE_FUZZ_YAML ? ".yaml" : ".json");
+           TOPOPOSE_FUZZ_EXT;
   }();
   return path;
 }
@@ -40,6 +45,14 @@ void parse(const std::string& path) {
   (void)readResult(path);
 #elif TOPOPOSE_FUZZ_READER == 6
   (void)readModelFile(path);
+#elif TOPOPOSE_FUZZ_READER == 7 || TOPOPOSE_FUZZ_READER == 8
+  (void)readCloud(path);
+#elif TOPOPOSE_FUZZ_READER == 9
+  // The size a rig declares for the corpus images: a camera's images are
+  // decoded only when their header says this size.
+  (void)readGrayImage(path, 64, 48, "camera fuzz");
+#elif TOPOPOSE_FUZZ_READER == 10
+  (void)readBvh(path);
 #endif
 }
 

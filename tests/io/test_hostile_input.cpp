@@ -3,11 +3,13 @@
 // file declares is checked against the file before anything is allocated.
 #include "topopose/common/error.h"
 #include "topopose/io/bvh_io.h"
+#include "topopose/io/cloud_io.h"
 #include "topopose/io/files.h"
 #include "topopose/io/model_io.h"
 #include "topopose/io/result_io.h"
 #include "topopose/io/tree_io.h"
 #include "topopose/io/truth_io.h"
+#include "topopose/io/volume_io.h"
 
 #include "test_support.h"
 
@@ -111,4 +113,42 @@ TEST(JsonReaders, AFileFarLargerThanAnyWeWriteIsRefusedUnread) {
   fs::resize_file(dir + "/t.json", std::uintmax_t(8) << 30);
   const std::string err = inputErrorOf([&] { io::readTree(dir + "/t.json"); });
   EXPECT_EQ(err.rfind(dir + "/t.json: 8589934592 bytes, larger than the", 0), 0u) << err;
+}
+
+// PCD headers on which PCL's reader crashed (SEGV, found by fuzz_pcd): a field
+// of COUNT 0, and a line PCL does not know before FIELDS (the fuzzer's had
+// NUL bytes; any word will do). Refused by our header check before PCL
+// reads them, as is the rest of what the format does not allow.
+TEST(CloudReaders, HeadersThatCrashedPclAreInputErrors) {
+  const std::string dir = topopose::test::scratchDir("pcd_crash");
+  const std::string fields = "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\n";
+  const std::string rest = "WIDTH 2\nHEIGHT 1\nPOINTS 2\nDATA ascii\n0 0 0\n1 1 1\n";
+  static const char kNulLine[] = "\0\0\0\0\0\0\0\xc7" "0.7 - Point Cloud Data\nVERSION 0.7\n";
+  struct Case {
+    std::string name, text, needle;
+  };
+  const std::vector<Case> cases = {
+      {"count0.pcd", "VERSION 0.7\n" + fields + "COUNT 0 1 1\n" + rest, "COUNT 0 for field 1"},
+      {"nul.pcd", std::string(kNulLine, sizeof kNulLine - 1) + fields + "COUNT 1 1 1\n" + rest,
+       "unknown line"},
+      {"word.pcd", "VERSION 0.7\nFOO 1\n" + fields + "COUNT 1 1 1\n" + rest, "unknown line \"FOO\""},
+      {"order.pcd", "VERSION 0.7\nSIZE 4 4 4\nFIELDS x y z\nTYPE F F F\nCOUNT 1 1 1\n" + rest,
+       "SIZE before FIELDS"},
+      {"twice.pcd", "VERSION 0.7\n" + fields + "COUNT 1 1 1\nWIDTH 2\n" + rest, "WIDTH twice"},
+      {"type.pcd", "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F Q\nCOUNT 1 1 1\n" + rest,
+       "TYPE Q with SIZE 4"},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.name);
+    const std::string path = dir + "/" + c.name;
+    write(path, c.text);
+    for (const std::string& err : {inputErrorOf([&] { io::readCloud(path); }),
+                                   inputErrorOf([&] { io::readVolume(path, 0.1); })}) {
+      EXPECT_EQ(err.rfind(path + ": corrupt PCD header: ", 0), 0u) << err;
+      EXPECT_NE(err.find(c.needle), std::string::npos) << err;
+    }
+  }
+  // The same header, well formed, is read.
+  write(dir + "/ok.pcd", "VERSION 0.7\n" + fields + "COUNT 1 1 1\n" + rest);
+  EXPECT_EQ(io::readCloud(dir + "/ok.pcd").size(), 2u);
 }

@@ -120,18 +120,37 @@ void checkPcdSizes(const std::string& path) {
   const auto lines = headerLines(path, "PCD", "DATA", data_offset);
   const std::string kind = "PCD";
   std::vector<std::uintmax_t> sizes, counts;
+  std::vector<std::string> types;
   std::size_t fields = 0;
   std::optional<std::uintmax_t> width, height, points;
   std::string data;
+  // Only the header lines of the format, each once, FIELDS before the lines
+  // that describe the fields: PCL's reader crashes on an unknown line before
+  // FIELDS (found by fuzz_pcd).
+  static const std::vector<std::string> kKeys = {"VERSION", "FIELDS", "COLUMNS", "SIZE", "TYPE",
+                                                 "COUNT", "WIDTH", "HEIGHT", "VIEWPOINT", "POINTS",
+                                                 "DATA"};
+  std::vector<std::string> seen;
   for (const auto& l : lines) {
     const std::string& key = l[0];
     if (key[0] == '#') continue;
+    if (std::find(kKeys.begin(), kKeys.end(), key) == kKeys.end())
+      throw InputError(path + ": corrupt PCD header: unknown line \"" + key.substr(0, 40) +
+                       "\" (expected VERSION, FIELDS, SIZE, TYPE, COUNT, WIDTH, HEIGHT, "
+                       "VIEWPOINT, POINTS, DATA)");
+    if (std::find(seen.begin(), seen.end(), key) != seen.end())
+      throw InputError(path + ": corrupt PCD header: " + key + " twice");
+    seen.push_back(key);
+    if ((key == "SIZE" || key == "TYPE" || key == "COUNT") && fields == 0)
+      throw InputError(path + ": corrupt PCD header: " + key + " before FIELDS");
     if (key == "FIELDS" || key == "COLUMNS") {
       fields = l.size() - 1;
     } else if (key == "SIZE" || key == "COUNT") {
       auto& out = key == "SIZE" ? sizes : counts;
       out.clear();
       for (std::size_t i = 1; i < l.size(); ++i) out.push_back(headerCount(path, kind, key, l[i]));
+    } else if (key == "TYPE") {
+      types.assign(l.begin() + 1, l.end());
     } else if (key == "WIDTH" || key == "HEIGHT" || key == "POINTS") {
       if (l.size() != 2)
         throw InputError(path + ": corrupt PCD header: " + key + " expects one integer");
@@ -148,12 +167,24 @@ void checkPcdSizes(const std::string& path) {
   if (!counts.empty() && counts.size() != fields)
     throw InputError(path + ": corrupt PCD header: COUNT has " + std::to_string(counts.size()) +
                      " values for " + std::to_string(fields) + " FIELDS");
+  if (types.size() != fields)
+    throw InputError(path + ": corrupt PCD header: TYPE has " + std::to_string(types.size()) +
+                     " values for " + std::to_string(fields) + " FIELDS");
   std::uintmax_t values = 0, point_step = 0;
   for (std::size_t i = 0; i < fields; ++i) {
-    const std::uintmax_t c = counts.empty() ? 1 : std::max<std::uintmax_t>(1, counts[i]);
+    // PCL's reader crashes on a field of COUNT 0 (found by fuzz_pcd).
+    const std::uintmax_t c = counts.empty() ? 1 : counts[i];
+    if (c == 0)
+      throw InputError(path + ": corrupt PCD header: COUNT 0 for field " + std::to_string(i + 1) +
+                       " (expected 1 or more values a field)");
     if (sizes[i] != 1 && sizes[i] != 2 && sizes[i] != 4 && sizes[i] != 8)
       throw InputError(path + ": corrupt PCD header: SIZE " + std::to_string(sizes[i]) +
                        " (expected 1, 2, 4 or 8 bytes a value)");
+    const bool valid_type = (types[i] == "F" && (sizes[i] == 4 || sizes[i] == 8)) ||
+                            ((types[i] == "I" || types[i] == "U") && sizes[i] != 0);
+    if (!valid_type)
+      throw InputError(path + ": corrupt PCD header: TYPE " + types[i] + " with SIZE " +
+                       std::to_string(sizes[i]) + " (expected F of 4 or 8 bytes, I or U)");
     values = add(values, c);
     point_step = add(point_step, mul(sizes[i], c));
   }
