@@ -71,6 +71,7 @@ TOPOPOSE_COMMAND("demo", "synthesise a human and a hand capture, run, evaluate a
       po.model = c.model;
       po.grid = o->grid;
       po.snapshots = !o->no_snapshots;
+      po.track = false;  // independent poses, not a take
       po.out_dir = results;
       BatchOptions bo;
       bo.out_dir = results;

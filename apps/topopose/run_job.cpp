@@ -3,6 +3,7 @@
 #include "track_job.h"
 
 #include "topopose/common/error.h"
+#include "topopose/io/result_io.h"
 #include "topopose/io/rig_io.h"
 #include "topopose/io/volume_io.h"
 #include "topopose/render/snapshot.h"
@@ -31,6 +32,22 @@ BatchReport runJob(const PipelineInput& input, const PipelineOptions& options,
       throw InputError("no frame to run (check the silhouette patterns of the rig, or --frames)");
 
     std::atomic<bool> render_ok{options.snapshots};
+    const auto snapshot = [&](const FrameResult& r, const FrameStages& stages) {
+      if (!render_ok) return;
+      render::Scene scene = render::sceneOf(r, pipeline.up());
+      if (stages.hull.size() > 0) scene.hull = &stages.hull;
+      if (stages.skeleton.size() > 0) scene.skeleton = &stages.skeleton;
+      render::SnapshotOptions so;
+      so.views = {"front", "side"};
+      so.width = 1200;
+      so.height = 700;
+      const fs::path png = fs::path(batch.out_dir) / "snapshots" / (std::to_string(r.frame) + ".png");
+      try {
+        render::renderSnapshot(scene, so, png.string());
+      } catch (const InputError& e) {
+        if (render_ok.exchange(false)) std::cerr << "topopose run: no snapshots: " << e.what() << "\n";
+      }
+    };
     const auto process = [&](int frame) {
       FrameStages stages;
       const bool keep = options.save_stages || options.snapshots;
@@ -41,21 +58,7 @@ BatchReport runJob(const PipelineInput& input, const PipelineOptions& options,
         io::writeVolume(stages.hull, (dir / "hull.pcd").string());
         io::writeVolume(stages.skeleton, (dir / "skeleton.pcd").string());
       }
-      if (render_ok) {
-        render::Scene scene = render::sceneOf(r, pipeline.up());
-        if (stages.hull.size() > 0) scene.hull = &stages.hull;
-        if (stages.skeleton.size() > 0) scene.skeleton = &stages.skeleton;
-        render::SnapshotOptions so;
-        so.views = {"front", "side"};
-        so.width = 1200;
-        so.height = 700;
-        try {
-          render::renderSnapshot(scene, so, (out / "snapshots" / (std::to_string(frame) + ".png")).string());
-        } catch (const InputError& e) {
-          if (render_ok.exchange(false))
-            std::cerr << "topopose run: no snapshots: " << e.what() << "\n";
-        }
-      }
+      snapshot(r, stages);
       return r;
     };
     const BatchReport report = runBatch(frames, process, batch);
@@ -66,6 +69,25 @@ BatchReport runJob(const PipelineInput& input, const PipelineOptions& options,
       if (!batch.quiet)
         std::cerr << "topopose run: left/right kept through the take: " << t.changed
                   << " frame(s) relabelled (" << batch.out_dir << "/track.json)\n";
+      // Their pictures showed the labels before the pass: drawn again, with
+      // the stages when they were saved (the tree and labels otherwise).
+      for (int frame : t.changed_frames) {
+        if (!render_ok) break;
+        const fs::path frame_file = fs::path(batch.out_dir) / "frames" / (std::to_string(frame) + ".json");
+        const FrameResult r = io::readResult(frame_file.string());
+        FrameStages stages;
+        const fs::path dir = fs::path(batch.out_dir) / "stages" / std::to_string(frame);
+        if (options.save_stages && r.grid && fs::exists(dir / "hull.pcd")) {
+          try {
+            stages.hull = io::readVolume((dir / "hull.pcd").string(), r.grid->voxel_size, r.grid->origin);
+            stages.skeleton =
+                io::readVolume((dir / "skeleton.pcd").string(), r.grid->voxel_size, r.grid->origin);
+          } catch (const InputError&) {
+            stages = FrameStages{};  // the tree and labels alone
+          }
+        }
+        snapshot(r, stages);
+      }
     }
     return report;
 }

@@ -46,7 +46,10 @@ TrackSummary trackRun(const std::string& out_dir, const std::string& model, int 
   j["segments"] = report.segments;
   j["per_frame"] = frames;
   io::writeJsonFile(j, (fs::path(out_dir) / "track.json").string());
-  return {static_cast<int>(results.size()), report.changed, report.segments};
+  TrackSummary summary{static_cast<int>(results.size()), report.changed, report.segments, {}};
+  for (std::size_t i = 0; i < results.size(); ++i)
+    if (report.frames[i].changed) summary.changed_frames.push_back(results[i].frame);
+  return summary;
 }
 
 }  // namespace topopose::app

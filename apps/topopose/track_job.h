@@ -6,6 +6,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 namespace topopose::app {
 
@@ -13,6 +14,7 @@ struct TrackSummary {
   int frames = 0;    ///< results read
   int changed = 0;   ///< frames whose symmetric pairs were swapped
   int segments = 0;  ///< runs of labelled frames bridged together
+  std::vector<int> changed_frames;  ///< the frame numbers relabelled
 };
 
 /** \brief Reads OUT/frames, keeps left/right identities through the take
