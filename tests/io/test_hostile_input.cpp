@@ -128,7 +128,7 @@ TEST(CloudReaders, HeadersThatCrashedPclAreInputErrors) {
     std::string name, text, needle;
   };
   const std::vector<Case> cases = {
-      {"count0.pcd", "VERSION 0.7\n" + fields + "COUNT 0 1 1\n" + rest, "COUNT 0 for field 1"},
+      {"count0.pcd", "VERSION 0.7\n" + fields + "COUNT 0 1 1\n" + rest, "COUNT 0 for field x"},
       {"nul.pcd", std::string(kNulLine, sizeof kNulLine - 1) + fields + "COUNT 1 1 1\n" + rest,
        "unknown line"},
       {"word.pcd", "VERSION 0.7\nFOO 1\n" + fields + "COUNT 1 1 1\n" + rest, "unknown line \"FOO\""},
@@ -137,6 +137,12 @@ TEST(CloudReaders, HeadersThatCrashedPclAreInputErrors) {
       {"twice.pcd", "VERSION 0.7\n" + fields + "COUNT 1 1 1\nWIDTH 2\n" + rest, "WIDTH twice"},
       {"type.pcd", "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F Q\nCOUNT 1 1 1\n" + rest,
        "TYPE Q with SIZE 4"},
+      // fuzz_pcd: x of two values and no WIDTH/POINTS; PCL's conversion then
+      // read out of bounds (UBSan: reference binding to null pointer).
+      {"count2.pcd",
+       "# .PhD v0.7ERSION 0.7\n" + fields + "COUNT 2 2 14\nDATA ascii\n0 0 0\n-.1 0. 05 21\n",
+       "COUNT 2 for field x"},
+      {"noz.pcd", "VERSION 0.7\nFIELDS x y\nSIZE 4 4\nTYPE F F\nCOUNT 1 1\n" + rest, "no field z"},
   };
   for (const Case& c : cases) {
     SCOPED_TRACE(c.name);

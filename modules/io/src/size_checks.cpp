@@ -120,7 +120,7 @@ void checkPcdSizes(const std::string& path) {
   const auto lines = headerLines(path, "PCD", "DATA", data_offset);
   const std::string kind = "PCD";
   std::vector<std::uintmax_t> sizes, counts;
-  std::vector<std::string> types;
+  std::vector<std::string> types, names;
   std::size_t fields = 0;
   std::optional<std::uintmax_t> width, height, points;
   std::string data;
@@ -145,6 +145,7 @@ void checkPcdSizes(const std::string& path) {
       throw InputError(path + ": corrupt PCD header: " + key + " before FIELDS");
     if (key == "FIELDS" || key == "COLUMNS") {
       fields = l.size() - 1;
+      names.assign(l.begin() + 1, l.end());
     } else if (key == "SIZE" || key == "COUNT") {
       auto& out = key == "SIZE" ? sizes : counts;
       out.clear();
@@ -170,6 +171,17 @@ void checkPcdSizes(const std::string& path) {
   if (types.size() != fields)
     throw InputError(path + ": corrupt PCD header: TYPE has " + std::to_string(types.size()) +
                      " values for " + std::to_string(fields) + " FIELDS");
+  // Points need x, y and z of one value each: PCL's conversion reads out of
+  // bounds when it cannot map them (found by fuzz_pcd: COUNT 2 for x).
+  for (const char* axis : {"x", "y", "z"}) {
+    const auto it = std::find(names.begin(), names.end(), axis);
+    if (it == names.end())
+      throw InputError(path + ": corrupt PCD header: no field " + axis + " (expected x, y and z)");
+    const std::size_t i = static_cast<std::size_t>(it - names.begin());
+    if (!counts.empty() && counts[i] != 1)
+      throw InputError(path + ": corrupt PCD header: COUNT " + std::to_string(counts[i]) +
+                       " for field " + axis + " (expected 1)");
+  }
   std::uintmax_t values = 0, point_step = 0;
   for (std::size_t i = 0; i < fields; ++i) {
     // PCL's reader crashes on a field of COUNT 0 (found by fuzz_pcd).
