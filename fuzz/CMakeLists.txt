@@ -4,9 +4,9 @@ if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   message(FATAL_ERROR "TOPOPOSE_FUZZ needs clang (CC=clang CXX=clang++)")
 endif()
 # reader, its id in fuzz_reader.cpp, the extension of the scratch file.
-set(readers rig depth_rig tree truth result model pcd ply image bvh)
+set(readers rig depth_rig tree truth result model pcd ply image bvh volume)
 set(ids rig 1 .yaml depth_rig 2 .yaml tree 3 .json truth 4 .json result 5 .json model 6 .json
-        pcd 7 .pcd ply 8 .ply image 9 .png bvh 10 .bvh)
+        pcd 7 .pcd ply 8 .ply image 9 .png bvh 10 .bvh volume 11 .pcd)
 foreach(r ${readers})
   list(FIND ids ${r} pos)
   math(EXPR pos "${pos} + 1")

@@ -11,6 +11,7 @@
 #include "topopose/io/rig_io.h"
 #include "topopose/io/tree_io.h"
 #include "topopose/io/truth_io.h"
+#include "topopose/io/volume_io.h"
 
 #include <cstdint>
 #include <cstdio>
@@ -53,6 +54,13 @@ void parse(const std::string& path) {
   (void)readGrayImage(path, 64, 48, "camera fuzz");
 #elif TOPOPOSE_FUZZ_READER == 10
   (void)readBvh(path);
+#elif TOPOPOSE_FUZZ_READER == 11
+  // A volume with its own lattice, then on a lattice given (as --voxel-size).
+  try {
+    (void)readVolume(path);
+  } catch (const topopose::InputError&) {
+  }
+  (void)readVolume(path, 0.05);
 #endif
 }
 

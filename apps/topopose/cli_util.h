@@ -7,6 +7,8 @@
 
 #include <Eigen/Core>
 
+#include <cmath>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -34,6 +36,15 @@ inline std::vector<double> parseNumbers(const std::string& text, std::size_t n,
     throw InputError(option + ": expected " + (n ? std::to_string(n) + " " : std::string()) +
                      "comma-separated numbers, got \"" + text + "\"");
   return v;
+}
+
+/** \brief --voxel-size of a stage command: nullopt when not given (the
+ * volume file's own lattice is used), InputError unless positive and finite. */
+inline std::optional<double> voxelSizeOption(bool given, double value) {
+  if (!given) return std::nullopt;
+  if (!(value > 0.0) || !std::isfinite(value))
+    throw InputError("--voxel-size: expected a positive number, got " + std::to_string(value));
+  return value;
 }
 
 inline Eigen::Vector3d parseVec3(const std::string& text, const std::string& option) {

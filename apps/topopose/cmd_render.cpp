@@ -1,5 +1,6 @@
 // topopose render: a picture of one frame's result (hull, skeleton, data
 // tree, labelled parts), offscreen, into a PNG.
+#include "cli_util.h"
 #include "command.h"
 
 #include "topopose/common/error.h"
@@ -49,6 +50,7 @@ TOPOPOSE_COMMAND(
         std::string result, hull, skeleton, out, view = "front", size = "800x800", up = "0,0,1";
         std::string origin;
         double voxel_size = 0.0;
+        bool voxel_size_given = false;
         double opacity = 0.25;
         bool voxels = false;
         bool no_labels = false;
@@ -62,7 +64,8 @@ TOPOPOSE_COMMAND(
           "started for the run and stopped after it (install: apt-get install xvfb xauth\n"
           "libgl1-mesa-dri).\n"
           "The volumes are the PCD files of `topopose hull` / `skeletonize` (or run\n"
-          "--save-stages); their lattice is the result's grid unless --voxel-size/--origin say.\n"
+          "--save-stages); they carry their lattice (FORMATS.md section 6); for volumes from\n"
+          "another tool it is the result's grid unless --voxel-size/--origin say.\n"
           "Example:\n"
           "  topopose render --result OUT/frames/12.json --hull OUT/stages/12/hull.pcd \\\n"
           "      --skeleton OUT/stages/12/skeleton.pcd --view all --out frame12.png");
@@ -71,8 +74,10 @@ TOPOPOSE_COMMAND(
       sub.add_option("--out", o->out, "the PNG to write (replaced whole)")->required();
       sub.add_option("--hull", o->hull, "hull volume (PCD/PLY of voxel centres) to draw");
       sub.add_option("--skeleton", o->skeleton, "skeleton volume (PCD/PLY of voxel centres) to draw");
-      sub.add_option("--voxel-size", o->voxel_size,
-                     "lattice step of the volumes (default: the result's grid.voxel_size)");
+      sub.add_option_function<double>(
+      "--voxel-size", [o](const double& v) { o->voxel_size = v, o->voxel_size_given = true; },
+                     "lattice step of volumes that do not carry their lattice (default: the "
+                     "result's grid.voxel_size)");
       sub.add_option("--origin", o->origin,
                      "X,Y,Z lattice origin of the volumes (default: the result's grid.origin, "
                      "else the points' minimum corner)");
@@ -109,21 +114,22 @@ TOPOPOSE_COMMAND(
 
         std::optional<topopose::VoxelGrid> hull, skeleton;
         if (!o->hull.empty() || !o->skeleton.empty()) {
-          double voxel = o->voxel_size;
-          if (voxel <= 0.0 && result.grid && result.grid->voxel_size > 0.0)
-            voxel = result.grid->voxel_size;
-          if (voxel <= 0.0)
-            throw topopose::InputError(
-                (o->voxel_size < 0.0 ? "--voxel-size: must be positive"
-                                     : o->result + ": has no grid.voxel_size; give --voxel-size"));
+          const std::optional<double> voxel_size = topopose::app::voxelSizeOption(o->voxel_size_given, o->voxel_size);
           std::optional<Eigen::Vector3d> origin;
-          if (!o->origin.empty())
-            origin = parseVector("--origin", o->origin);
-          else if (result.grid && o->voxel_size <= 0.0)
-            origin = result.grid->origin;
-          if (!o->hull.empty()) hull = topopose::io::readVolume(o->hull, voxel, origin);
-          if (!o->skeleton.empty())
-            skeleton = topopose::io::readVolume(o->skeleton, voxel, origin);
+          if (!o->origin.empty()) origin = parseVector("--origin", o->origin);
+          // A volume carries its lattice; one that does not is taken on the
+          // result's grid unless --voxel-size/--origin say.
+          auto read = [&](const std::string& path) {
+            if (voxel_size || topopose::io::readVolumeLattice(path))
+              return topopose::io::readVolume(path, voxel_size, origin);
+            if (!result.grid || !(result.grid->voxel_size > 0.0))
+              throw topopose::InputError(path + ": does not carry its lattice and " + o->result +
+                                         " has no grid.voxel_size; give --voxel-size");
+            return topopose::io::readVolume(path, result.grid->voxel_size,
+                                            origin ? origin : result.grid->origin);
+          };
+          if (!o->hull.empty()) hull = read(o->hull);
+          if (!o->skeleton.empty()) skeleton = read(o->skeleton);
         }
         if (hull) scene.hull = &*hull;
         if (skeleton) scene.skeleton = &*skeleton;

@@ -1,4 +1,5 @@
 // topopose skeletonize: the curvilinear skeleton of a hull (FORMATS.md 6).
+#include "cli_util.h"
 #include "command.h"
 
 #include "topopose/common/error.h"
@@ -44,6 +45,7 @@ std::function<int()> setupSkeletonize(CLI::App& sub) {
   struct Opts {
     std::string in, out, origin, anchors = "none", selection = "distance";
     double voxel_size = 0.0;
+    bool voxel_size_given = false;
     int persistence = 0, threads = 0;
     bool ascii = false, plain = false;
   };
@@ -52,21 +54,27 @@ std::function<int()> setupSkeletonize(CLI::App& sub) {
       "Thins a voxel hull to its curvilinear skeleton by ACK3a, the asymmetric parallel\n"
       "thinning on critical kernels (Bertrand & Couprie): one voxel thick curves that keep\n"
       "the hull's topology (components, cavities, tunnels). The input and the output are\n"
-      "PCD files of voxel centres on the lattice of --voxel-size through --origin (default:\n"
-      "the minimum corner of the points). Prints the voxel counts, iterations and time.\n\n"
+      "PCD files of voxel centres; a hull written by topopose carries its lattice and grid\n"
+      "(FORMATS.md section 6), and the skeleton is written on the same grid. A PCD from\n"
+      "another tool needs --voxel-size (its lattice through --origin, default the minimum\n"
+      "corner of its points). Prints the voxel counts, iterations and time.\n\n"
       "Examples:\n"
-      "  topopose skeletonize --in hull.pcd --voxel-size 0.022 --out skeleton.pcd\n"
-      "  topopose skeletonize --in hand.pcd --voxel-size 0.003 --anchors border --persistence 2 \\\n"
-      "      --out hand_skeleton.pcd");
+      "  topopose skeletonize --in hull.pcd --out skeleton.pcd\n"
+      "  topopose skeletonize --in hand.pcd --anchors border --persistence 2 --out hand_skeleton.pcd\n"
+      "  topopose skeletonize --in scan_voxels.pcd --voxel-size 0.01 --out skeleton.pcd");
   sub.add_option("--in", o->in, "hull: PCD (or PLY) of voxel centres")->required();
-  sub.add_option("--voxel-size", o->voxel_size, "lattice spacing, world units (> 0)")->required();
+  sub.add_option_function<double>(
+      "--voxel-size", [o](const double& v) { o->voxel_size = v, o->voxel_size_given = true; },
+                 "lattice spacing, world units: for a PCD that does not carry its lattice (one "
+                 "that does must agree)");
   sub.add_option("--origin", o->origin,
-                 "X,Y,Z: the centre of some voxel of the lattice (default: the minimum corner "
-                 "of the points)");
+                 "X,Y,Z: the centre of some voxel of the lattice (default: the file's, else the "
+                 "minimum corner of the points)");
   sub.add_option("--anchors", o->anchors,
                  "none (default) or border: keep the border centroids, one voxel per "
-                 "26-connected patch of the hull on the bounding box of its points (an "
-                 "incomplete model: the limb that leaves the acquisition space)")
+                 "26-connected patch of the hull on the border of its grid (of the bounding box "
+                 "of its points for a PCD without a lattice; an incomplete model: the limb that "
+                 "leaves the acquisition space)")
       ->check(CLI::IsMember({"none", "border"}));
   sub.add_option("--persistence", o->persistence,
                  "ACK3p: a curve voxel becomes permanent only after being an isthmus for P "
@@ -86,15 +94,13 @@ std::function<int()> setupSkeletonize(CLI::App& sub) {
   sub.add_flag("--ascii", o->ascii, "write an ASCII PCD (default: binary)");
   sub.add_option("--out", o->out, "skeleton: PCD of voxel centres, same lattice")->required();
   return [o]() {
-    if (!(o->voxel_size > 0.0) || !std::isfinite(o->voxel_size))
-      throw InputError("--voxel-size: must be a positive number, got " +
-                       std::to_string(o->voxel_size));
+    const std::optional<double> voxel_size = voxelSizeOption(o->voxel_size_given, o->voxel_size);
     std::optional<Eigen::Vector3d> origin;
     if (!o->origin.empty()) origin = parsePoint(o->origin, "--origin");
     const bool border = o->anchors == "border";
-    // The grid of readVolume just holds the points: border anchors are
-    // taken on that grid (the bounding box of the hull); otherwise pad it.
-    VoxelGrid grid = io::readVolume(o->in, o->voxel_size, origin, border ? 0 : 1);
+    // A PCD without a lattice gives the grid of its points' bounding box:
+    // border anchors are taken on it as it is; otherwise pad it.
+    VoxelGrid grid = io::readVolume(o->in, voxel_size, origin, border ? 0 : 1);
     thinning::ThinningOptions opts;
     if (border) opts.anchors = hull::borderAnchors(grid);
     opts.persistence = o->persistence;

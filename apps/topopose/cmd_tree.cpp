@@ -37,6 +37,7 @@ TOPOPOSE_COMMAND(
       struct Options {
         std::string in, out, hull, origin, anchors, on_cycle = "break";
         double voxel_size = 0.0;
+        bool voxel_size_given = false;
         bool keep_stumps = false;
       };
       auto o = std::make_shared<Options>();
@@ -54,15 +55,19 @@ TOPOPOSE_COMMAND(
           "With --hull each ending vertex also gets its limb tip on the hull (\"tip\": where\n"
           "the branch's last direction leaves the hull), about a limb radius beyond the\n"
           "skeleton end; without it the tip is the skeleton end.\n"
-          "Volumes are PCD (or PLY) files of voxel centres on the lattice of --voxel-size\n"
-          "through --origin (default: the minimum corner of the hull's points, else of the\n"
-          "skeleton's); the hull and the skeleton must lie on one lattice.");
+          "Volumes are PCD (or PLY) files of voxel centres; those topopose writes carry their\n"
+          "lattice (FORMATS.md section 6). Another tool's need --voxel-size (their lattice\n"
+          "through --origin, default the minimum corner of the hull's points, else of the\n"
+          "skeleton's). The hull and the skeleton must lie on one lattice.");
       sub.add_option("--in", o->in, "skeleton volume (PCD/PLY of voxel centres)")
           ->required()
           ->check(CLI::ExistingFile);
-      sub.add_option("--voxel-size", o->voxel_size, "lattice spacing, world units")->required();
+      sub.add_option_function<double>(
+      "--voxel-size", [o](const double& v) { o->voxel_size = v, o->voxel_size_given = true; },
+                     "lattice spacing, world units: for volumes that do not carry their lattice");
       sub.add_option("--origin", o->origin,
-                     "X,Y,Z: a lattice point (default: minimum corner of the points)");
+                     "X,Y,Z: a lattice point (default: the files', else the minimum corner of the "
+                     "points)");
       sub.add_option("--hull", o->hull,
                      "hull volume the skeleton was thinned from: limb tips, thinnest cuts")
           ->check(CLI::ExistingFile);
@@ -77,25 +82,25 @@ TOPOPOSE_COMMAND(
       sub.add_option("--out", o->out, "tree JSON to write")->required();
       sub.footer(
           "Example:\n"
-          "  topopose skeletonize --in hull.pcd --voxel-size 0.024 --out skeleton.pcd\n"
-          "  topopose tree --in skeleton.pcd --voxel-size 0.024 --hull hull.pcd --out tree.json\n"
+          "  topopose skeletonize --in hull.pcd --out skeleton.pcd\n"
+          "  topopose tree --in skeleton.pcd --hull hull.pcd --out tree.json\n"
           "Prints one line: vertices, ends, junctions, edges and cycles cut. Exit status 0\n"
           "(also when a cycle is kept with --on-cycle abort), 1 for bad input.");
 
       return std::function<int()>([o] {
         using namespace topopose;
-        if (!(o->voxel_size > 0.0) || !std::isfinite(o->voxel_size))
-          throw InputError("--voxel-size: expected a positive number, got " +
-                           std::to_string(o->voxel_size));
+        std::optional<double> voxel_size = app::voxelSizeOption(o->voxel_size_given, o->voxel_size);
         std::optional<Eigen::Vector3d> origin;
         if (!o->origin.empty()) origin = app::parseVec3(o->origin, "--origin");
 
         std::optional<VoxelGrid> hull;
         if (!o->hull.empty()) {
-          hull = io::readVolume(o->hull, o->voxel_size, origin);
-          origin = hull->origin();  // the skeleton on the hull's lattice
+          hull = io::readVolume(o->hull, voxel_size, origin);
+          // The skeleton on the hull's lattice (checked when it has its own).
+          voxel_size = hull->voxelSize();
+          origin = hull->origin();
         }
-        const VoxelGrid skeleton = io::readVolume(o->in, o->voxel_size, origin);
+        const VoxelGrid skeleton = io::readVolume(o->in, voxel_size, origin);
 
         graph::TreeOptions opt;
         opt.on_cycle = o->on_cycle == "abort" ? graph::CyclePolicy::Abort

@@ -173,8 +173,18 @@ TEST(CmdTree, BadInputExitsOneWithAMessage) {
                                             " --voxel-size 0.025 --origin -0.5,-0.5,0 --hull " +
                                             q(dir + "/hull.pcd") + " --out " + q(dir + "/t.json"),
                                         dir),
-            0)
-      << "with --origin both volumes are snapped to one lattice";
+            1);
+  EXPECT_NE(readAll(dir + "/stderr.txt").find("hull.pcd: its lattice (from its header) goes through"),
+            std::string::npos)
+      << readAll(dir + "/stderr.txt");
+  // Without --origin: each file has its own lattice, and they differ.
+  EXPECT_EQ(topopose::test::runTopopose("tree --in " + q(dir + "/skeleton.pcd") + " --hull " +
+                                            q(dir + "/hull.pcd") + " --out " + q(dir + "/t.json"),
+                                        dir),
+            1);
+  EXPECT_NE(readAll(dir + "/stderr.txt").find("skeleton.pcd: its lattice (from its header) goes through"),
+            std::string::npos)
+      << readAll(dir + "/stderr.txt");
   EXPECT_EQ(topopose::test::runTopopose("tree --in " + q(dir + "/skeleton.pcd") +
                                             " --voxel-size 0.025 --origin 1,2 --out " +
                                             q(dir + "/t.json"),

@@ -102,7 +102,8 @@ TEST(CmdHull, DepthRigAndCloudInputs) {
                               dir),
             0)
       << readAll(dir + "/stderr.txt");
-  const VoxelGrid c = io::readVolume(dir + "/c.pcd", 0.1);
+  const VoxelGrid c = io::readVolume(dir + "/c.pcd");  // its own lattice (about 0.1)
+  EXPECT_NEAR(c.voxelSize(), 0.1, 0.002);
   EXPECT_NEAR(static_cast<double>(c.count()) * 1e-3 / (4.0 / 3.0 * M_PI), 1.0, 0.3);
   // A crop box: only the upper half.
   ASSERT_EQ(test::runTopopose("hull --cloud \"" + dir + "/a.pcd\" --cloud \"" + dir +

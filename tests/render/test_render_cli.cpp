@@ -8,6 +8,7 @@
 #include "topopose/io/volume_io.h"
 
 #include <cstdlib>
+#include <fstream>
 
 namespace topopose {
 namespace {
@@ -80,13 +81,19 @@ TEST_F(RenderCli, RefusesBadOptionsWithOneClearLine) {
   FrameResult r;
   r.frame = 1;
   io::writeResult(r, dir + "/1.json");
+  // A PCD from another tool: no lattice in its header, points 0.25 apart.
+  std::ofstream(dir + "/foreign.pcd")
+      << "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 3\n"
+         "HEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 3\nDATA ascii\n0 0 0\n0.25 0 0\n0.5 0 0\n";
   const std::string base = "render --result \"" + dir + "/1.json\" --out \"" + dir + "/p.png\" ";
   struct Case {
     std::string args, expect;
   };
   for (const Case& c : {Case{"--view sideways", "sideways"}, Case{"--size 10x", "--size"},
                         Case{"--up 0,0", "--up"}, Case{"--opacity 3", "--opacity"},
-                        Case{"--hull \"" + dir + "/missing.pcd\"", "--voxel-size"}}) {
+                        Case{"--hull \"" + dir + "/missing.pcd\"", "missing.pcd: no such file"},
+                        Case{"--hull \"" + dir + "/foreign.pcd\"", "give --voxel-size"},
+                        Case{"--hull \"" + dir + "/foreign.pcd\" --voxel-size 0.3", "off the lattice"}}) {
     EXPECT_EQ(test::runTopopose(base + c.args, dir), 1) << c.args;
     const std::string err = stderrOf(dir);
     EXPECT_NE(err.find(c.expect), std::string::npos) << c.args << ": " << err;
