@@ -293,6 +293,36 @@ TEST(CloudVoxelizer, SparseSurfaceSamplesBecomeOneSolid) {
   EXPECT_TRUE(g.at(g.toVoxel(Eigen::Vector3d(0, 0, 0))));  // solid, not a shell
 }
 
+// Overlapping sensors repeat points: a cloud merged with itself has the
+// hull of the cloud alone (the repeats once made the spacing 0, the closing
+// radius 1 instead of 2, and the hull a seventh of its size).
+TEST(CloudVoxelizer, ACloudMergedWithItselfHasTheSameHull) {
+  auto cloud = std::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
+  const int n = 600;
+  for (int i = 0; i < n; ++i) {
+    const double z = 1 - 2 * (i + 0.5) / n, r = std::sqrt(1 - z * z);
+    const double phi = i * M_PI * (3 - std::sqrt(5.0));
+    cloud->push_back(pcl::PointXYZ(static_cast<float>(r * std::cos(phi)),
+                                   static_cast<float>(r * std::sin(phi)), static_cast<float>(z)));
+  }
+  auto twice = std::make_shared<pcl::PointCloud<pcl::PointXYZ>>(*cloud);
+  *twice += *cloud;
+  EXPECT_DOUBLE_EQ(hull::medianSpacing(*twice), hull::medianSpacing(*cloud));
+  hull::CloudVoxelizer vox;
+  vox.setGridSize(40);
+  VoxelGrid one, two;
+  vox.setInputCloud(cloud);
+  vox.compute(one);
+  const int closing = vox.usedClosing();
+  EXPECT_GE(closing, 2);
+  vox.setInputCloud(twice);
+  vox.compute(two);
+  EXPECT_EQ(vox.usedClosing(), closing);
+  EXPECT_EQ(two.dims(), one.dims());
+  EXPECT_EQ(two.origin(), one.origin());
+  EXPECT_EQ(two.data(), one.data());
+}
+
 TEST(CloudVoxelizer, CropBoxKeepsOnlyItsPoints) {
   auto cloud = std::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
   for (int i = 0; i < 10; ++i)

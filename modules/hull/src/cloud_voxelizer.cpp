@@ -8,6 +8,7 @@
 #include <pcl/kdtree/kdtree_flann.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <sstream>
 
@@ -36,9 +37,18 @@ void CloudVoxelizer::setCropBox(const Eigen::Vector3d& min, const Eigen::Vector3
 }
 
 double medianSpacing(const pcl::PointCloud<pcl::PointXYZ>& cloud, std::size_t samples) {
-  auto pts = std::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
+  // Each position once: overlapping sensors, or a file merged with itself,
+  // repeat points, and a repeat's nearest neighbour (itself, at 0) would
+  // shrink the spacing, the closing and the hull.
+  std::vector<std::array<float, 3>> unique;
+  unique.reserve(cloud.size());
   for (const auto& p : cloud.points)
-    if (finite(p)) pts->push_back(p);
+    if (finite(p)) unique.push_back({p.x, p.y, p.z});
+  std::sort(unique.begin(), unique.end());
+  unique.erase(std::unique(unique.begin(), unique.end()), unique.end());
+  auto pts = std::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
+  pts->reserve(unique.size());
+  for (const auto& p : unique) pts->push_back(pcl::PointXYZ(p[0], p[1], p[2]));
   if (pts->size() < 2) return 0.0;
   pcl::KdTreeFLANN<pcl::PointXYZ> tree;
   tree.setInputCloud(pts);
