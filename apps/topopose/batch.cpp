@@ -14,6 +14,8 @@
 #include <iostream>
 #include <map>
 #include <mutex>
+#include <optional>
+#include <set>
 #include <sstream>
 #include <thread>
 #include <unistd.h>
@@ -148,6 +150,23 @@ std::string resultPath(const std::string& out_dir, int frame) {
   return (fs::path(out_dir) / "frames" / (std::to_string(frame) + ".json")).string();
 }
 
+std::string settingsDifference(const ResultSettings& before, const ResultSettings& now) {
+  const std::map<std::string, std::string> was(before.begin(), before.end());
+  const std::map<std::string, std::string> is(now.begin(), now.end());
+  std::string out;
+  auto say = [&out](const std::string& name, const std::string& a, const std::string& b) {
+    out += (out.empty() ? "" : ", ") + name + " " + a + " (this run: " + b + ")";
+  };
+  for (const auto& [name, value] : now) {
+    const auto it = was.find(name);
+    if (it == was.end()) say(name, "unset", value);
+    else if (it->second != value) say(name, it->second, value);
+  }
+  for (const auto& [name, value] : before)
+    if (!is.count(name)) say(name, value, "unset");
+  return out;
+}
+
 BatchReport runBatch(const std::vector<int>& all_frames,
                      const std::function<FrameResult(int)>& process,
                      const BatchOptions& options) {
@@ -157,16 +176,47 @@ BatchReport runBatch(const std::vector<int>& all_frames,
   if (ec)
     throw InputError(options.out_dir + ": cannot create the output folder (" + ec.message() + ")");
   std::vector<int> todo;
+  int conflicts = 0;
+  std::string first_conflict;
   for (int f : shardFrames(all_frames, options.shard_index, options.shard_count)) {
-    if (!options.force && fs::exists(resultPath(options.out_dir, f))) {
-      ++report.skipped;
+    const std::string path = resultPath(options.out_dir, f);
+    if (options.force || !fs::exists(path)) {
+      todo.push_back(f);
       continue;
     }
-    todo.push_back(f);
+    std::string why;
+    try {
+      const FrameResult before = io::readResult(path);
+      if (before.reason == AbortReason::InputError) {
+        ++report.retried;
+        todo.push_back(f);
+        continue;
+      }
+      if (options.settings) {
+        if (before.settings.empty())
+          why = "it does not record the settings that made it (an older topopose wrote it)";
+        else if (const std::string d = settingsDifference(before.settings, options.settings(f)); !d.empty())
+          why = "it was made with " + d;
+      }
+    } catch (const InputError& e) {
+      why = std::string("it cannot be read (") + e.what() + ")";
+    }
+    if (!why.empty()) {
+      if (conflicts++ == 0) first_conflict = path + ": " + why;
+      continue;
+    }
+    ++report.skipped;
   }
+  // Keeping such results would mix two runs in one folder under one summary.
+  if (conflicts > 0)
+    throw InputError(options.out_dir + " already holds " + std::to_string(conflicts) +
+                     " result(s) this run would not have made; " + first_conflict +
+                     ". Use --force to compute them again, or another --out");
   if (!options.quiet && report.skipped > 0)
     std::fprintf(stderr, "%d frame(s) already have a result in %s (use --force to redo them)\n",
                  report.skipped, options.out_dir.c_str());
+  if (!options.quiet && report.retried > 0)
+    std::fprintf(stderr, "%d frame(s) had an input error: tried again\n", report.retried);
 
   InterruptGuard guard;
   Progress progress(static_cast<int>(todo.size()), options.quiet);
@@ -232,7 +282,11 @@ void writeSummary(const std::string& out_dir) {
   std::map<std::string, int> by_status, by_reason;
   std::map<std::string, std::vector<double>> timings;
   int frames = 0;
-  std::vector<int> matched_frames;
+  // The settings every result shares, and the names of those that vary
+  // (a cloud run's input is per frame; a forced re-run may mix settings).
+  std::optional<std::map<std::string, std::string>> common;
+  ResultSettings order;
+  std::set<std::string> vary;
   const fs::path dir = fs::path(out_dir) / "frames";
   std::vector<fs::path> files;
   if (fs::exists(dir))
@@ -249,6 +303,18 @@ void writeSummary(const std::string& out_dir) {
       continue;  // not a result of ours
     }
     ++frames;
+    if (!common) {
+      common.emplace(r.settings.begin(), r.settings.end());
+      order = r.settings;
+    } else {
+      const std::map<std::string, std::string> these(r.settings.begin(), r.settings.end());
+      for (const auto& [name, value] : *common) {
+        const auto it = these.find(name);
+        if (it == these.end() || it->second != value) vary.insert(name);
+      }
+      for (const auto& [name, value] : these)
+        if (!common->count(name)) vary.insert(name);
+    }
     by_status[r.status()]++;
     if (!r.matched && !r.partial) by_reason[toString(r.reason)]++;
     for (const auto& [k, v] : r.timings_ms) timings[k].push_back(v);
@@ -266,6 +332,11 @@ void writeSummary(const std::string& out_dir) {
   for (const auto& [k, v] : timings)
     t[k] = {{"median", median(v)}, {"max", *std::max_element(v.begin(), v.end())}};
   j["timings_ms"] = t;
+  json settings = json::object();
+  for (const auto& [name, value] : order)
+    if (!vary.count(name)) settings[name] = json::parse(value);
+  j["settings"] = settings;
+  j["settings_vary"] = vary;
   io::writeJsonFile(j, (fs::path(out_dir) / "summary.json").string());
 }
 

@@ -22,6 +22,10 @@ struct BatchOptions {
   int shard_index = 0;  ///< this shard, 0-based: takes frames at positions k, k+N, ...
   int shard_count = 1;
   bool quiet = false;
+  /** \brief The settings a frame's result is made with (empty: not checked).
+   * A resumed run keeps an existing result only when its settings are these;
+   * any other is refused (InputError naming what differs) unless `force`. */
+  std::function<ResultSettings(int frame)> settings;
 };
 
 /** \brief "K/N" (1-based K, as in Slurm arrays: 1/4 .. 4/4) into a 0-based
@@ -37,6 +41,7 @@ std::string resultPath(const std::string& out_dir, int frame);
 struct BatchReport {
   int done = 0;       ///< computed in this run
   int skipped = 0;    ///< already had a result
+  int retried = 0;    ///< had a result with an input error: computed again
   int matched = 0;    ///< among those computed
   bool interrupted = false;
   int stop_signal = 0;  ///< the signal that stopped it (SIGINT, SIGTERM), when interrupted
@@ -50,10 +55,16 @@ int exitStatus(const BatchReport& report);
 /** \brief The line telling that a run was stopped and how to resume it. */
 std::string stoppedMessage(const BatchReport& report);
 
+/** \brief What differs between the settings of an existing result and this
+ * run's ("grid 64 (this run: 100), model ..."; empty when they are equal). */
+std::string settingsDifference(const ResultSettings& before, const ResultSettings& now);
+
 /** \brief Calls `process(frame)` for every frame (in parallel), writes each
  * result atomically as soon as it is known, then writes out_dir/summary.json
  * over every result file of out_dir/frames (this run's and earlier ones').
- * `process` must not throw for a bad frame: it returns an aborted result. */
+ * A frame whose result exists is skipped (resume) unless `force`, or unless
+ * that result is an input error (the file may be there now): it is tried
+ * again. `process` must not throw for a bad frame: it returns an aborted result. */
 BatchReport runBatch(const std::vector<int>& frames,
                      const std::function<FrameResult(int frame)>& process,
                      const BatchOptions& options);

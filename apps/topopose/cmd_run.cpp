@@ -33,7 +33,7 @@ TOPOPOSE_COMMAND("run", "the whole pipeline over every frame of a capture", [](C
     PipelineInput input;
     PipelineOptions pipe;
     std::vector<std::string> clouds;
-    std::string frames, up, shard, on_cycle = "break";
+    std::string frames, up, box, shard, on_cycle = "break";
     BatchOptions batch;
   };
   auto o = std::make_shared<Opts>();
@@ -44,7 +44,10 @@ TOPOPOSE_COMMAND("run", "the whole pipeline over every frame of a capture", [](C
       "parts. Writes OUT/frames/<frame>.json (FORMATS.md section 3) as each frame\n"
       "is done, and OUT/summary.json. Frames run in parallel; the results do not depend on\n"
       "the thread count. A frame that already has a result is skipped (resume), unless\n"
-      "--force; --shard K/N takes every N-th frame, for clusters (see the README).\n\n"
+      "--force; a result made with other settings (input, model, any option that changes\n"
+      "a result: each result records them) is refused, and one that could not read its\n"
+      "input is tried again. --shard K/N takes every N-th frame, for clusters (see the\n"
+      "README). An input none of whose frames exists is refused before any frame.\n\n"
       "Examples:\n"
       "  topopose run --rig capture/rig.yaml --model human --out out\n"
       "  topopose run --depth-rig hand/depth_rig.yaml --model hand --grid 64 --out out\n"
@@ -58,7 +61,7 @@ TOPOPOSE_COMMAND("run", "the whole pipeline over every frame of a capture", [](C
   in->require_option(1);
   sub.add_option("--model", o->pipe.model,
                  "model tree: human, hand, quadruped or a model .json file")
-      ->capture_default_str();
+      ->required();
   sub.add_option("--out", o->batch.out_dir, "output folder")->required();
   sub.add_option("--grid", o->pipe.grid, "voxels along the longest side of the volume")
       ->capture_default_str();
@@ -66,8 +69,15 @@ TOPOPOSE_COMMAND("run", "the whole pipeline over every frame of a capture", [](C
                  "T_d: frames whose alignment distance exceeds it are aborted (the paper uses "
                  "0.4 and 2.0)")
       ->capture_default_str();
-  sub.add_option("--frames", o->frames, "only frames A..B (inclusive), e.g. 0:99");
-  sub.add_option("--up", o->up, "world up X,Y,Z (default: the rig's; 0,0,1 for clouds)");
+  sub.add_option("--frames", o->frames,
+                 "only frames A..B (inclusive, within the capture's), e.g. 0:99");
+  sub.add_option("--up", o->up,
+                 "world up X,Y,Z (default: the rig's; for clouds, the sensor's up when each frame "
+                 "is one organized cloud: -y turned by its VIEWPOINT, as a Kinect's; else "
+                 "0,0,1)");
+  sub.add_option("--box", o->box,
+                 "minx,miny,minz,maxx,maxy,maxz: clouds only, keep the points inside and use "
+                 "this box as the volume (default: the points' bounding box)");
   sub.add_option("--threads", o->batch.threads, "frames in parallel (default: all cores)");
   sub.add_flag("--force", o->batch.force, "recompute frames that already have a result");
   sub.add_option("--shard", o->shard, "K/N: only every N-th frame, starting at the K-th (1-based)");
@@ -128,6 +138,10 @@ TOPOPOSE_COMMAND("run", "the whole pipeline over every frame of a capture", [](C
   return [o]() {
     o->input.clouds = splitCloudFrames(o->clouds);
     if (!o->up.empty()) o->pipe.up = parseVec3(o->up, "--up");
+    if (!o->box.empty()) {
+      const auto b = parseNumbers(o->box, 6, "--box");
+      o->pipe.box = std::make_pair(Eigen::Vector3d(b[0], b[1], b[2]), Eigen::Vector3d(b[3], b[4], b[5]));
+    }
     o->pipe.abort_on_cycle = o->on_cycle == "abort";
     o->pipe.out_dir = o->batch.out_dir;
     if (!o->shard.empty()) std::tie(o->batch.shard_index, o->batch.shard_count) = parseShard(o->shard);

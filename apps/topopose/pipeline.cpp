@@ -22,6 +22,7 @@
 #include <functional>
 #include <limits>
 #include <mutex>
+#include <nlohmann/json.hpp>
 #include <sstream>
 
 namespace fs = std::filesystem;
@@ -35,6 +36,46 @@ using Clock = std::chrono::steady_clock;
 // Defaults, chosen by measurement (docs/ALGORITHMS.md section 7, bench/accuracy).
 const std::vector<int> kSilhouetteClosings{0, 1, 2};
 constexpr double kMinConfidence = 0.0;
+
+// The absolute path of a file, so that a resume from another folder names
+// the same input.
+std::string absolutePath(const std::string& path) {
+  std::error_code ec;
+  const fs::path p = fs::weakly_canonical(fs::absolute(path), ec);
+  return ec ? path : p.string();
+}
+
+// A file a frame needs that does not exist ("" when they all do).
+std::string missingRigFile(const Rig& rig, int frame) {
+  for (const Camera& c : rig.cameras) {
+    const std::string path = io::framePath(rig, c.silhouettes.empty() ? c.images : c.silhouettes, frame);
+    if (!fs::exists(path)) return "camera \"" + c.name + "\": " + path;
+  }
+  return "";
+}
+
+std::string missingDepthRigFile(const DepthRig& rig, int frame) {
+  for (const DepthCamera& c : rig.cameras) {
+    const std::string path = io::depthFramePath(rig, c, frame);
+    if (!fs::exists(path)) return "camera \"" + c.camera.name + "\": " + path;
+  }
+  return "";
+}
+
+// A capture none of whose frames can be read is refused before any frame
+// (a typo in a pattern would otherwise give one aborted frame per number).
+void requireSomeFrame(const std::string& file, const std::vector<int>& frames,
+                      const std::function<std::string(int)>& missing) {
+  if (frames.empty())
+    throw InputError(file + ": no frame has a file for every camera (frame 0, " + missing(0) +
+                     ": no such file); check the file patterns");
+  for (int f : frames)
+    if (missing(f).empty()) return;
+  throw InputError(file + ": none of its frames " + std::to_string(frames.front()) + ".." +
+                   std::to_string(frames.back()) + " has a file for every camera (frame " +
+                   std::to_string(frames.front()) + ", " + missing(frames.front()) +
+                   ": no such file); check the file patterns");
+}
 
 double msSince(Clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
@@ -126,6 +167,7 @@ struct Pipeline::Impl {
         io::readClouds(input.clouds[static_cast<std::size_t>(frame)])));
     vox.setGridSize(options.grid);
     vox.setThickness(thickness);
+    if (options.box) vox.setCropBox(options.box->first, options.box->second);
     VoxelGrid g;
     vox.compute(g);
     return g;
@@ -151,10 +193,15 @@ Pipeline::Pipeline(const PipelineInput& input, const PipelineOptions& options)
   m.thickness = options.thickness > 0 ? options.thickness : (m.model.name == "hand" ? 0.04 : 0.3);
   const int sources = !input.rig.empty() + !input.depth_rig.empty() + !input.clouds.empty();
   if (sources != 1) throw InputError("give exactly one input: --rig, --depth-rig or --cloud");
+  if (options.box && input.clouds.empty())
+    throw InputError("--box: only with --cloud (a rig gives its own volume)");
+  if (options.box && !((options.box->second - options.box->first).minCoeff() > 0))
+    throw InputError("--box: expected minx,miny,minz,maxx,maxy,maxz with each max above its min");
   if (!input.rig.empty()) {
     const Rig rig = io::readRig(input.rig);
     m.up = rig.up;
     m.frames = io::rigFrames(rig);
+    requireSomeFrame(input.rig, m.frames, [&rig](int f) { return missingRigFile(rig, f); });
     // Silhouette hulls get small handles where limbs touch: close them, at
     // several radii (hypotheses, tried in increasing order).
     m.closings = options.closing >= 0 ? std::vector<int>{options.closing} : kSilhouetteClosings;
@@ -169,6 +216,7 @@ Pipeline::Pipeline(const PipelineInput& input, const PipelineOptions& options)
     const DepthRig rig = io::readDepthRig(input.depth_rig);
     m.up = rig.up;
     m.frames = io::depthRigFrames(rig);
+    requireSomeFrame(input.depth_rig, m.frames, [&rig](int f) { return missingDepthRigFile(rig, f); });
     m.closings = options.closing >= 0 ? std::vector<int>{options.closing} : kSilhouetteClosings;
     const int grid = options.grid;
     const double thickness = m.thickness;
@@ -180,7 +228,24 @@ Pipeline::Pipeline(const PipelineInput& input, const PipelineOptions& options)
       return s;
     });
   } else {
+    // Every file is there before the first frame: a misspelt name is a
+    // mistake to say now, not an aborted frame to find in the results.
+    for (const auto& files : input.clouds)
+      for (const std::string& f : files)
+        if (!fs::is_regular_file(f))
+          throw InputError("--cloud " + f + ": " + (fs::exists(f) ? "not a file" : "no such file"));
     for (std::size_t i = 0; i < input.clouds.size(); ++i) m.frames.push_back(static_cast<int>(i));
+    // One sensor's organized cloud is in its camera frame, or turned by its
+    // VIEWPOINT: image rows go down, so up is -y turned likewise (a Kinect
+    // frame). A frame that cannot be read aborts later, with its message.
+    if (input.clouds.front().size() == 1 && !options.up) {
+      try {
+        const auto first = io::readClouds(input.clouds.front());
+        if (first.height > 1)
+          m.up = (first.sensor_orientation_.cast<double>() * Eigen::Vector3d(0, -1, 0)).normalized();
+      } catch (const InputError&) {
+      }
+    }
     m.closings = {options.closing >= 0 ? options.closing : 0};  // the voxelizer closes its own gaps
   }
   m.default_closing = m.closings.size() > 1 ? 1 : m.closings.front();
@@ -215,6 +280,48 @@ std::vector<int> Pipeline::frames() const { return impl_->frames; }
 const ModelTree& Pipeline::model() const { return impl_->model; }
 const Eigen::Vector3d& Pipeline::up() const { return impl_->up; }
 
+ResultSettings Pipeline::settings(int frame) const {
+  const Impl& m = *impl_;
+  using json = nlohmann::ordered_json;
+  json input;
+  if (!m.input.rig.empty()) {
+    input["rig"] = absolutePath(m.input.rig);
+  } else if (!m.input.depth_rig.empty()) {
+    input["depth_rig"] = absolutePath(m.input.depth_rig);
+  } else {
+    json files = json::array();
+    if (frame >= 0 && static_cast<std::size_t>(frame) < m.input.clouds.size())
+      for (const std::string& f : m.input.clouds[static_cast<std::size_t>(frame)])
+        files.push_back(absolutePath(f));
+    input["cloud"] = files;
+  }
+  const bool model_file = fs::is_regular_file(m.options.model);
+  ResultSettings s;
+  auto add = [&s](const std::string& name, const json& value) { s.emplace_back(name, value.dump()); };
+  add("input", input);
+  add("model", model_file ? absolutePath(m.options.model) : m.options.model);
+  add("grid", m.options.grid);
+  add("threshold", m.options.threshold);
+  add("closings", m.closings);
+  add("pick", m.options.pick);
+  add("min_confidence", m.min_confidence);
+  add("min_part_confidence", m.min_part_confidence);
+  add("min_limb_ratio", m.min_limb_ratio);
+  add("resting_ends", m.drop_resting_ends ? "drop" : "keep");
+  add("thickness_weight", m.thickness_weight);
+  add("persistence", m.options.persistence);
+  add("on_cycle", m.options.abort_on_cycle ? "abort" : "break");
+  add("chirality", m.model.chirality == Chirality::None ? json(nullptr) : json(toString(m.model.chirality)));
+  add("up", {m.up.x(), m.up.y(), m.up.z()});
+  // Silhouettes have no thickness; depth images and clouds do.
+  if (m.input.rig.empty()) add("thickness", m.thickness);
+  if (m.options.box) {
+    const auto& [lo, hi] = *m.options.box;
+    add("box", {lo.x(), lo.y(), lo.z(), hi.x(), hi.y(), hi.z()});
+  }
+  return s;
+}
+
 namespace {
 
 // Matched beats partial beats aborted.
@@ -228,6 +335,7 @@ FrameResult Pipeline::process(int frame, FrameStages* stages) const {
   r.frame = frame;
   r.model = m.model.name;
   r.threshold = m.options.threshold;
+  r.settings = settings(frame);
   const auto t_total = Clock::now();
   auto finish = [&]() -> FrameResult& {
     r.timings_ms["total"] = msSince(t_total);
@@ -271,6 +379,7 @@ FrameResult Pipeline::process(int frame, FrameStages* stages) const {
     int closing = 0;
     std::size_t entry = 0;  // into tried
     std::size_t stage = 0;  // into kept (when stages are asked for)
+    std::size_t hull_voxels = 0;
   };
   std::vector<HypothesisInfo> tried;
   std::vector<Aligned> aligned;
@@ -288,6 +397,9 @@ FrameResult Pipeline::process(int frame, FrameStages* stages) const {
     post.incomplete = !m.model.complete;
     const hull::HullReport report = hull::postprocessHull(hull, post);
     t_hull += msSince(t0);
+    r.dropped_components = report.dropped_components;
+    r.dropped_voxels = report.dropped_voxels;
+    const std::size_t hull_voxels = hull.count();
     auto abortHypothesis = [&](AbortReason why, const std::string& text,
                                std::optional<SkeletonTree> tree) {
       tried.push_back({name, "aborted", std::nullopt});
@@ -303,6 +415,8 @@ FrameResult Pipeline::process(int frame, FrameStages* stages) const {
       continue;
     }
     if (m.model.complete && report.touches_border) {
+      // Its hull is what there is to look at (--save-stages, snapshots).
+      if (stages && kept.empty()) kept.push_back({hull, VoxelGrid()});
       abortHypothesis(AbortReason::HullTouchesBorder,
                       "the hull touches the border of the acquisition volume, but the model '" +
                           m.model.name + "' is complete (no limb may leave the volume)",
@@ -340,6 +454,7 @@ FrameResult Pipeline::process(int frame, FrameStages* stages) const {
       reg.align(h.result);
       h.result.cycles_broken = trees[i].cycles_broken;
       h.closing = closing;
+      h.hull_voxels = hull_voxels;
       h.entry = tried.size();
       h.stage = kept.empty() ? 0 : kept.size() - 1;
       tried.push_back({trees.size() > 1 ? name + ", cut " + std::to_string(i) : name,
@@ -389,6 +504,15 @@ FrameResult Pipeline::process(int frame, FrameStages* stages) const {
     out = r;
     reg.align(out);
     out.cycles_broken = win.result.cycles_broken;
+    out.dropped_components = win.result.dropped_components;
+    out.dropped_voxels = win.result.dropped_voxels;
+    // Several subjects (or a subject and clutter of its size): the largest is
+    // labelled, and the result says so.
+    if (win.result.dropped_voxels * 10 >= win.hull_voxels)
+      out.message += std::string(out.message.empty() ? "" : "; ") +
+                     "the largest of several shapes is labelled, " +
+                    std::to_string(win.result.dropped_components) + " other(s) (" +
+                    std::to_string(win.result.dropped_voxels) + " voxels) were dropped";
     t_match += msSince(t0);
     out.hypothesis = static_cast<int>(win.entry);
     if (stages) *stages = std::move(kept[win.stage]);

@@ -17,6 +17,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace topopose::app {
@@ -25,7 +26,12 @@ struct PipelineOptions {
   std::string model = "human";  ///< built-in name or model file
   int grid = 100;               ///< voxels along the longest side of the volume
   double threshold = 2.0;       ///< T_d: a larger alignment distance aborts the frame
-  std::optional<Eigen::Vector3d> up;  ///< world up (default: the rig's, or +z for clouds)
+  /** \brief World up (default: the rig's; for clouds, the sensor's up, -y
+   * turned by its VIEWPOINT, when the first frame is one organized cloud,
+   * else +z). */
+  std::optional<Eigen::Vector3d> up;
+  /** \brief Clouds only: the points inside [min, max], which is then the volume. */
+  std::optional<std::pair<Eigen::Vector3d, Eigen::Vector3d>> box;
   /** \brief Tunnel closing radius in voxels (-1: the input's hypotheses,
    * closings 0, 1 and 2 for silhouette and depth hulls, 0 for clouds). */
   int closing = -1;
@@ -78,6 +84,12 @@ class Pipeline {
   const ModelTree& model() const;
   /** \brief The world up direction in use (rig, --up, or +z). */
   const Eigen::Vector3d& up() const;
+
+  /** \brief The settings a frame's result is made with (FORMATS.md section
+   * 3, `settings`): the input, the model and every option that changes a
+   * result, with the defaults resolved. A resumed run keeps a result only
+   * when they are equal. */
+  ResultSettings settings(int frame) const;
 
   /** \brief Runs every stage on a frame. Never throws for a bad frame: a
    * frame that cannot be read is aborted with input_error. `stages`, when

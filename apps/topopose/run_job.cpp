@@ -23,13 +23,20 @@ BatchReport runJob(const PipelineInput& input, const PipelineOptions& options,
     std::vector<int> frames = pipeline.frames();
     if (!frame_range.empty()) {
       const auto [a, b] = io::parseFrameRange(frame_range, "--frames");
+      const std::string have = "the capture's frames are " + std::to_string(frames.front()) +
+                               ".." + std::to_string(frames.back()) + " (" +
+                               std::to_string(frames.size()) + " frames)";
+      // A range cut silently would be a run of other frames than asked for.
+      if (a < frames.front() || b > frames.back())
+        throw InputError("--frames " + frame_range + ": beyond the capture: " + have);
       std::vector<int> kept;
       for (int f : frames)
         if (f >= a && f <= b) kept.push_back(f);
+      if (kept.empty()) throw InputError("--frames " + frame_range + ": no frame in it: " + have);
       frames = kept;
     }
-    if (frames.empty())
-      throw InputError("no frame to run (check the silhouette patterns of the rig, or --frames)");
+    BatchOptions with_settings = batch;
+    with_settings.settings = [&pipeline](int frame) { return pipeline.settings(frame); };
 
     std::atomic<bool> render_ok{options.snapshots};
     const auto snapshot = [&](const FrameResult& r, const FrameStages& stages) {
@@ -56,12 +63,14 @@ BatchReport runJob(const PipelineInput& input, const PipelineOptions& options,
       if (options.save_stages && stages.hull.size() > 0) {
         const fs::path dir = out / "stages" / std::to_string(frame);
         io::writeVolume(stages.hull, (dir / "hull.pcd").string());
-        io::writeVolume(stages.skeleton, (dir / "skeleton.pcd").string());
+        // An aborted frame may have a hull and no skeleton.
+        if (stages.skeleton.size() > 0)
+          io::writeVolume(stages.skeleton, (dir / "skeleton.pcd").string());
       }
       snapshot(r, stages);
       return r;
     };
-    const BatchReport report = runBatch(frames, process, batch);
+    const BatchReport report = runBatch(frames, process, with_settings);
     // The sequence pass needs every frame: not on a shard (topopose track
     // runs it after them), not on an interrupted run.
     if (options.track && batch.shard_count == 1 && !report.interrupted) {
@@ -77,11 +86,11 @@ BatchReport runJob(const PipelineInput& input, const PipelineOptions& options,
         const FrameResult r = io::readResult(frame_file.string());
         FrameStages stages;
         const fs::path dir = fs::path(batch.out_dir) / "stages" / std::to_string(frame);
-        if (options.save_stages && r.grid && fs::exists(dir / "hull.pcd")) {
+        if (options.save_stages && fs::exists(dir / "hull.pcd")) {
           try {
-            stages.hull = io::readVolume((dir / "hull.pcd").string(), r.grid->voxel_size, r.grid->origin);
-            stages.skeleton =
-                io::readVolume((dir / "skeleton.pcd").string(), r.grid->voxel_size, r.grid->origin);
+            stages.hull = io::readVolume((dir / "hull.pcd").string());
+            if (fs::exists(dir / "skeleton.pcd"))
+              stages.skeleton = io::readVolume((dir / "skeleton.pcd").string());
           } catch (const InputError&) {
             stages = FrameStages{};  // the tree and labels alone
           }

@@ -5,6 +5,8 @@
 #include "test_support.h"
 
 #include <gtest/gtest.h>
+#include <pcl/common/common.h>
+#include <pcl/io/pcd_io.h>
 
 #include <algorithm>
 #include <cstring>
@@ -12,6 +14,7 @@
 #include <fstream>
 #include <map>
 #include <set>
+#include <sstream>
 #include <csignal>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -190,6 +193,188 @@ TEST_F(EndToEnd, ShardsRunWithGnuParallelUnionToASingleRun) {
 
 namespace {
 
+std::string readText(const std::string& path) {
+  std::ifstream in(path);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+std::string replaceAll(std::string text, const std::string& from, const std::string& to) {
+  for (std::size_t at = text.find(from); at != std::string::npos; at = text.find(from, at + to.size()))
+    text.replace(at, from.size(), to);
+  return text;
+}
+
+}  // namespace
+
+// What a run cannot start from is refused before any frame (exit 1, nothing
+// written): a cloud file that is not there, a rig whose patterns match no
+// file, frames beyond the capture, no --model.
+TEST_F(EndToEnd, RunRefusesAnInputItCannotStartFrom) {
+  const std::string cap = capture("human");
+  const std::string dir = topopose::test::scratchDir("refuse");
+  std::ofstream(dir + "/bad_rig.yaml") << replaceAll(readText(cap + "/rig.yaml"), "/%06d.png", "/x%06d.png");
+  fs::copy_file(cap + "/rig.yaml", dir + "/rig.yaml");  // its patterns are relative to the yaml
+  struct Case {
+    std::string args, needle;
+  };
+  const std::vector<Case> cases = {
+      {"run --cloud " + dir + "/nothere.pcd --model human", dir + "/nothere.pcd: no such file"},
+      {"run --cloud " + cap + "/truth/0.json," + dir + "/nothere.pcd --model human", "nothere.pcd"},
+      {"run --rig " + dir + "/bad_rig.yaml --model human",
+       dir + "/bad_rig.yaml: none of its frames 0..3 has a file for every camera"},
+      {"run --rig " + dir + "/rig.yaml --model human",
+       "none of its frames 0..3 has a file for every camera"},
+      {"run --rig " + cap + "/rig.yaml --model human --frames 2:9",
+       "--frames 2:9: beyond the capture: the capture's frames are 0..3 (4 frames)"},
+      {"run --rig " + cap + "/rig.yaml", "--model is required"},
+  };
+  for (const auto& c : cases) {
+    EXPECT_EQ(runTopopose(c.args + " --out " + dir + "/o", dir), 1) << c.args;
+    EXPECT_NE(stderrOf(dir).find(c.needle), std::string::npos) << c.args << "\n" << stderrOf(dir);
+    EXPECT_FALSE(fs::exists(dir + "/o/frames")) << c.args;
+  }
+}
+
+// Every result records the settings that made it; a resume keeps only the
+// results this run would have made (any other is refused, naming what
+// differs, unless --force) and tries again the frames whose input could not
+// be read.
+TEST_F(EndToEnd, ResumeKeepsOnlyResultsMadeWithTheSameSettings) {
+  const std::string src = capture("human");
+  const std::string cap = topopose::test::scratchDir("cap"), out = topopose::test::scratchDir("out");
+  fs::copy(src, cap, fs::copy_options::recursive);
+  const std::string args = "run --rig " + cap + "/rig.yaml --model human --quiet --threads 1 --out " + out;
+  ASSERT_EQ(runTopopose(args + " --grid 40", out), 0) << stderrOf(out);
+  const auto result = readJson(out + "/frames/0.json");
+  ASSERT_TRUE(result.contains("settings")) << result.dump(2);
+  EXPECT_EQ(result["settings"]["grid"], 40);
+  EXPECT_EQ(result["settings"]["model"], "human");
+  EXPECT_EQ(result["settings"]["input"]["rig"], fs::canonical(cap + "/rig.yaml").string());
+  const auto summary = readJson(out + "/summary.json");
+  EXPECT_EQ(summary["settings"], result["settings"]);
+  EXPECT_EQ(summary["settings_vary"], nlohmann::ordered_json::array());
+
+  const std::string before = readJson(out + "/frames/2.json").dump();
+  EXPECT_EQ(runTopopose(args + " --grid 48", out), 1);
+  EXPECT_NE(stderrOf(out).find("already holds 4 result(s) this run would not have made"), std::string::npos)
+      << stderrOf(out);
+  EXPECT_NE(stderrOf(out).find("it was made with grid 40 (this run: 48)"), std::string::npos) << stderrOf(out);
+  EXPECT_NE(stderrOf(out).find("--force"), std::string::npos) << stderrOf(out);
+  EXPECT_EQ(readJson(out + "/frames/2.json").dump(), before);
+  EXPECT_EQ(runTopopose(args + " --grid 40 --min-limb-ratio 0.5", out), 1);
+  EXPECT_NE(stderrOf(out).find("min_limb_ratio 0.65 (this run: 0.5)"), std::string::npos) << stderrOf(out);
+
+  // A frame whose silhouette was missing is tried again once it is there.
+  const std::string sil = cap + "/cam00/000001.png";
+  fs::rename(sil, sil + ".away");
+  ASSERT_EQ(runTopopose(args + " --grid 40 --force", out), 0) << stderrOf(out);
+  EXPECT_EQ(readJson(out + "/frames/1.json")["reason"], "input_error");
+  fs::rename(sil + ".away", sil);
+  ASSERT_EQ(runTopopose("run --rig " + cap + "/rig.yaml --model human --threads 1 --grid 40 --out " + out, out), 0);
+  EXPECT_NE(stderrOf(out).find("3 frame(s) already have a result"), std::string::npos) << stderrOf(out);
+  EXPECT_NE(stderrOf(out).find("1 frame(s) had an input error: tried again"), std::string::npos) << stderrOf(out);
+  EXPECT_NE(readJson(out + "/frames/1.json")["reason"], "input_error");
+
+  // A forced re-run of some frames with other settings: the summary says
+  // which settings its results do not share.
+  ASSERT_EQ(runTopopose(args + " --grid 48 --frames 0:1 --force", out), 0) << stderrOf(out);
+  const auto mixed = readJson(out + "/summary.json");
+  EXPECT_EQ(mixed["settings_vary"], nlohmann::ordered_json::array({"grid"})) << mixed.dump(2);
+  EXPECT_FALSE(mixed["settings"].contains("grid"));
+  EXPECT_EQ(mixed["settings"]["model"], "human");
+}
+
+// Clouds: a second, smaller subject is dropped and the result says so;
+// --box keeps the first alone; a cloud merged with itself gives the same
+// hull; an organized cloud's up is its sensor's.
+TEST_F(EndToEnd, CloudsOfSeveralSubjectsBoxesMergesAndSensorUp) {
+  const std::string cap = capture("human");
+  const std::string dir = topopose::test::scratchDir("clouds");
+  ASSERT_EQ(runTopopose("hull --rig " + cap + "/rig.yaml --frame 0 --grid 64 --out " + dir + "/one.pcd", dir), 0)
+      << stderrOf(dir);
+  pcl::PointCloud<pcl::PointXYZ> one, two;
+  ASSERT_EQ(pcl::io::loadPCDFile(dir + "/one.pcd", one), 0);
+  Eigen::Vector4f lo, hi;
+  pcl::getMinMax3D(one, lo, hi);
+  two = one;
+  // A child-sized copy (half the size) 1.5 m to the side.
+  for (const auto& p : one.points)
+    two.push_back(pcl::PointXYZ(lo.x() + 0.5f * (p.x - lo.x()) + 1.5f + (hi.x() - lo.x()),
+                                lo.y() + 0.5f * (p.y - lo.y()), lo.z() + 0.5f * (p.z - lo.z())));
+  ASSERT_EQ(pcl::io::savePCDFileBinary(dir + "/two.pcd", two), 0);
+
+  const std::string run = "run --model human --quiet --no-track --cloud ";
+  ASSERT_EQ(runTopopose(run + dir + "/one.pcd --out " + dir + "/a", dir), 0) << stderrOf(dir);
+  const auto a = readJson(dir + "/a/frames/0.json");
+  const std::string several = "the largest of several shapes is labelled";
+  EXPECT_EQ(a["message"].get<std::string>().find(several), std::string::npos) << a["message"];
+
+  ASSERT_EQ(runTopopose(run + dir + "/two.pcd --out " + dir + "/b", dir), 0) << stderrOf(dir);
+  const auto b = readJson(dir + "/b/frames/0.json");
+  EXPECT_GE(b["dropped"]["components"].get<int>(), 1) << b.dump(2);
+  if (b["status"] != "aborted") {
+    EXPECT_NE(b["message"].get<std::string>().find(several), std::string::npos) << b["message"];
+  }
+
+  std::ostringstream box;
+  box << lo.x() - 0.1 << "," << lo.y() - 0.1 << "," << lo.z() - 0.1 << "," << hi.x() + 0.1 << ","
+      << hi.y() + 0.1 << "," << hi.z() + 0.1;
+  ASSERT_EQ(runTopopose(run + dir + "/two.pcd --box " + box.str() + " --out " + dir + "/c", dir), 0)
+      << stderrOf(dir);
+  const auto c = readJson(dir + "/c/frames/0.json");
+  EXPECT_EQ(c["message"].get<std::string>().find(several), std::string::npos) << c["message"];
+  EXPECT_LT(c["dropped"]["voxels"].get<int>(), b["dropped"]["voxels"].get<int>()) << c.dump(2);
+  EXPECT_EQ(c["settings"]["box"].size(), 6u);
+  EXPECT_EQ(runTopopose("run --model human --rig " + cap + "/rig.yaml --box " + box.str() + " --out " + dir + "/x", dir),
+            1);
+  EXPECT_NE(stderrOf(dir).find("--box: only with --cloud"), std::string::npos) << stderrOf(dir);
+
+  // The same file twice in one frame (overlapping sensors): the same hull.
+  ASSERT_EQ(runTopopose(run + dir + "/one.pcd," + dir + "/one.pcd --out " + dir + "/d", dir), 0)
+      << stderrOf(dir);
+  const auto d = readJson(dir + "/d/frames/0.json");
+  EXPECT_EQ(d["grid"], a["grid"]);
+  EXPECT_EQ(d["status"], a["status"]);
+  EXPECT_EQ(d["parts"], a["parts"]);
+  EXPECT_EQ(d["tree"], a["tree"]);
+
+  // One sensor's organized frame in its camera frame: up is -y.
+  pcl::PointCloud<pcl::PointXYZ> organized(4, 3, pcl::PointXYZ(0, 0, 2));
+  for (std::size_t i = 0; i < organized.size(); ++i)
+    organized[i].x = 0.01f * static_cast<float>(i % 4), organized[i].y = 0.01f * static_cast<float>(i / 4);
+  ASSERT_EQ(pcl::io::savePCDFileASCII(dir + "/kinect.pcd", organized), 0);
+  ASSERT_EQ(runTopopose(run + dir + "/kinect.pcd --out " + dir + "/e", dir), 0) << stderrOf(dir);
+  EXPECT_EQ(readJson(dir + "/e/frames/0.json")["settings"]["up"], nlohmann::ordered_json::parse("[0.0,-1.0,0.0]"));
+  ASSERT_EQ(runTopopose(run + dir + "/kinect.pcd --up 0,0,1 --out " + dir + "/f", dir), 0) << stderrOf(dir);
+  EXPECT_EQ(readJson(dir + "/f/frames/0.json")["settings"]["up"], nlohmann::ordered_json::parse("[0.0,0.0,1.0]"));
+}
+
+// A mistyped option or command gets the likely one.
+TEST(Cli, MistypedOptionsAndCommandsGetASuggestion) {
+  const std::string dir = topopose::test::scratchDir("typo");
+  struct Case {
+    std::string args, needle;
+  };
+  const std::vector<Case> cases = {
+      {"run --rig r.yaml --modle human --out o", "no option --modle; did you mean --model?"},
+      {"run --rig r.yaml --model human --gird 64 --out o", "did you mean --grid?"},
+      {"run --rgi r.yaml --model human --out o", "did you mean --rig?"},
+      {"run --rig r.yaml --model human --snapshot --out o", "did you mean --snapshots?"},
+      {"eval --results o --truht t", "did you mean --truth?"},
+      {"rnu --rig r.yaml", "unknown command \"rnu\"; did you mean run?"},
+      {"trak o", "did you mean track?"},
+  };
+  for (const auto& c : cases) {
+    EXPECT_EQ(runTopopose(c.args, dir), 1) << c.args;
+    EXPECT_NE(stderrOf(dir).find(c.needle), std::string::npos) << c.args << "\n" << stderrOf(dir);
+  }
+  EXPECT_EQ(runTopopose("run --rig r.yaml --model human --zzzzzz 1 --out o", dir), 1);
+  EXPECT_NE(stderrOf(dir).find("no option --zzzzzz (topopose run --help lists them)"), std::string::npos)
+      << stderrOf(dir);
+}
+
+namespace {
+
 // Starts `topopose args` as a child (stdout and stderr to files in out_dir);
 // the returned pid is topopose's own (the shell execs it).
 pid_t startTopopose(const std::string& args, const std::string& out_dir) {
@@ -359,7 +544,7 @@ TEST(Cli, BadInputGivesExitOneAndNamesTheFault) {
       {"run --model human --out " + dir + "/o", "rig"},
       {"run --cloud " + dir + "/x.pcd --model human --grid 3 --out " + dir + "/o", "--grid"},
       {"eval --results " + dir + "/none --truth " + dir, "none"},
-      {"run --rig a.yaml --shard 5/2 --out " + dir + "/o", "shard"},
+      {"run --rig a.yaml --model human --shard 5/2 --out " + dir + "/o", "shard"},
       {"frobnicate", "frobnicate"},
   };
   for (const auto& c : cases) {

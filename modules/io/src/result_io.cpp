@@ -43,6 +43,7 @@ json resultToJson(const FrameResult& r) {
   }
   j["parts"] = parts;
   j["cycles_broken"] = r.cycles_broken;
+  j["dropped"] = {{"components", r.dropped_components}, {"voxels", r.dropped_voxels}};
   if (!r.hypotheses.empty()) {
     json hs = json::array();
     for (const HypothesisInfo& h : r.hypotheses)
@@ -52,6 +53,11 @@ json resultToJson(const FrameResult& r) {
     j["hypotheses"] = {{"tried", r.hypotheses.size()}, {"chosen", r.hypothesis}, {"list", hs}};
   }
   j["tree"] = r.tree ? treeToJson(*r.tree) : json(nullptr);
+  if (!r.settings.empty()) {
+    json settings = json::object();
+    for (const auto& [name, value] : r.settings) settings[name] = json::parse(value);
+    j["settings"] = settings;
+  }
   return j;
 }
 
@@ -128,6 +134,17 @@ FrameResult resultFromJson(const json& j, const std::string& source) {
   }
   if (j.contains("cycles_broken") && j["cycles_broken"].is_number_integer())
     r.cycles_broken = j["cycles_broken"];
+  if (j.contains("dropped") && j["dropped"].is_object()) {
+    const json& d = j["dropped"];
+    for (const auto& [key, field] : {std::pair<const char*, std::size_t*>{"components", &r.dropped_components},
+                                     {"voxels", &r.dropped_voxels}})
+      if (d.contains(key)) {
+        const double v = detail::number(d[key], source, std::string("dropped.") + key);
+        if (!(v >= 0 && v <= 1e15) || v != std::floor(v))
+          throw jsonError(source, std::string("dropped.") + key, "expected a count");
+        *field = static_cast<std::size_t>(v);
+      }
+  }
   if (j.contains("tree") && !j["tree"].is_null()) r.tree = treeFromJson(j["tree"], source);
   if (j.contains("hypotheses") && j["hypotheses"].is_object()) {
     const json& h = j["hypotheses"];
@@ -140,6 +157,11 @@ FrameResult resultFromJson(const json& j, const std::string& source) {
         if (e.contains("distance") && e["distance"].is_number()) info.distance = e["distance"].get<double>();
         r.hypotheses.push_back(info);
       }
+  }
+  if (j.contains("settings")) {
+    const json& settings = j["settings"];
+    if (!settings.is_object()) throw jsonError(source, "settings", "expected an object");
+    for (const auto& [name, value] : settings.items()) r.settings.emplace_back(name, value.dump());
   }
   return r;
 }

@@ -12,6 +12,7 @@
 #include <map>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace topopose {
@@ -59,6 +60,12 @@ struct GridInfo {
   Eigen::Vector3d origin = Eigen::Vector3d::Zero();  ///< centre of voxel (0,0,0)
 };
 
+/** \brief The settings a result was made with (FORMATS.md section 3,
+ * `settings`): each a name and its value as JSON text ("100", "\"human\"",
+ * "[0,0,1]"), in the order they are written. Two results were made alike
+ * when their settings are equal. */
+using ResultSettings = std::vector<std::pair<std::string, std::string>>;
+
 struct FrameResult {
   int frame = 0;
   /** \brief Status "matched" (every extremity of the model labelled, each on
@@ -81,6 +88,11 @@ struct FrameResult {
   std::optional<double> confidence;
   std::vector<HypothesisInfo> hypotheses;  ///< what the pipeline tried (empty: one tree)
   int hypothesis = -1;                     ///< index of the one reported
+  ResultSettings settings;                 ///< what made it (empty: not recorded)
+  /** \brief Shapes of the hull other than the largest (other subjects,
+   * clutter), dropped before thinning: how many and their voxels. */
+  std::size_t dropped_components = 0;
+  std::size_t dropped_voxels = 0;
 
   /** \brief "matched", "partial" or "aborted". */
   const char* status() const { return matched ? "matched" : partial ? "partial" : "aborted"; }
