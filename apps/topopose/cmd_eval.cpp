@@ -141,6 +141,7 @@ TOPOPOSE_COMMAND("eval", "score results against ground truth", [](CLI::App& sub)
     std::string results, truth, model;
     double tolerance = -1.0;
     bool all_parts = false;
+    bool sides = false;
     bool sweep = false;
     SweepOptions sw;
     std::string grids = "40,100", thresholds = "0.4,2.0";
@@ -151,8 +152,10 @@ TOPOPOSE_COMMAND("eval", "score results against ground truth", [](CLI::App& sub)
       "the matching rate (matched frames / frames), the false positives (matched frames\n"
       "with an extremity - head, hands, feet, fingertips, tail - farther than the\n"
       "tolerance from its truth, or missing), and the error of every part. Parts of a\n"
-      "symmetric group (left/right) are compared as a set. Prints a table and writes\n"
-      "RESULTS/eval.json.\n\n"
+      "symmetric group (left/right) are compared as a set, since shape cannot tell a\n"
+      "subject's left from its right; with --sides, hand_l must be the truth's hand_l (for\n"
+      "runs that know the subject's front: rig.yaml `front` or run --front). Prints a\n"
+      "table and writes RESULTS/eval.json.\n\n"
       "With --sweep it first runs the pipeline on the capture (--rig, --depth-rig or --cloud)\n"
       "at grid sizes 40 and 100, then scores thresholds 0.4 and 2.0 and prints the layout of\n"
       "Table 1 of Raynal, Couprie and Nozick (matching rate and false positives).\n\n"
@@ -179,6 +182,9 @@ TOPOPOSE_COMMAND("eval", "score results against ground truth", [](CLI::App& sub)
           "DISTANCE > 0"));
   sub.add_flag("--all-parts", o->all_parts,
                "internal parts (neck, pelvis, palm...) decide false positives too");
+  sub.add_flag("--sides", o->sides,
+               "score each part of a symmetric group against its own truth (hand_l against "
+               "the subject's left hand), not the group as a set");
   sub.add_flag("--sweep", o->sweep,
                "run the pipeline at several grids and score several thresholds (Table 1)");
   sub.add_option("--rig", o->sw.input.rig, "--sweep: the multi-view capture");
@@ -209,11 +215,13 @@ TOPOPOSE_COMMAND("eval", "score results against ground truth", [](CLI::App& sub)
     const std::vector<FrameResult> results = readResults(o->results);
     const std::string model_name = resultsModel(results, o->results, o->model);
     const ModelTree model = loadModel(model_name);
-    const ScoringSpec spec = scoringSpec(model);
+    ScoringSpec spec = scoringSpec(model);
+    if (o->sides) spec.symmetric.clear();  // each side against its own truth
     checkScorable(truth, spec, model.name, o->truth);
     EvalOptions opts;
     if (o->tolerance > 0) opts.tolerance = o->tolerance;
     opts.all_parts = o->all_parts;
+    opts.sides = o->sides;
     const EvalReport report = evaluate(results, truth, spec, opts);
     std::cout << reportToText(report);
     const std::string path = (fs::path(o->results) / "eval.json").string();

@@ -33,7 +33,7 @@ TOPOPOSE_COMMAND("run", "the whole pipeline over every frame of a capture", [](C
     PipelineInput input;
     PipelineOptions pipe;
     std::vector<std::string> clouds;
-    std::string frames, up, box, shard, on_cycle = "break";
+    std::string frames, up, front, box, shard, on_cycle = "break";
     BatchOptions batch;
   };
   auto o = std::make_shared<Opts>();
@@ -75,6 +75,11 @@ TOPOPOSE_COMMAND("run", "the whole pipeline over every frame of a capture", [](C
                  "world up X,Y,Z (default: the rig's; for clouds, the sensor's up when each frame "
                  "is one organized cloud: -y turned by its VIEWPOINT, as a Kinect's; else "
                  "0,0,1)");
+  sub.add_option("--front", o->front,
+                 "X,Y,Z: where the subject faces in the first frame (default: the rig's `front`): "
+                 "hand_l is then the subject's left, kept through the take by the sequence pass; "
+                 "without it _l and _r are the two sides consistently, not which is the "
+                 "subject's left");
   sub.add_option("--box", o->box,
                  "minx,miny,minz,maxx,maxy,maxz: clouds only, keep the points inside and use "
                  "this box as the volume (default: the points' bounding box)");
@@ -138,6 +143,7 @@ TOPOPOSE_COMMAND("run", "the whole pipeline over every frame of a capture", [](C
   return [o]() {
     o->input.clouds = splitCloudFrames(o->clouds);
     if (!o->up.empty()) o->pipe.up = parseVec3(o->up, "--up");
+    if (!o->front.empty()) o->pipe.front = parseVec3(o->front, "--front");
     if (!o->box.empty()) {
       const auto b = parseNumbers(o->box, 6, "--box");
       o->pipe.box = std::make_pair(Eigen::Vector3d(b[0], b[1], b[2]), Eigen::Vector3d(b[3], b[4], b[5]));

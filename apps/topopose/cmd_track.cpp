@@ -1,5 +1,6 @@
 // topopose track: the sequence pass over a run's folder (after shards, or
 // again with other settings).
+#include "cli_util.h"
 #include "command.h"
 #include "track_job.h"
 
@@ -12,7 +13,7 @@ namespace {
 
 std::function<int()> setup(CLI::App& sub) {
   struct Options {
-    std::string out, model;
+    std::string out, model, front;
     int max_gap = 5;
   };
   auto o = std::make_shared<Options>();
@@ -22,19 +23,26 @@ std::function<int()> setup(CLI::App& sub) {
       "hand_r, foot_l / foot_r) arbitrarily; this pass chooses per frame which pairs to\n"
       "swap so that the parts move least between consecutive frames (a dynamic programme\n"
       "over the frames, docs/ALGORITHMS.md section 7), rewrites the frames it changed and\n"
-      "writes OUT/track.json (what changed, per frame). The first frame of a take keeps\n"
-      "its labelling: `_l` is then one side consistently, not necessarily the subject's\n"
-      "left. Aborted frames are bridged up to --max-gap frame numbers; a longer gap\n"
+      "writes OUT/track.json (what changed, per frame). When the subject's front is known\n"
+      "(`front` in rig.yaml, run --front, or --front here), each pair is named so that\n"
+      "`_l` is the subject's left (up x front) at the start of each segment, and stays\n"
+      "so. Without it the first frame keeps its labelling: `_l` is then one side\n"
+      "consistently through the take, not necessarily the subject's left. Aborted frames are bridged up to --max-gap frame numbers; a longer gap\n"
       "starts again. An unsharded `topopose run` does this at its end; after shards, run\n"
       "it once all are done.\n\n"
-      "Example:\n  topopose track out");
+      "Examples:\n  topopose track out\n  topopose track out --front 0,-1,0");
   sub.add_option("OUT", o->out, "the --out folder of topopose run")->required();
   sub.add_option("--model", o->model, "model of the results (default: the one they name)");
   sub.add_option("--max-gap", o->max_gap, "frame numbers between labelled frames still bridged")
       ->check(CLI::Range(1, 1000000))
       ->capture_default_str();
+  sub.add_option("--front", o->front,
+                 "X,Y,Z: where the subject faces at the start (default: the front the results "
+                 "record, from the rig or run --front)");
   return [o]() {
-    const TrackSummary s = trackRun(o->out, o->model, o->max_gap);
+    std::optional<Eigen::Vector3d> front;
+    if (!o->front.empty()) front = parseVec3(o->front, "--front");
+    const TrackSummary s = trackRun(o->out, o->model, o->max_gap, front);
     std::cout << s.frames << " frame(s), " << s.changed << " relabelled (left/right kept), "
               << s.segments << " segment(s); " << o->out << "/track.json\n";
     return 0;

@@ -170,6 +170,7 @@ nlohmann::ordered_json reportToJson(const EvalReport& r, const EvalOptions& opti
                                      : nlohmann::ordered_json(nullptr);
   j["tolerance_rule"] = options.tolerance ? "fixed" : "10% of the truth extent per frame";
   j["all_parts"] = options.all_parts;
+  j["sides"] = options.sides;
   nlohmann::ordered_json reasons = nlohmann::ordered_json::object();
   for (const auto& [k, v] : r.aborted_by_reason) reasons[k] = v;
   j["aborted_by_reason"] = reasons;

@@ -28,6 +28,7 @@ struct ScoringSpec {
 struct EvalOptions {
   std::optional<double> tolerance;  ///< world units; default 10% of the frame's truth extent
   bool all_parts = false;           ///< internal parts decide false positives too
+  bool sides = false;               ///< symmetric parts scored each against its own truth
 };
 
 struct PartStats {

@@ -132,6 +132,7 @@ struct Pipeline::Impl {
   PipelineOptions options;
   ModelTree model;
   Eigen::Vector3d up = Eigen::Vector3d::UnitZ();
+  std::optional<Eigen::Vector3d> front;  ///< where the subject faces first (rig or option)
   std::vector<int> frames;
   std::vector<int> closings{1};  ///< the hypotheses' closing radii
   int default_closing = 1;       ///< whose abort is reported when every hypothesis aborts
@@ -200,6 +201,7 @@ Pipeline::Pipeline(const PipelineInput& input, const PipelineOptions& options)
   if (!input.rig.empty()) {
     const Rig rig = io::readRig(input.rig);
     m.up = rig.up;
+    m.front = rig.front;
     m.frames = io::rigFrames(rig);
     requireSomeFrame(input.rig, m.frames, [&rig](int f) { return missingRigFile(rig, f); });
     // Silhouette hulls get small handles where limbs touch: close them, at
@@ -215,6 +217,7 @@ Pipeline::Pipeline(const PipelineInput& input, const PipelineOptions& options)
   } else if (!input.depth_rig.empty()) {
     const DepthRig rig = io::readDepthRig(input.depth_rig);
     m.up = rig.up;
+    m.front = rig.front;
     m.frames = io::depthRigFrames(rig);
     requireSomeFrame(input.depth_rig, m.frames, [&rig](int f) { return missingDepthRigFile(rig, f); });
     m.closings = options.closing >= 0 ? std::vector<int>{options.closing} : kSilhouetteClosings;
@@ -272,6 +275,15 @@ Pipeline::Pipeline(const PipelineInput& input, const PipelineOptions& options)
     if (!(options.up->norm() > 0)) throw InputError("--up: expected a non-zero direction");
     m.up = options.up->normalized();
   }
+  if (options.front) m.front = options.front;
+  if (m.front) {
+    const Eigen::Vector3d across = *m.front - m.front->dot(m.up) * m.up;
+    if (!(across.norm() > 1e-6 * m.front->norm()))
+      throw InputError("--front: expected a direction across up (where the subject faces), got " +
+                       std::to_string(m.front->x()) + "," + std::to_string(m.front->y()) + "," +
+                       std::to_string(m.front->z()));
+    m.front = m.front->normalized();
+  }
 }
 
 Pipeline::~Pipeline() = default;
@@ -313,6 +325,7 @@ ResultSettings Pipeline::settings(int frame) const {
   add("on_cycle", m.options.abort_on_cycle ? "abort" : "break");
   add("chirality", m.model.chirality == Chirality::None ? json(nullptr) : json(toString(m.model.chirality)));
   add("up", {m.up.x(), m.up.y(), m.up.z()});
+  add("front", m.front ? json{m.front->x(), m.front->y(), m.front->z()} : json(nullptr));
   // Silhouettes have no thickness; depth images and clouds do.
   if (m.input.rig.empty()) add("thickness", m.thickness);
   if (m.options.box) {

@@ -30,6 +30,9 @@ struct PipelineOptions {
    * turned by its VIEWPOINT, when the first frame is one organized cloud,
    * else +z). */
   std::optional<Eigen::Vector3d> up;
+  /** \brief Where the subject faces in the first frame (default: the rig's
+   * `front`); recorded in the settings, for the sequence pass. */
+  std::optional<Eigen::Vector3d> front;
   /** \brief Clouds only: the points inside [min, max], which is then the volume. */
   std::optional<std::pair<Eigen::Vector3d, Eigen::Vector3d>> box;
   /** \brief Tunnel closing radius in voxels (-1: the input's hypotheses,

@@ -16,7 +16,26 @@ namespace fs = std::filesystem;
 
 namespace topopose::app {
 
-TrackSummary trackRun(const std::string& out_dir, const std::string& model, int max_gap) {
+namespace {
+
+// A direction [x, y, z] the first result's settings record under `name`.
+std::optional<Eigen::Vector3d> settingVector(const std::vector<FrameResult>& results,
+                                             const std::string& name) {
+  for (const FrameResult& r : results)
+    for (const auto& [key, text] : r.settings) {
+      if (key != name) continue;
+      const auto j = nlohmann::json::parse(text, nullptr, false);
+      if (j.is_array() && j.size() == 3 && j[0].is_number() && j[1].is_number() && j[2].is_number())
+        return Eigen::Vector3d(j[0].get<double>(), j[1].get<double>(), j[2].get<double>());
+      return std::nullopt;
+    }
+  return std::nullopt;
+}
+
+}  // namespace
+
+TrackSummary trackRun(const std::string& out_dir, const std::string& model, int max_gap,
+                      const std::optional<Eigen::Vector3d>& front) {
   std::vector<FrameResult> results = readResults(out_dir);
   std::string name = model;
   if (name.empty())
@@ -29,6 +48,10 @@ TrackSummary trackRun(const std::string& out_dir, const std::string& model, int 
   const ModelTree tree = loadModel(name);
   sequence::TrackOptions options;
   options.max_gap = max_gap;
+  options.front = front ? front : settingVector(results, "front");
+  if (const auto up = settingVector(results, "up")) options.up = *up;
+  if (front && !((*front - front->dot(options.up.normalized()) * options.up.normalized()).norm() > 1e-6))
+    throw InputError("--front: expected a direction across up (where the subject faces)");
   const sequence::TrackReport report = sequence::trackIdentities(results, tree, options);
   nlohmann::ordered_json frames = nlohmann::ordered_json::array();
   for (std::size_t i = 0; i < results.size(); ++i) {
@@ -41,6 +64,9 @@ TrackSummary trackRun(const std::string& out_dir, const std::string& model, int 
   nlohmann::ordered_json j;
   j["model"] = tree.name;
   j["max_gap"] = max_gap;
+  j["front"] = options.front ? nlohmann::ordered_json::array({options.front->x(), options.front->y(),
+                                                             options.front->z()})
+                             : nlohmann::ordered_json(nullptr);
   j["frames"] = static_cast<int>(results.size());
   j["changed"] = report.changed;
   j["segments"] = report.segments;

@@ -5,6 +5,9 @@
  */
 #pragma once
 
+#include <Eigen/Core>
+
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -20,7 +23,10 @@ struct TrackSummary {
 /** \brief Reads OUT/frames, keeps left/right identities through the take
  * (sequence::trackIdentities), rewrites the frames it changed and writes
  * OUT/track.json (FORMATS.md section 3). `model` is a built-in name or file;
- * empty: the model the results name. */
-TrackSummary trackRun(const std::string& out_dir, const std::string& model, int max_gap);
+ * empty: the model the results name. `front`: where the subject faces at
+ * the start (default: the `front` the results' settings record, from the
+ * rig or run --front; none: the sides are consistent, not absolute). */
+TrackSummary trackRun(const std::string& out_dir, const std::string& model, int max_gap,
+                      const std::optional<Eigen::Vector3d>& front = std::nullopt);
 
 }  // namespace topopose::app

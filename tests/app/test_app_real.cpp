@@ -2,6 +2,7 @@
 // the David statue, the SR305 hand depth frames, and PCL's sampled scans of
 // a man and a horse.
 #include "topopose/io/result_io.h"
+#include "topopose/io/rig_io.h"
 
 #include "test_support.h"
 
@@ -9,6 +10,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 
 namespace fs = std::filesystem;
 using topopose::test::runTopopose;
@@ -113,4 +115,38 @@ TEST(RealData, HorseScanMatchesTheQuadrupedModel) {
   EXPECT_GT(head->position.z(), 120.0);
   // Head and tail at opposite ends of the body (along y).
   EXPECT_GT(std::abs(head->position.y() - tail->position.y()), 150.0);
+}
+
+// Real motion (a CMU take) with the subject's front in the rig (synth
+// writes where the subject faces in the first frame): the sequence pass
+// names the sides, so scoring hand_l against the subject's left hand
+// (eval --sides) finds no more faults than scoring the pairs as sets; the
+// opposite front makes the right frames wrong.
+TEST(RealData, ATakeWithItsFrontNamesTheSubjectsLeft) {
+  TOPOPOSE_REQUIRE_SHARED_DATA("bvh/cmu_131_01.bvh");
+  const std::string dir = topopose::test::scratchDir("front");
+  ASSERT_EQ(runTopopose("synth --model human --bvh " + sharedData("bvh/cmu_131_01.bvh") +
+                            " --max-frames 12 --cameras 9 --out " + dir + "/cap",
+                        dir),
+            0)
+      << stderrOf(dir);
+  const topopose::Rig rig = topopose::io::readRig(dir + "/cap/rig.yaml");
+  ASSERT_TRUE(rig.front.has_value());
+  ASSERT_EQ(runTopopose("run --rig " + dir + "/cap/rig.yaml --model human --quiet --out " + dir + "/out", dir), 0)
+      << stderrOf(dir);
+  auto score = [&](const std::string& extra) {
+    EXPECT_EQ(runTopopose("eval --results " + dir + "/out --truth " + dir + "/cap/truth" + extra, dir), 0)
+        << stderrOf(dir);
+    return topopose::io::readJsonFile(dir + "/out/eval.json");
+  };
+  const auto sets = score(""), sides = score(" --sides");
+  ASSERT_GE(sets["scored"].get<int>(), 6) << sets.dump(2);
+  EXPECT_EQ(sides["false_positives"], sets["false_positives"]) << sides.dump(2);
+  EXPECT_TRUE(sides["sides"].get<bool>());
+  const Eigen::Vector3d back = -*rig.front;
+  std::ostringstream opposite;
+  opposite << back.x() << "," << back.y() << "," << back.z();
+  ASSERT_EQ(runTopopose("track " + dir + "/out --front " + opposite.str(), dir), 0) << stderrOf(dir);
+  const auto mirrored = score(" --sides");
+  EXPECT_GE(mirrored["false_positives"].get<int>(), sets["right"].get<int>() - 1) << mirrored.dump(2);
 }

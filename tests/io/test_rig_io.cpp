@@ -106,6 +106,14 @@ TEST(RigIo, RoundTripKeepsEveryField) {
   EXPECT_EQ(b.height, 240);
   EXPECT_EQ(io::framePath(back, b.silhouettes, 7), dir + "/cam01/000007.png");
   EXPECT_EQ(io::rigFrames(back), (std::vector<int>{0, 1, 2, 3}));
+  EXPECT_FALSE(back.front.has_value());
+  // The subject's front, when the rig knows it.
+  topopose::Rig facing = rig;
+  facing.front = Eigen::Vector3d(0, -1, 0);
+  io::writeRig(facing, dir + "/facing.yaml");
+  const topopose::Rig f = io::readRig(dir + "/facing.yaml");
+  ASSERT_TRUE(f.front.has_value());
+  EXPECT_TRUE(f.front->isApprox(Eigen::Vector3d(0, -1, 0)));
 }
 
 TEST(RigIo, AcceptsRodriguesAndDefaultsFramesToExistingFiles) {
@@ -165,6 +173,10 @@ TEST(RigIo, RefusesMalformedFilesNamingTheFault) {
     c.replace(c.find("cam05/%06d.png"), 14, "cam05/frame.png");
     expectRefused(dir, H + "cameras:\n" + c, {"cam05", "silhouettes", "%d"});
   }
+  // A front along up tells no side.
+  expectRefused(dir, "%YAML:1.0\n---\nup: [0., 0., 1.]\nfront: [0., 0., 2.]\n" + H.substr(H.find("volume")) +
+                         "cameras:\n" + cameraK("c0"),
+                {"\"front\"", "not along up"});
   // Volume inverted.
   expectRefused(dir,
                 "%YAML:1.0\n---\nvolume:\n   min: [1., 1., 1.]\n   max: [0., 2., 2.]\ncameras:\n" +

@@ -144,3 +144,50 @@ TEST(IdentityTracking, GapsAreBridgedOrStartASegment) {
   std::vector<FrameResult> again = take;
   EXPECT_EQ(sequence::trackIdentities(again, human(), wide).segments, 1);
 }
+
+// With the subject's front known, every segment is named so that hand_l
+// and foot_l are on the subject's left (up x front) where the segment
+// starts: the walk goes along +x, so its left is +y.
+TEST(IdentityTracking, AKnownFrontNamesTheSubjectsLeftInEverySegment) {
+  std::mt19937 rng(5);
+  std::bernoulli_distribution coin(0.5);
+  auto take = [&] {
+    std::vector<FrameResult> t;
+    for (int f = 0; f < 30; ++f) t.push_back(frame(f, f == 0 || coin(rng), f == 0 || coin(rng)));
+    for (int f = 50; f < 60; ++f) t.push_back(frame(f, f == 50 || coin(rng), f == 50 || coin(rng)));
+    return t;
+  };
+  sequence::TrackOptions options;
+  options.front = Eigen::Vector3d(1, 0, 0);
+  std::vector<FrameResult> a = take();
+  const auto report = sequence::trackIdentities(a, human(), options);
+  EXPECT_EQ(report.segments, 2);
+  for (const FrameResult& r : a) {
+    EXPECT_TRUE(straight(r, "hand_l")) << "frame " << r.frame;
+    EXPECT_TRUE(straight(r, "foot_r")) << "frame " << r.frame;
+  }
+  EXPECT_EQ(report.frames[0].why, "front");
+  EXPECT_TRUE(report.frames[0].changed);  // frame 0 had both pairs the wrong way
+  EXPECT_EQ(report.frames[30].why, "front");
+  EXPECT_EQ(report.frames[1].why, "motion");
+
+  // Facing the other way: the mirror, on every frame.
+  options.front = Eigen::Vector3d(-1, 0.2, 0.3);  // only its part across up counts
+  std::vector<FrameResult> b = take();
+  sequence::trackIdentities(b, human(), options);
+  for (const FrameResult& r : b) {
+    EXPECT_FALSE(straight(r, "hand_l")) << "frame " << r.frame;
+    EXPECT_FALSE(straight(r, "foot_l")) << "frame " << r.frame;
+  }
+  // Without a front, frame 0's labelling (both pairs swapped) is kept.
+  std::vector<FrameResult> c = take();
+  sequence::trackIdentities(c, human());
+  for (int i : {0, 10, 29}) EXPECT_FALSE(straight(c[static_cast<std::size_t>(i)], "hand_l"));
+}
+
+TEST(IdentityTracking, LeftOfAPairIsTheOneNamedL) {
+  EXPECT_EQ(sequence::leftOf("hand_l", "hand_r"), "hand_l");
+  EXPECT_EQ(sequence::leftOf("foot_r", "foot_l"), "foot_l");
+  EXPECT_EQ(sequence::leftOf("foot_fr", "foot_fl"), "foot_fl");
+  EXPECT_EQ(sequence::leftOf("a", "b"), "a");
+}

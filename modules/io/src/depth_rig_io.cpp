@@ -96,6 +96,7 @@ DepthRig readDepthRigUnchecked(const std::string& path) {
   DepthRig rig;
   rig.base_dir = parentDir(path);
   rig.up = readUp(ctx, root);
+  rig.front = readFront(ctx, root, rig.up);
   const cv::FileNode vol = root["volume"];
   if (vol.empty() || !vol.isMap())
     throw ctx.error("volume", "missing (expected {min: [x,y,z], max: [x,y,z]} or "
@@ -131,6 +132,7 @@ void writeDepthRig(const DepthRig& rig, const std::string& path) {
     cv::FileStorage fs(tmp, cv::FileStorage::WRITE | cv::FileStorage::FORMAT_YAML);
     if (!fs.isOpened()) throw InputError(path + ": cannot open for writing");
     writeVector(fs, "up", rig.up);
+    if (rig.front) writeVector(fs, "front", *rig.front);
     fs << "volume" << "{";
     if (rig.auto_volume) {
       fs << "auto" << "nearest" << "size" << rig.auto_size;

@@ -119,6 +119,7 @@ Rig readRigUnchecked(const std::string& path) {
   Rig rig;
   rig.base_dir = parentDir(path);
   rig.up = readUp(ctx, root);
+  rig.front = readFront(ctx, root, rig.up);
   const cv::FileNode vol = root["volume"];
   if (vol.empty()) throw ctx.error("volume", "missing (expected {min: [x,y,z], max: [x,y,z]})");
   const YamlContext vctx = ctx.child("volume");
@@ -147,6 +148,7 @@ void writeRig(const Rig& rig, const std::string& path) {
     cv::FileStorage fs(tmp, cv::FileStorage::WRITE | cv::FileStorage::FORMAT_YAML);
     if (!fs.isOpened()) throw InputError(path + ": cannot open for writing");
     writeVector(fs, "up", rig.up);
+    if (rig.front) writeVector(fs, "front", *rig.front);
     fs << "volume" << "{";
     writeVector(fs, "min", rig.volume_min);
     writeVector(fs, "max", rig.volume_max);

@@ -195,6 +195,17 @@ Eigen::Vector3d readUp(const YamlContext& ctx, const cv::FileNode& root) {
   return up.normalized();
 }
 
+std::optional<Eigen::Vector3d> readFront(const YamlContext& ctx, const cv::FileNode& root,
+                                         const Eigen::Vector3d& up) {
+  if (root["front"].empty()) return std::nullopt;
+  const Eigen::Vector3d front = readVector(ctx, root, "front", 3);
+  // Only its part across `up` tells left from right.
+  const Eigen::Vector3d across = front - front.dot(up) * up;
+  if (!(across.norm() > 1e-6 * front.norm()) || !(front.norm() > 0))
+    throw ctx.error("front", "expected a direction [x, y, z] not along up (where the subject faces)");
+  return front.normalized();
+}
+
 void writeVector(cv::FileStorage& fs, const std::string& key, const Eigen::VectorXd& v) {
   fs << key << "[:";
   for (Eigen::Index i = 0; i < v.size(); ++i) fs << v[i];

@@ -1,5 +1,7 @@
 #include "topopose/sequence/identity_tracking.h"
 
+#include <Eigen/Geometry>
+
 #include <algorithm>
 #include <bitset>
 #include <cmath>
@@ -60,6 +62,11 @@ void apply(FrameResult& r, const std::vector<Pair>& pairs, unsigned pattern) {
 
 }  // namespace
 
+const std::string& leftOf(const std::string& a, const std::string& b) {
+  if (!a.empty() && !b.empty() && a.back() == 'r' && b.back() == 'l') return b;
+  return a;
+}
+
 TrackReport trackIdentities(std::vector<FrameResult>& results, const ModelTree& model,
                             const TrackOptions& options) {
   std::stable_sort(results.begin(), results.end(),
@@ -88,6 +95,13 @@ TrackReport trackIdentities(std::vector<FrameResult>& results, const ModelTree& 
     last = results[i].frame;
   }
   report.segments = static_cast<int>(segments.size());
+  // The subject's left, across up, when the front is known.
+  std::optional<Eigen::Vector3d> left;
+  if (options.front) {
+    const Eigen::Vector3d up = options.up.normalized();
+    const Eigen::Vector3d l = up.cross(*options.front - options.front->dot(up) * up);
+    if (l.norm() > 1e-9) left = l.normalized();
+  }
   auto swaps = [](unsigned s) { return static_cast<int>(std::bitset<32>(s).count()); };
   for (const auto& seg : segments) {
     // Viterbi: cost[s] of the best labelling of the segment so far that
@@ -120,18 +134,39 @@ TrackReport trackIdentities(std::vector<FrameResult>& results, const ModelTree& 
       if (cost[s] < cost[best] - 1e-12 ||
           (std::abs(cost[s] - cost[best]) <= 1e-12 && swaps(s) < swaps(best)))
         best = s;
+    std::vector<unsigned> path(seg.size());
     for (std::size_t t = seg.size(); t-- > 0;) {
+      path[t] = best;
+      best = back[t][best];
+    }
+    // The subject's front names the sides: a pair swapped on every frame of
+    // the segment moves as little, so each pair is turned as a whole.
+    unsigned flip = 0;
+    if (left) {
+      for (std::size_t k = 0; k < pairs.size(); ++k) {
+        const std::string& l = leftOf(pairs[k].a, pairs[k].b);
+        const std::string& r = &l == &pairs[k].a ? pairs[k].b : pairs[k].a;
+        for (std::size_t t = 0; t < seg.size(); ++t) {
+          const auto at = positions(results[seg[t]], pairs, path[t]);
+          const auto pl = at.find(l), pr = at.find(r);
+          if (pl == at.end() || pr == at.end()) continue;
+          if ((pl->second - pr->second).dot(*left) < 0) flip |= 1u << k;
+          break;
+        }
+      }
+    }
+    for (std::size_t t = 0; t < seg.size(); ++t) {
       const std::size_t i = seg[t];
+      const unsigned pattern = path[t] ^ flip;
       FrameTrack& ft = report.frames[i];
-      ft.why = t == 0 ? "segment start" : "motion";
-      if (best != 0) {
+      ft.why = t > 0 ? "motion" : left ? "front" : "segment start";
+      if (pattern != 0) {
         ft.changed = true;
         ++report.changed;
         for (std::size_t k = 0; k < pairs.size(); ++k)
-          if (best >> k & 1u) ft.swapped.push_back(pairs[k].a + "/" + pairs[k].b);
-        apply(results[i], pairs, best);
+          if (pattern >> k & 1u) ft.swapped.push_back(pairs[k].a + "/" + pairs[k].b);
+        apply(results[i], pairs, pattern);
       }
-      best = back[t][best];
     }
   }
   return report;

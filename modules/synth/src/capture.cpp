@@ -14,12 +14,30 @@
 
 #include <filesystem>
 #include <iostream>
+#include <optional>
 
 namespace fs = std::filesystem;
 
 namespace topopose::synth {
 
 namespace {
+
+// Where a subject faces, from its truth: its left is where the parts named
+// *l lie from their *r twins (hand_l from hand_r, foot_fl from foot_fr),
+// across up; front = left x up. None for a subject without such pairs (a hand).
+std::optional<Eigen::Vector3d> subjectFront(const Subject& s, const Eigen::Vector3d& up) {
+  Eigen::Vector3d left = Eigen::Vector3d::Zero();
+  for (const auto& [name, p] : s.truth) {
+    if (name.empty() || name.back() != 'l') continue;
+    const auto twin = s.truth.find(name.substr(0, name.size() - 1) + "r");
+    if (twin != s.truth.end()) left += p - twin->second;
+  }
+  const Eigen::Vector3d u = up.normalized();
+  left -= left.dot(u) * u;
+  if (!(left.norm() > 1e-9)) return std::nullopt;
+  return left.cross(u).normalized();
+}
+
 
 // Bounds of a subject without the part that is meant to leave the volume.
 Eigen::AlignedBox3d boundsInside(const Subject& s) {
@@ -126,6 +144,7 @@ void writeCapture(const CaptureOptions& o, const std::string& out_dir) {
 
   Rig rig = makeRingRig(o.cameras, o.width, o.height, vol.min(), vol.max(), o.overhead);
   rig.frames = std::make_pair(0, static_cast<int>(subjects.size()) - 1);
+  if (!subjects.empty()) rig.front = subjectFront(subjects.front(), rig.up);
   std::error_code ec;
   fs::create_directories(out_dir, ec);
   if (ec) throw InputError(out_dir + ": cannot create the output folder: " + ec.message());

@@ -53,6 +53,9 @@ struct Camera {
 /** \brief A multi-view capture: cameras, acquisition volume, up direction. */
 struct Rig {
   Eigen::Vector3d up = Eigen::Vector3d::UnitZ();
+  /** \brief Where the subject faces in the first frame (`front`), when the
+   * rig says: the side a symmetric part is on (hand_l: the subject's left). */
+  std::optional<Eigen::Vector3d> front;
   Eigen::Vector3d volume_min = Eigen::Vector3d::Zero();
   Eigen::Vector3d volume_max = Eigen::Vector3d::Ones();
   int silhouette_threshold = 127;  ///< foreground: gray > threshold

@@ -32,6 +32,7 @@ struct DepthCamera {
 /** \brief A depth capture: cameras, volume (fixed box or auto), up direction. */
 struct DepthRig {
   Eigen::Vector3d up = Eigen::Vector3d::UnitZ();
+  std::optional<Eigen::Vector3d> front;  ///< where the subject faces at first (Rig::front)
   bool auto_volume = false;  ///< `volume: {auto: nearest, size: S}`
   double auto_size = 0.0;    ///< S, the side of the auto cube
   Eigen::Vector3d volume_min = Eigen::Vector3d::Zero();  ///< fixed box (when !auto_volume)

@@ -10,6 +10,7 @@
 #include <Eigen/Core>
 #include <opencv2/core.hpp>
 
+#include <optional>
 #include <string>
 
 namespace topopose::io {
@@ -55,6 +56,11 @@ auto withYamlErrors(const std::string& path, Read&& read) -> decltype(read()) {
 
 /** \brief The optional top-level "up" direction, normalised (default +z). */
 Eigen::Vector3d readUp(const YamlContext& ctx, const cv::FileNode& root);
+
+/** \brief The optional `front` key: where the subject faces in the first
+ * frame ([x, y, z], not along `up`); nullopt when absent. */
+std::optional<Eigen::Vector3d> readFront(const YamlContext& ctx, const cv::FileNode& root,
+                                         const Eigen::Vector3d& up);
 
 void writeVector(cv::FileStorage& fs, const std::string& key, const Eigen::VectorXd& v);
 void writeMatrix(cv::FileStorage& fs, const std::string& key, const Eigen::MatrixXd& m);

@@ -7,7 +7,10 @@
  * frame to frame: a dynamic programme over the frames (Viterbi), whose
  * states are the 2^g swap patterns of the model's g pairs and whose cost is
  * the sum over consecutive labelled frames of each part's displacement.
- * The first frame of a segment keeps its own labelling; frames without parts
+ * The first frame of a segment keeps its own labelling, unless the subject's
+ * front is known: then each pair is named so that its left part (hand_l)
+ * is on the subject's left (up x front) in the first frame of the segment
+ * where both are labelled, and stays so through the segment. Frames without parts
  * (aborted) are bridged when the gap is at most `max_gap` frame numbers, and
  * a longer gap starts a new segment. Symmetric groups of more than two parts
  * are left as they are. Deterministic (ties: fewer swaps, then the lower
@@ -18,6 +21,9 @@
 #include "topopose/common/model.h"
 #include "topopose/common/result.h"
 
+#include <Eigen/Core>
+
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -25,14 +31,25 @@ namespace topopose::sequence {
 
 struct TrackOptions {
   int max_gap = 5;  ///< frame numbers between two labelled frames still bridged
+  /** \brief Where the subject faces at the start of each segment (a rig's
+   * `front`); nullopt: the sides are consistent but not absolute. */
+  std::optional<Eigen::Vector3d> front;
+  Eigen::Vector3d up = Eigen::Vector3d::UnitZ();  ///< world up, for the left of `front`
 };
+
+/** \brief Of a symmetric pair, the part on the subject's left: the one
+ * whose name ends in "l" when the other's ends in "r" (hand_l/hand_r,
+ * foot_fl/foot_fr), else the first. */
+const std::string& leftOf(const std::string& a, const std::string& b);
 
 /** \brief What the pass did to one frame. */
 struct FrameTrack {
   int frame = 0;
   bool changed = false;              ///< some pair was swapped
   std::vector<std::string> swapped;  ///< "hand_l/hand_r" for each swapped pair
-  std::string why;                   ///< "motion", "segment start", "no parts"
+  /** \brief "motion", "segment start", "front" (a segment start named by
+   * the subject's front), "no parts". */
+  std::string why;
 };
 
 struct TrackReport {
