@@ -47,6 +47,16 @@ inline std::optional<double> voxelSizeOption(bool given, double value) {
   return value;
 }
 
+/** \brief "a,b,c" -> {"a", "b", "c"} (empty items dropped). */
+inline std::vector<std::string> splitList(const std::string& text) {
+  std::vector<std::string> items;
+  std::stringstream ss(text);
+  std::string item;
+  while (std::getline(ss, item, ','))
+    if (!item.empty()) items.push_back(item);
+  return items;
+}
+
 inline Eigen::Vector3d parseVec3(const std::string& text, const std::string& option) {
   const auto v = parseNumbers(text, 3, option);
   return Eigen::Vector3d(v[0], v[1], v[2]);

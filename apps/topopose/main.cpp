@@ -29,6 +29,7 @@ const std::vector<std::pair<std::string, std::string>> kAllCommands = {
     {"eval", "score results against ground truth (matching rate, false positives)"},
     {"track", "keep left and right through a take (the sequence pass)"},
     {"export", "write a run's labelled parts as trajectories (TRC marker file, CSV)"},
+    {"plot", "draw a take's timeline: status per frame, each part's height (PNG)"},
     {"synth", "write a synthetic capture (rig.yaml, silhouettes, ground truth)"},
     {"hull", "stage 1: the voxel hull of one frame (silhouettes, depth images, point clouds)"},
     {"skeletonize", "stage 2: the curvilinear skeleton of a hull (ACK3a thinning)"},

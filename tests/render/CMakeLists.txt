@@ -13,3 +13,10 @@ topopose_add_test(test_render_cli
   LABELS render)
 target_include_directories(test_render_cli SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 add_dependencies(test_render_cli topopose)
+
+topopose_add_test(test_timeline
+  SOURCES test_timeline.cpp
+  DEPS topopose::render topopose::io opencv_core opencv_imgcodecs
+  LABELS render)
+target_include_directories(test_timeline SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+add_dependencies(test_timeline topopose)
