@@ -191,3 +191,25 @@ TEST(IdentityTracking, LeftOfAPairIsTheOneNamedL) {
   EXPECT_EQ(sequence::leftOf("foot_fr", "foot_fl"), "foot_fl");
   EXPECT_EQ(sequence::leftOf("a", "b"), "a");
 }
+
+// Frames that label one hand of the pair: the hand keeps its name from where
+// it was last seen. (Compared with the previous frame alone, naming it after
+// the hand that frame missed cost nothing, so its name flipped each frame.)
+TEST(IdentityTracking, ALoneHandKeepsItsNameThroughPartialFrames) {
+  std::vector<FrameResult> take;
+  for (int f = 0; f < 10; ++f) {
+    FrameResult r = frame(f, false, false);
+    if (f >= 2 && f <= 7) {
+      r.matched = false;
+      r.partial = true;
+      r.parts.erase(std::remove_if(r.parts.begin(), r.parts.end(),
+                                   [](const LabelledPart& x) { return x.name == "hand_r"; }),
+                    r.parts.end());
+      r.missing = {"hand_r"};
+    }
+    take.push_back(r);
+  }
+  const auto report = sequence::trackIdentities(take, human());
+  EXPECT_EQ(report.changed, 0);
+  for (const FrameResult& r : take) EXPECT_TRUE(straight(r, "hand_l")) << "frame " << r.frame;
+}

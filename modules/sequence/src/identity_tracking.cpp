@@ -116,15 +116,22 @@ TrackReport trackIdentities(std::vector<FrameResult>& results, const ModelTree& 
       std::vector<std::map<std::string, Eigen::Vector3d>> cur(patterns);
       std::vector<double> next(patterns, inf);
       for (unsigned s = 0; s < patterns; ++s) {
-        cur[s] = positions(results[seg[t]], pairs, s);
+        const auto here = positions(results[seg[t]], pairs, s);
         for (unsigned q = 0; q < patterns; ++q) {
           if (cost[q] == inf) continue;
-          const double c = cost[q] + motion(prev[q], cur[s]);
+          const double c = cost[q] + motion(prev[q], here);
           if (c < next[s] - 1e-12) {
             next[s] = c;
             back[t][s] = q;
           }
         }
+        // Where each part was last seen on the best path into s: a part a
+        // frame does not label keeps its place, so that naming a part the
+        // last frame missed is not free (a partial frame with one hand
+        // would otherwise give that hand either name at no cost).
+        if (next[s] == inf) continue;
+        cur[s] = prev[back[t][s]];
+        for (const auto& [name, p] : here) cur[s][name] = p;
       }
       cost.swap(next);
       prev.swap(cur);

@@ -6,7 +6,8 @@
  * labelled frame, which pairs to swap so that the parts move least from
  * frame to frame: a dynamic programme over the frames (Viterbi), whose
  * states are the 2^g swap patterns of the model's g pairs and whose cost is
- * the sum over consecutive labelled frames of each part's displacement.
+ * the sum over consecutive labelled frames of each part's displacement
+ * (from where the path last saw it, when the previous frame misses it).
  * The first frame of a segment keeps its own labelling, unless the subject's
  * front is known: then each pair is named so that its left part (hand_l)
  * is on the subject's left (up x front) in the first frame of the segment
