@@ -12,3 +12,8 @@ add_dependencies(test_eval_cli topopose)
 topopose_add_test(test_export_cli SOURCES test_export_cli.cpp
   DEPS topopose::io nlohmann_json::nlohmann_json LABELS e2e)
 add_dependencies(test_export_cli topopose)
+
+# Runs every example of every --help (BVH takes from ../shared/data).
+topopose_add_test(test_help_examples SOURCES test_help_examples.cpp
+  DEPS topopose::io opencv_core opencv_imgcodecs LABELS e2e shared_data)
+add_dependencies(test_help_examples topopose)
