@@ -6,6 +6,7 @@
 #include "model_spec.h"
 #include "run_job.h"
 
+#include "topopose/common/voxel_grid.h"
 #include "topopose/io/result_io.h"
 #include "topopose/io/truth_io.h"
 #include "topopose/synth/capture.h"
@@ -43,6 +44,7 @@ TOPOPOSE_COMMAND("demo", "synthesise a human and a hand capture, run, evaluate a
       "Example:\n  topopose demo --out demo");
   sub.add_option("--out", o->out, "output folder")->capture_default_str();
   sub.add_option("--grid", o->grid, "voxels along the longest side of the volume")
+      ->check(CLI::Range(VoxelGrid::kMinGridSize, VoxelGrid::kMaxGridSize))
       ->capture_default_str();
   sub.add_option("--poses", o->poses, "frames per capture")->capture_default_str();
   sub.add_option("--threads", o->threads, "frames in parallel (default: all cores)");

@@ -4,6 +4,7 @@
 #include "command.h"
 
 #include "topopose/common/error.h"
+#include "topopose/common/voxel_grid.h"
 #include "topopose/hull/cloud_voxelizer.h"
 #include "topopose/hull/depth_hull.h"
 #include "topopose/hull/postprocess.h"
@@ -53,7 +54,7 @@ std::function<int()> setupHull(CLI::App& sub) {
       "  --cloud: a .pcd/.ply point cloud (several files of one frame: repeat or separate\n"
       "         with commas) voxelised, closed and filled; an organized cloud is carved like\n"
       "         a depth image from its VIEWPOINT.\n"
-      "Then post-processing: tunnel closing (--close), the largest 26-connected component,\n"
+      "Then post-processing: tunnel closing (--closing), the largest 26-connected component,\n"
       "cavities filled. The grid has --grid voxels along the longest side of the volume.\n"
       "The PCD carries its grid (voxel size, origin, dimensions: FORMATS.md section 6), which\n"
       "the later stages read from it. Prints the grid and what the post-processing did. Exit 0 also for an empty hull (it is reported).\n\n"
@@ -69,7 +70,7 @@ std::function<int()> setupHull(CLI::App& sub) {
   sub.add_option("--frame", o->frame,
                  "frame number (default: the first frame the rig has files for)");
   sub.add_option("--grid", o->grid, "voxels along the longest side of the volume (default 100)")
-      ->check(CLI::Range(4, 1024));
+      ->check(CLI::Range(VoxelGrid::kMinGridSize, VoxelGrid::kMaxGridSize));
   sub.add_option("--box", o->box,
                  "minx,miny,minz,maxx,maxy,maxz: clouds only, keep the points inside and use "
                  "this box as the volume (default: the points' bounding box)");
@@ -77,10 +78,11 @@ std::function<int()> setupHull(CLI::App& sub) {
                  "depth input: how far behind the measured surface a voxel still counts as "
                  "inside, world units (default: the rig's per-camera value, else 0.3; use "
                  "~0.04 for a hand)");
-  sub.add_option("--close", o->close,
-                 "tunnel closing radius in voxels before the other steps (default: 1 for "
-                 "silhouettes, where limbs touching the body make handles; 0 for depth and "
-                 "clouds, which the cloud voxelizer closes itself)")
+  sub.add_option("--closing,--close", o->close,
+                 "tunnel closing radius in voxels before the other steps, as run --closing "
+                 "(default: 1 for silhouettes and depth images, run's default hypothesis, where "
+                 "limbs touching the body make handles; 0 for clouds, which the cloud voxelizer "
+                 "closes itself)")
       ->check(CLI::Range(0, 16));
   sub.add_flag("--incomplete", o->incomplete,
                "the subject leaves the volume (a hand and its forearm): report the border "
@@ -136,7 +138,7 @@ std::function<int()> setupHull(CLI::App& sub) {
       if (o->thickness > 0) src.setThickness(o->thickness);
       src.setFrame(frame);
       src.compute(grid);
-      closing = o->close >= 0 ? o->close : 0;
+      closing = o->close >= 0 ? o->close : 1;
       what = "depth hull of frame " + std::to_string(frame);
     } else {
       hull::CloudVoxelizer vox;

@@ -64,6 +64,7 @@ TOPOPOSE_COMMAND("run", "the whole pipeline over every frame of a capture", [](C
       ->required();
   sub.add_option("--out", o->batch.out_dir, "output folder")->required();
   sub.add_option("--grid", o->pipe.grid, "voxels along the longest side of the volume")
+      ->check(CLI::Range(VoxelGrid::kMinGridSize, VoxelGrid::kMaxGridSize))
       ->capture_default_str();
   sub.add_option("--threshold", o->pipe.threshold,
                  "T_d: frames whose alignment distance exceeds it are aborted (the paper uses "

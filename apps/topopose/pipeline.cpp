@@ -180,9 +180,7 @@ Pipeline::Pipeline(const PipelineInput& input, const PipelineOptions& options)
   Impl& m = *impl_;
   m.input = input;
   m.options = options;
-  if (options.grid < 8 || options.grid > 512)
-    throw InputError("--grid: expected 8..512 voxels along the longest side, got " +
-                     std::to_string(options.grid));
+  VoxelGrid::checkGridSize(options.grid, "--grid");
   if (!(options.threshold >= 0))
     throw InputError("--threshold: expected a non-negative number");
   m.model = loadModel(options.model);

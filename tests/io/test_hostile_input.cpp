@@ -143,6 +143,13 @@ TEST(CloudReaders, HeadersThatCrashedPclAreInputErrors) {
        "# .PhD v0.7ERSION 0.7\n" + fields + "COUNT 2 2 14\nDATA ascii\n0 0 0\n-.1 0. 05 21\n",
        "COUNT 2 for field x"},
       {"noz.pcd", "VERSION 0.7\nFIELDS x y\nSIZE 4 4\nTYPE F F\nCOUNT 1 1\n" + rest, "no field z"},
+      // fuzz_pcd again: no WIDTH, nor COUNT, HEIGHT or POINTS (the same fault).
+      {"nowidth.pcd",
+       "# .PCD v0.7 - Point Cloud Data file format\nVERSION 0.7\nFIELDS x y z\nSIZE 8 4 4\nTYPE F F F\n\n"
+       "DATA ascii\n0 uuu 1 0 0 0\n0.1 0.2 0.3\n1 1 1\n-0.5 0.25 2\n",
+       "no WIDTH line"},
+      {"points.pcd", "VERSION 0.7\n" + fields + "COUNT 1 1 1\nWIDTH 2\nHEIGHT 1\nPOINTS 3\nDATA ascii\n0 0 0\n1 1 1\n",
+       "POINTS 3 but WIDTH x HEIGHT is 2"},
   };
   for (const Case& c : cases) {
     SCOPED_TRACE(c.name);

@@ -1,5 +1,7 @@
 #include "topopose/common/voxel_grid.h"
 
+#include "topopose/common/error.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstring>
@@ -141,6 +143,13 @@ bool VoxelGrid::touchesBorder() const {
 bool VoxelGrid::operator==(const VoxelGrid& o) const {
   return dims_ == o.dims_ && origin_.isApprox(o.origin_, 1e-12) &&
          std::abs(voxel_size_ - o.voxel_size_) <= 1e-12 * voxel_size_ && data_ == o.data_;
+}
+
+void VoxelGrid::checkGridSize(int n, const std::string& what) {
+  if (n < kMinGridSize || n > kMaxGridSize)
+    throw InputError(what + ": expected " + std::to_string(kMinGridSize) + ".." +
+                     std::to_string(kMaxGridSize) + " voxels along the longest side, got " +
+                     std::to_string(n));
 }
 
 }  // namespace topopose

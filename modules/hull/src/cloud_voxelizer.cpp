@@ -21,8 +21,7 @@ bool finite(const pcl::PointXYZ& p) {
 }  // namespace
 
 void CloudVoxelizer::setGridSize(int n) {
-  if (n < 1 || n > 2048)
-    throw InputError("grid size " + std::to_string(n) + ": expected 1..2048 voxels");
+  VoxelGrid::checkGridSize(n, "grid size");
   grid_size_ = n;
 }
 

@@ -26,8 +26,7 @@ void DepthHullSource::setDepthRig(const DepthRig& rig) {
 }
 
 void DepthHullSource::setGridSize(int n) {
-  if (n < 1 || n > 2048)
-    throw InputError("grid size " + std::to_string(n) + ": expected 1..2048 voxels");
+  VoxelGrid::checkGridSize(n, "grid size");
   grid_size_ = n;
 }
 

@@ -76,8 +76,7 @@ void VisualHullSource::setRig(const Rig& rig) {
 }
 
 void VisualHullSource::setGridSize(int n) {
-  if (n < 1 || n > 2048)
-    throw InputError("grid size " + std::to_string(n) + ": expected 1..2048 voxels");
+  VoxelGrid::checkGridSize(n, "grid size");
   grid_size_ = n;
   dirty_ = true;
 }

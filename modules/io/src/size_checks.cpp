@@ -200,9 +200,14 @@ void checkPcdSizes(const std::string& path) {
     values = add(values, c);
     point_step = add(point_step, mul(sizes[i], c));
   }
-  // PCL takes POINTS, or WIDTH x HEIGHT (they must agree): bound the larger.
-  std::uintmax_t n = points.value_or(0);
-  if (width) n = std::max(n, mul(*width, height.value_or(1)));
+  // WIDTH is required: without it PCL's conversion indexes an empty cloud
+  // (found twice by fuzz_pcd, UBSan: reference binding to null pointer).
+  // POINTS, when given, must be WIDTH x HEIGHT (HEIGHT 1 when absent).
+  if (!width) throw InputError(path + ": corrupt PCD header: no WIDTH line (the number of points)");
+  const std::uintmax_t n = mul(*width, height.value_or(1));
+  if (points && *points != n)
+    throw InputError(path + ": corrupt PCD header: POINTS " + std::to_string(*points) +
+                     " but WIDTH x HEIGHT is " + std::to_string(n));
   const std::string declared = "its header declares " + std::to_string(n) + " points of " +
                                std::to_string(point_step) + " bytes";
   const std::uintmax_t available = file_size - std::min(file_size, data_offset);

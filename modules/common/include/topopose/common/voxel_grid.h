@@ -10,6 +10,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <string>
 #include <vector>
 
 namespace topopose {
@@ -27,6 +28,15 @@ class VoxelGrid {
   /** \brief An empty grid of the given dims; throws std::invalid_argument on
    * non-positive dims or voxel size. */
   VoxelGrid(const Eigen::Vector3i& dims, const Eigen::Vector3d& origin, double voxel_size);
+
+  /** \brief The range of n, voxels along a volume's longest side, for every
+   * hull source and command: fewer than 8 leaves no limb two voxels thick,
+   * more than 1024 is gigabytes of voxels. */
+  static constexpr int kMinGridSize = 8;
+  static constexpr int kMaxGridSize = 1024;
+  /** \brief InputError unless kMinGridSize <= n <= kMaxGridSize; `what`
+   * names the setting ("--grid", "grid size"). */
+  static void checkGridSize(int n, const std::string& what);
 
   /** \brief The grid of the box [min, max] with n voxels along its longest
    * side, cubic voxels, the other sides rounded up (ALGORITHMS.md section 1).
