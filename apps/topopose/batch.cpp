@@ -277,6 +277,19 @@ std::vector<FrameResult> readResults(const std::string& out_dir) {
   return results;
 }
 
+std::optional<Eigen::Vector3d> settingVector(const std::vector<FrameResult>& results,
+                                             const std::string& name) {
+  for (const FrameResult& r : results)
+    for (const auto& [key, text] : r.settings) {
+      if (key != name) continue;
+      const auto j = nlohmann::json::parse(text, nullptr, false);
+      if (j.is_array() && j.size() == 3 && j[0].is_number() && j[1].is_number() && j[2].is_number())
+        return Eigen::Vector3d(j[0].get<double>(), j[1].get<double>(), j[2].get<double>());
+      return std::nullopt;
+    }
+  return std::nullopt;
+}
+
 void writeSummary(const std::string& out_dir) {
   using json = nlohmann::ordered_json;
   std::map<std::string, int> by_status, by_reason;

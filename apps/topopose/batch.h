@@ -9,7 +9,10 @@
 
 #include "topopose/common/result.h"
 
+#include <Eigen/Core>
+
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -72,6 +75,11 @@ BatchReport runBatch(const std::vector<int>& frames,
 /** \brief Every result of a run (the JSON files in out_dir/frames), sorted by frame;
  * InputError when there is none. */
 std::vector<FrameResult> readResults(const std::string& out_dir);
+
+/** \brief A direction [x, y, z] that the results' settings record under
+ * `name` ("up", "front"); nullopt when none records one. */
+std::optional<Eigen::Vector3d> settingVector(const std::vector<FrameResult>& results,
+                                             const std::string& name);
 
 /** \brief Writes out_dir/summary.json from the result files in out_dir/frames. */
 void writeSummary(const std::string& out_dir);

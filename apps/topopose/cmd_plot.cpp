@@ -7,8 +7,6 @@
 #include "topopose/io/result_io.h"
 #include "topopose/render/timeline.h"
 
-#include <nlohmann/json.hpp>
-
 #include <filesystem>
 #include <iostream>
 #include <memory>
@@ -31,18 +29,6 @@ std::vector<int> changedFrames(const std::string& out_dir) {
     if (f.is_object() && f.value("changed", false) && f.contains("frame") && f["frame"].is_number_integer())
       frames.push_back(f["frame"].get<int>());
   return frames;
-}
-
-// The up the results were made with (their settings), else +z.
-Eigen::Vector3d resultsUp(const std::vector<FrameResult>& results) {
-  for (const FrameResult& r : results)
-    for (const auto& [key, text] : r.settings)
-      if (key == "up") {
-        const auto j = nlohmann::json::parse(text, nullptr, false);
-        if (j.is_array() && j.size() == 3 && j[0].is_number() && j[1].is_number() && j[2].is_number())
-          return Eigen::Vector3d(j[0].get<double>(), j[1].get<double>(), j[2].get<double>());
-      }
-  return Eigen::Vector3d::UnitZ();
 }
 
 std::function<int()> setup(CLI::App& sub) {
@@ -90,7 +76,8 @@ std::function<int()> setup(CLI::App& sub) {
       }
     }
     opt.changed_frames = changedFrames(o->out);
-    const Eigen::Vector3d up = o->up.empty() ? resultsUp(results) : parseVec3(o->up, "--up");
+    const Eigen::Vector3d up = o->up.empty() ? settingVector(results, "up").value_or(Eigen::Vector3d::UnitZ())
+                                             : parseVec3(o->up, "--up");
     if (!(up.norm() > 0)) throw InputError("--up: expected a non-zero direction");
     const std::string png = o->png.empty() ? (fs::path(o->out) / "timeline.png").string() : o->png;
     render::renderTimeline(results, up, opt, png);

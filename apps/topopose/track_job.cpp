@@ -16,24 +16,6 @@ namespace fs = std::filesystem;
 
 namespace topopose::app {
 
-namespace {
-
-// A direction [x, y, z] the first result's settings record under `name`.
-std::optional<Eigen::Vector3d> settingVector(const std::vector<FrameResult>& results,
-                                             const std::string& name) {
-  for (const FrameResult& r : results)
-    for (const auto& [key, text] : r.settings) {
-      if (key != name) continue;
-      const auto j = nlohmann::json::parse(text, nullptr, false);
-      if (j.is_array() && j.size() == 3 && j[0].is_number() && j[1].is_number() && j[2].is_number())
-        return Eigen::Vector3d(j[0].get<double>(), j[1].get<double>(), j[2].get<double>());
-      return std::nullopt;
-    }
-  return std::nullopt;
-}
-
-}  // namespace
-
 TrackSummary trackRun(const std::string& out_dir, const std::string& model, int max_gap,
                       const std::optional<Eigen::Vector3d>& front) {
   std::vector<FrameResult> results = readResults(out_dir);
