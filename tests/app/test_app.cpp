@@ -553,3 +553,46 @@ TEST(Cli, BadInputGivesExitOneAndNamesTheFault) {
     EXPECT_NE(err.find(c.needle), std::string::npos) << c.args << "\n" << err;
   }
 }
+
+// Two shards and an unsharded run at once on one folder (a cluster job and
+// a user's run overlapping): every run ends well, and once they are done,
+// `topopose track` gives the results and summary of one clean run. (The
+// unsharded run's own pass may run before the shards are done: the README
+// says to run track after them.)
+TEST_F(EndToEnd, ConcurrentShardsAndARunOnOneFolderGiveTheCleanResults) {
+  const std::string cap = root() + "/concurrent";
+  fs::create_directories(root());
+  ASSERT_EQ(runTopopose("synth --model human --poses 10 --cameras 6 --seed 4 --out " + cap, root()), 0)
+      << stderrOf(root());
+  const std::string args = "run --rig " + cap + "/rig.yaml --model human --grid 40 --threads 1 --quiet --out ";
+  const std::string clean = topopose::test::scratchDir("clean");
+  ASSERT_EQ(runTopopose(args + clean, clean), 0) << stderrOf(clean);
+
+  const std::string out = topopose::test::scratchDir("shared");
+  std::vector<std::string> logs;
+  std::vector<pid_t> pids;
+  for (const std::string& extra : {std::string(" --shard 1/2"), std::string(" --shard 2/2"), std::string()}) {
+    const std::string log = topopose::test::scratchDir("log" + std::to_string(pids.size()));
+    pids.push_back(startTopopose(args + out + extra, log));
+    logs.push_back(log);
+  }
+  for (std::size_t i = 0; i < pids.size(); ++i) {
+    int status = 0;
+    ASSERT_EQ(::waitpid(pids[i], &status, 0), pids[i]);
+    EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << stderrOf(logs[i]);
+  }
+  ASSERT_EQ(runTopopose("track " + out, out), 0) << stderrOf(out);
+  ASSERT_EQ(resultFiles(out), resultFiles(clean));
+  for (const std::string& name : resultFiles(clean))
+    EXPECT_EQ(withoutTimings(out + "/frames/" + name), withoutTimings(clean + "/frames/" + name)) << name;
+  // track.json says what its own pass changed, which depends on the
+  // labelling it found: the rest is the clean run's.
+  const auto a = readJson(out + "/track.json"), b = readJson(clean + "/track.json");
+  for (const char* key : {"model", "max_gap", "front", "frames", "segments"}) EXPECT_EQ(a[key], b[key]) << key;
+  for (std::size_t i = 0; i < b["per_frame"].size(); ++i)
+    EXPECT_EQ(a["per_frame"][i]["why"], b["per_frame"][i]["why"]) << i;
+  EXPECT_EQ(temporaries(out), std::vector<std::string>{});
+  const auto summary = readJson(out + "/summary.json");
+  EXPECT_EQ(summary["frames"], 10);
+  EXPECT_EQ(summary["by_status"], readJson(clean + "/summary.json")["by_status"]);
+}
