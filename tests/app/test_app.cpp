@@ -227,6 +227,7 @@ TEST_F(EndToEnd, RunRefusesAnInputItCannotStartFrom) {
       {"run --rig " + cap + "/rig.yaml --model human --frames 2:9",
        "--frames 2:9: beyond the capture: the capture's frames are 0..3 (4 frames)"},
       {"run --rig " + cap + "/rig.yaml", "--model is required"},
+      {"demo --grid 7", "--grid: Value 7 not in range 8 to 1024"},
   };
   for (const auto& c : cases) {
     EXPECT_EQ(runTopopose(c.args + " --out " + dir + "/o", dir), 1) << c.args;
