@@ -237,6 +237,15 @@ TEST(SizeLimits, RigFilesTooLargeOrTooDeepNeverReachTheYamlParser) {
   write(dir + "/indent.yaml", indented);
   expectRefusedInBoundedMemory([&] { io::readDepthRig(dir + "/indent.yaml"); },
                                {dir + "/indent.yaml: line 132: indented more than 128 spaces"});
+  // fuzz_depth_rig: OpenCV's parser never returned from this (content after
+  // the document start, then a block sequence).
+  write(dir + "/marker.yaml",
+        "%YAML:1.0\n---`volume: { auto nea: nearest ,{ize: 0.32 }\nd:\n   - nam%YAMLe: d0 K: !!imaa:1.");
+  expectRefusedInBoundedMemory([&] { io::readDepthRig(dir + "/marker.yaml"); },
+                               {dir + "/marker.yaml: line 2: \"---\" must be alone on its line"});
+  write(dir + "/marker2.yaml", "%YAML:1.0\n--- v: 1\nd:\n   - x");
+  expectRefusedInBoundedMemory([&] { io::readRig(dir + "/marker2.yaml"); },
+                               {dir + "/marker2.yaml: line 2"});
   // Brackets in quotes and comments are not nesting.
   write(dir + "/quoted.yaml", "%YAML:1.0\n---\n# [[[[[[[[[[[[[[[[[[[[\nname: \"[[[[[[[[[[[[[[[[[[[[\"\n");
   try {

@@ -70,12 +70,31 @@ void checkYamlNesting(const std::string& path, const std::string& text) {
   }
 }
 
+// A document marker (--- or ...) alone on its line: OpenCV's parser never
+// returns from "--- v: 1" followed by a block sequence (found by
+// fuzz_depth_rig; a rig file has the marker alone on its line).
+void checkYamlMarkers(const std::string& path, const std::string& text) {
+  std::size_t start = 0;
+  for (int line = 1; start < text.size(); ++line) {
+    const std::size_t end = std::min(text.find('\n', start), text.size());
+    const std::string l = text.substr(start, end - start);
+    if (l.rfind("---", 0) == 0 || l.rfind("...", 0) == 0) {
+      const std::size_t rest = l.find_first_not_of(" \t\r", 3);
+      if (rest != std::string::npos && l[rest] != '#')
+        throw InputError(path + ": line " + std::to_string(line) + ": \"" + l.substr(0, 3) +
+                         "\" must be alone on its line (a rig file's document start is \"---\")");
+    }
+    start = end + 1;
+  }
+}
+
 }  // namespace
 
 cv::FileStorage openYaml(const std::string& path) {
   if (!std::filesystem::exists(path)) throw InputError(path + ": no such file");
   const std::string text = readTextFile(path, kMaxYamlBytes);
   checkYamlNesting(path, text);
+  checkYamlMarkers(path, text);
   try {
     cv::FileStorage fs(text, cv::FileStorage::READ | cv::FileStorage::MEMORY |
                                  cv::FileStorage::FORMAT_YAML);
