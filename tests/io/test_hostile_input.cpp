@@ -148,6 +148,8 @@ TEST(CloudReaders, HeadersThatCrashedPclAreInputErrors) {
        "# .PCD v0.7 - Point Cloud Data file format\nVERSION 0.7\nFIELDS x y z\nSIZE 8 4 4\nTYPE F F F\n\n"
        "DATA ascii\n0 uuu 1 0 0 0\n0.1 0.2 0.3\n1 1 1\n-0.5 0.25 2\n",
        "no WIDTH line"},
+      {"height0.pcd", "VERSION 0.7\n" + fields + "COUNT 1 1 1\nWIDTH 2\nHEIGHT 0\nDATA ascii\n0 0 0\n1 1 1\n",
+       "WIDTH x HEIGHT is 0"},
       {"points.pcd", "VERSION 0.7\n" + fields + "COUNT 1 1 1\nWIDTH 2\nHEIGHT 1\nPOINTS 3\nDATA ascii\n0 0 0\n1 1 1\n",
        "POINTS 3 but WIDTH x HEIGHT is 2"},
   };

@@ -205,6 +205,8 @@ void checkPcdSizes(const std::string& path) {
   // POINTS, when given, must be WIDTH x HEIGHT (HEIGHT 1 when absent).
   if (!width) throw InputError(path + ": corrupt PCD header: no WIDTH line (the number of points)");
   const std::uintmax_t n = mul(*width, height.value_or(1));
+  // No points: PCL's conversion indexes the empty cloud all the same (fuzz_pcd, HEIGHT 0).
+  if (n == 0) throw InputError(path + ": corrupt PCD header: WIDTH x HEIGHT is 0 (no points)");
   if (points && *points != n)
     throw InputError(path + ": corrupt PCD header: POINTS " + std::to_string(*points) +
                      " but WIDTH x HEIGHT is " + std::to_string(n));
