@@ -167,3 +167,13 @@ TEST(CloudReaders, HeadersThatCrashedPclAreInputErrors) {
   write(dir + "/ok.pcd", "VERSION 0.7\n" + fields + "COUNT 1 1 1\n" + rest);
   EXPECT_EQ(io::readCloud(dir + "/ok.pcd").size(), 2u);
 }
+
+// fuzz_ply: a PLY of no vertex made PCL's conversion index an empty cloud.
+TEST(CloudReaders, APlyWithoutVerticesIsAnInputError) {
+  const std::string dir = topopose::test::scratchDir("ply_empty");
+  const std::string path = dir + "/empty.ply";
+  write(path, "ply\nformat ascii 1.0\nelement vertex 0\nproperty float x\nproperty float y\n"
+              "property float z\nend_header\n");
+  const std::string err = inputErrorOf([&] { io::readCloud(path); });
+  EXPECT_NE(err.find(path + ": corrupt PLY header: no vertex"), std::string::npos) << err;
+}

@@ -290,6 +290,11 @@ void checkPlySizes(const std::string& path) {
   if (!ascii && format != "binary_little_endian" && format != "binary_big_endian")
     throw InputError(path + ": corrupt PLY header: format \"" + format +
                      "\" (expected ascii, binary_little_endian or binary_big_endian)");
+  // No vertex: PCL's conversion indexes the empty cloud (fuzz_ply, "element vertex 0").
+  const auto vertex = std::find_if(elements.begin(), elements.end(),
+                                   [](const Element& e) { return e.name == "vertex"; });
+  if (vertex == elements.end() || vertex->count == 0)
+    throw InputError(path + ": corrupt PLY header: no vertex (expected \"element vertex N\", N >= 1)");
   std::uintmax_t needed = 0;
   std::string declared;
   for (const Element& e : elements) {
