@@ -120,7 +120,8 @@ std::function<int()> setup(CLI::App& sub) {
       "does not label (partial or aborted frames) has empty cells. Positions are the\n"
       "`position` of FORMATS.md section 3 (limb tips), in the rig's world units.\n"
       "`_l` and `_r` are the two sides of a symmetric pair, kept through the take by\n"
-      "the sequence pass (topopose track), not necessarily the subject's left and right.\n\n"
+      "the sequence pass (topopose track): the subject's left and right when the run knew\n"
+      "the subject's front (rig.yaml `front`, run --front), else not necessarily.\n\n"
       "Examples:\n"
       "  topopose export out --trc take.trc --fps 30\n"
       "  topopose export out --csv take.csv");
