@@ -23,6 +23,9 @@ find_package(Threads REQUIRED)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs calib3d videoio video)
 find_package(nlohmann_json REQUIRED)
 find_package(CLI11 REQUIRED)
+# libyaml parses rig and depth-rig files (OpenCV writes them).
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(LIBYAML REQUIRED IMPORTED_TARGET yaml-0.1)
 # PCL: only the components the core needs; io for PCD/PLY files.
 find_package(PCL REQUIRED COMPONENTS common io filters features registration)
 

@@ -139,6 +139,17 @@ TEST(RigIo, RefusesMalformedFilesNamingTheFault) {
     EXPECT_NE(std::string(e.what()).find("absent.yaml"), std::string::npos);
   }
   expectRefused(dir, "%YAML:1.0\n---\nup: [0, 0\n  bad: ][", {"YAML"});
+  // Not YAML: the message gives the line.
+  expectRefused(dir, H + "cameras:\n" + cameraK("c0") + "  \"unclosed: [\n", {"line 15: not valid YAML", "quoted scalar that starts on line 14"});
+  // One document only; the top level is a mapping.
+  expectRefused(dir, H + "cameras:\n" + cameraK("c0") + "---\nup: [0., 0., 1.]\n",
+                {"2 YAML documents", "expected one"});
+  expectRefused(dir, "%YAML:1.0\n---\n- a\n- b\n", {"mapping of keys at the top level"});
+  expectRefused(dir, "%YAML:1.0\n---\n", {"empty"});
+  // A camera that is not a mapping; a number in quotes is a string.
+  expectRefused(dir, H + "cameras:\n   - cam00\n", {"camera #0", "not a mapping"});
+  expectRefused(dir, H + "silhouette_threshold: \"127\"\ncameras:\n" + cameraK("c0"),
+                {"\"silhouette_threshold\"", "expected a number"});
   // No cameras.
   expectRefused(dir, H, {"cameras"});
   expectRefused(dir, H + "cameras: []\n", {"cameras"});

@@ -222,7 +222,8 @@ TEST(SizeLimits, RigMatricesDeclaringHugeSizesAreRefusedBeforeOpenCvAllocates) {
                                {dir + "/depth_rig.yaml", "key \"K\"", "60000x60000"});
 }
 
-// What reaches OpenCV's YAML parser is bounded: its size and its nesting.
+// What reaches the YAML parser (yaml-cpp, recursive) is bounded: its size and
+// its nesting.
 TEST(SizeLimits, RigFilesTooLargeOrTooDeepNeverReachTheYamlParser) {
   const std::string dir = topopose::test::scratchDir("yaml");
   write(dir + "/large.yaml", "%YAML:1.0\n---\n");
@@ -237,7 +238,13 @@ TEST(SizeLimits, RigFilesTooLargeOrTooDeepNeverReachTheYamlParser) {
   write(dir + "/indent.yaml", indented);
   expectRefusedInBoundedMemory([&] { io::readDepthRig(dir + "/indent.yaml"); },
                                {dir + "/indent.yaml: line 132: indented more than 128 spaces"});
-  // fuzz_depth_rig: OpenCV's parser never returned from this (content after
+  // Block indicators opening nodes on one line nest as deep as indentation.
+  std::string dashes = "%YAML:1.0\n---\ncameras:\n";
+  for (int i = 0; i < 100000; ++i) dashes += "- ";
+  write(dir + "/dashes.yaml", dashes + "x\n");
+  expectRefusedInBoundedMemory([&] { io::readRig(dir + "/dashes.yaml"); },
+                               {dir + "/dashes.yaml: line 4: indented more than 128 spaces"});
+  // fuzz_depth_rig: OpenCV's parser (used before yaml-cpp) never returned from this (content after
   // the document start, then a block sequence).
   write(dir + "/marker.yaml",
         "%YAML:1.0\n---`volume: { auto nea: nearest ,{ize: 0.32 }\nd:\n   - nam%YAMLe: d0 K: !!imaa:1.");
@@ -246,6 +253,18 @@ TEST(SizeLimits, RigFilesTooLargeOrTooDeepNeverReachTheYamlParser) {
   write(dir + "/marker2.yaml", "%YAML:1.0\n--- v: 1\nd:\n   - x");
   expectRefusedInBoundedMemory([&] { io::readRig(dir + "/marker2.yaml"); },
                                {dir + "/marker2.yaml: line 2"});
+  // yaml-cpp 0.7 never returned from a document that starts with a flow
+  // entry (found by fuzz_rig when it parsed rig files).
+  write(dir + "/comma.yaml", "%YAML:1.0\n, 0., 0.\nup: [0., 0., 1.]\n");
+  expectRefusedInBoundedMemory([&] { io::readRig(dir + "/comma.yaml"); },
+                               {dir + "/comma.yaml: line 2: not valid YAML"});
+  // Aliases are refused (a rig has no use for them), and so is a key twice.
+  write(dir + "/alias.yaml", "%YAML:1.0\n---\nup: &u [0., 0., 1.]\nfront: *u\n");
+  expectRefusedInBoundedMemory([&] { io::readRig(dir + "/alias.yaml"); },
+                               {dir + "/alias.yaml: line 4: YAML aliases"});
+  write(dir + "/twice.yaml", "%YAML:1.0\n---\nup: [0., 0., 1.]\nup: [0., 1., 0.]\n");
+  expectRefusedInBoundedMemory([&] { io::readDepthRig(dir + "/twice.yaml"); },
+                               {dir + "/twice.yaml: line 4: key \"up\" given twice"});
   // Brackets in quotes and comments are not nesting.
   write(dir + "/quoted.yaml", "%YAML:1.0\n---\n# [[[[[[[[[[[[[[[[[[[[\nname: \"[[[[[[[[[[[[[[[[[[[[\"\n");
   try {

@@ -4,7 +4,7 @@
 #include "topopose/io/files.h"
 #include "topopose/io/rig_io.h"
 #include "topopose/io/size_checks.h"
-#include "topopose/io/yaml_util.h"
+#include "yaml_util.h"
 
 #include <filesystem>
 #include <sstream>
@@ -15,7 +15,7 @@ namespace topopose::io {
 
 namespace {
 
-DepthCamera readDepthCamera(const YamlContext& ctx, const cv::FileNode& node, std::size_t index) {
+DepthCamera readDepthCamera(const YamlContext& ctx, const YamlNode& node, std::size_t index) {
   DepthCamera dc;
   Camera& cam = dc.camera;
   cam.name = "depth camera #" + std::to_string(index);
@@ -25,8 +25,8 @@ DepthCamera readDepthCamera(const YamlContext& ctx, const cv::FileNode& node, st
   const Eigen::VectorXd size = readVector(c, node, "image_size", 2);
   // Range first: a double beyond int's converts to nothing defined.
   if (!(size[0] >= 1 && size[1] >= 1 && size[0] <= kMaxImageSide && size[1] <= kMaxImageSide))
-    throw c.error("image_size", "expected two integers [width, height] of 1 to " +
-                                    std::to_string(kMaxImageSide));
+    throw c.error("image_size",
+                  "expected two integers [width, height] of 1 to " + std::to_string(kMaxImageSide));
   cam.width = static_cast<int>(size[0]);
   cam.height = static_cast<int>(size[1]);
   if (size[0] != cam.width || size[1] != cam.height)
@@ -34,7 +34,7 @@ DepthCamera readDepthCamera(const YamlContext& ctx, const cv::FileNode& node, st
   cam.K = readMatrix(c, node, "K", 3, 3);
   if (!(cam.K(0, 0) > 0 && cam.K(1, 1) > 0))
     throw c.error("K", "expected positive focal lengths fx, fy");
-  if (!node["R"].empty()) {
+  if (hasKey(node, "R")) {
     const Eigen::MatrixXd R = readMatrixAny(c, node, "R");
     if (R.rows() == 3 && R.cols() == 3)
       cam.R = R;
@@ -43,12 +43,12 @@ DepthCamera readDepthCamera(const YamlContext& ctx, const cv::FileNode& node, st
     else
       throw c.error("R", "expected a 3x3 rotation matrix or a 3x1 Rodrigues vector");
   }
-  if (!node["t"].empty()) {
+  if (hasKey(node, "t")) {
     const Eigen::MatrixXd t = readMatrixAny(c, node, "t");
     if (t.size() != 3) throw c.error("t", "expected a 3x1 translation");
     cam.t = Eigen::Vector3d(t(0), t(1), t(2));
   }
-  if (!node["dist"].empty()) {
+  if (hasKey(node, "dist")) {
     const Eigen::MatrixXd d = readMatrixAny(c, node, "dist");
     if (d.size() != 4 && d.size() != 5)
       throw c.error("dist", "expected 4 or 5 coefficients k1 k2 p1 p2 [k3]");
@@ -57,13 +57,13 @@ DepthCamera readDepthCamera(const YamlContext& ctx, const cv::FileNode& node, st
   }
   dc.depth_scale = readNumber(c, node, "depth_scale");
   if (!(dc.depth_scale > 0)) throw c.error("depth_scale", "expected a positive number");
-  if (!node["depth_range"].empty()) {
+  if (hasKey(node, "depth_range")) {
     const Eigen::VectorXd r = readVector(c, node, "depth_range", 2);
     if (!(r[0] >= 0 && r[1] > r[0]))
       throw c.error("depth_range", "expected [near, far] with 0 <= near < far");
     dc.depth_range = std::make_pair(r[0], r[1]);
   }
-  if (!node["thickness"].empty()) {
+  if (hasKey(node, "thickness")) {
     const double t = readNumber(c, node, "thickness");
     if (!(t > 0)) throw c.error("thickness", "expected a positive number");
     dc.thickness = t;
@@ -80,33 +80,25 @@ DepthCamera readDepthCamera(const YamlContext& ctx, const cv::FileNode& node, st
 
 }  // namespace
 
-namespace {
-DepthRig readDepthRigUnchecked(const std::string& path);
-}  // namespace
-
 DepthRig readDepthRig(const std::string& path) {
-  return withYamlErrors(path, [&] { return readDepthRigUnchecked(path); });
-}
-
-namespace {
-DepthRig readDepthRigUnchecked(const std::string& path) {
   const YamlContext ctx{path, ""};
-  cv::FileStorage fs = openYaml(path);
-  const cv::FileNode root = fs.root();
+  const YamlNode root = loadYaml(path);
   DepthRig rig;
   rig.base_dir = parentDir(path);
   rig.up = readUp(ctx, root);
   rig.front = readFront(ctx, root, rig.up);
-  const cv::FileNode vol = root["volume"];
-  if (vol.empty() || !vol.isMap())
-    throw ctx.error("volume", "missing (expected {min: [x,y,z], max: [x,y,z]} or "
-                              "{auto: nearest, size: S})");
+  static const YamlNode kNone;
+  const YamlNode& vol = hasKey(root, "volume") ? *root.find("volume") : kNone;
+  if (!vol.isMap())
+    throw ctx.error("volume",
+                    "missing (expected {min: [x,y,z], max: [x,y,z]} or "
+                    "{auto: nearest, size: S})");
   const YamlContext vctx = ctx.child("volume");
-  if (!vol["auto"].empty()) {
+  if (hasKey(vol, "auto")) {
     const std::string mode = readString(vctx, vol, "auto", "");
     if (mode != "nearest")
-      throw vctx.error("auto", "expected \"nearest\" (the only automatic volume), got \"" +
-                                   mode + "\"");
+      throw vctx.error("auto",
+                       "expected \"nearest\" (the only automatic volume), got \"" + mode + "\"");
     rig.auto_volume = true;
     rig.auto_size = readNumber(vctx, vol, "size");
     if (!(rig.auto_size > 0)) throw vctx.error("size", "expected a positive side length");
@@ -116,16 +108,15 @@ DepthRig readDepthRigUnchecked(const std::string& path) {
     if (!((rig.volume_max - rig.volume_min).minCoeff() > 0))
       throw vctx.error("max", "must be greater than min on every axis");
   }
-  if (!root["frames"].empty())
+  if (hasKey(root, "frames"))
     rig.frames = parseFrameRange(readString(ctx, root, "frames", ""), path + ": key \"frames\"");
-  const cv::FileNode cams = root["depth_cameras"];
-  if (cams.empty() || !cams.isSeq() || cams.size() == 0)
+  const YamlNode& cams = hasKey(root, "depth_cameras") ? *root.find("depth_cameras") : kNone;
+  if (!cams.isSequence() || cams.items.empty())
     throw ctx.error("depth_cameras", "missing or empty (expected a list of depth cameras)");
-  for (std::size_t i = 0; i < cams.size(); ++i)
-    rig.cameras.push_back(readDepthCamera(ctx, cams[static_cast<int>(i)], i));
+  for (std::size_t i = 0; i < cams.items.size(); ++i)
+    rig.cameras.push_back(readDepthCamera(ctx, cams.items[i], i));
   return rig;
 }
-}  // namespace
 
 void writeDepthRig(const DepthRig& rig, const std::string& path) {
   writeAtomicWith(path, [&](const std::string& tmp) {
@@ -133,9 +124,12 @@ void writeDepthRig(const DepthRig& rig, const std::string& path) {
     if (!fs.isOpened()) throw InputError(path + ": cannot open for writing");
     writeVector(fs, "up", rig.up);
     if (rig.front) writeVector(fs, "front", *rig.front);
-    fs << "volume" << "{";
+    fs << "volume"
+       << "{";
     if (rig.auto_volume) {
-      fs << "auto" << "nearest" << "size" << rig.auto_size;
+      fs << "auto"
+         << "nearest"
+         << "size" << rig.auto_size;
     } else {
       writeVector(fs, "min", rig.volume_min);
       writeVector(fs, "max", rig.volume_max);
@@ -144,19 +138,22 @@ void writeDepthRig(const DepthRig& rig, const std::string& path) {
     if (rig.frames)
       fs << "frames"
          << (std::to_string(rig.frames->first) + ":" + std::to_string(rig.frames->second));
-    fs << "depth_cameras" << "[";
+    fs << "depth_cameras"
+       << "[";
     for (const DepthCamera& d : rig.cameras) {
       const Camera& c = d.camera;
       fs << "{";
       fs << "name" << c.name;
-      fs << "image_size" << "[:" << c.width << c.height << "]";
+      fs << "image_size"
+         << "[:" << c.width << c.height << "]";
       writeMatrix(fs, "K", c.K);
       if (c.has_dist) writeMatrix(fs, "dist", Eigen::MatrixXd(c.dist.transpose()));
       writeMatrix(fs, "R", c.R);
       writeMatrix(fs, "t", Eigen::MatrixXd(c.t));
       fs << "depth_scale" << d.depth_scale;
-      if (d.depth_range) writeVector(fs, "depth_range", Eigen::Vector2d(d.depth_range->first,
-                                                                        d.depth_range->second));
+      if (d.depth_range)
+        writeVector(fs, "depth_range",
+                    Eigen::Vector2d(d.depth_range->first, d.depth_range->second));
       if (d.thickness) fs << "thickness" << *d.thickness;
       fs << "depth" << d.depth;
       fs << "}";

@@ -3,7 +3,7 @@
 #include "topopose/common/error.h"
 #include "topopose/io/files.h"
 #include "topopose/io/size_checks.h"
-#include "topopose/io/yaml_util.h"
+#include "yaml_util.h"
 
 #include <opencv2/core.hpp>
 
@@ -16,7 +16,7 @@ namespace topopose::io {
 
 namespace {
 
-Camera readCamera(const YamlContext& ctx, const cv::FileNode& node, std::size_t index) {
+Camera readCamera(const YamlContext& ctx, const YamlNode& node, std::size_t index) {
   Camera cam;
   cam.name = "camera #" + std::to_string(index);
   const YamlContext c0 = ctx.child(cam.name);
@@ -25,20 +25,20 @@ Camera readCamera(const YamlContext& ctx, const cv::FileNode& node, std::size_t 
   const Eigen::VectorXd size = readVector(c, node, "image_size", 2);
   // Range first: a double beyond int's converts to nothing defined.
   if (!(size[0] >= 1 && size[1] >= 1 && size[0] <= kMaxImageSide && size[1] <= kMaxImageSide))
-    throw c.error("image_size", "expected two integers [width, height] of 1 to " +
-                                    std::to_string(kMaxImageSide));
+    throw c.error("image_size",
+                  "expected two integers [width, height] of 1 to " + std::to_string(kMaxImageSide));
   cam.width = static_cast<int>(size[0]);
   cam.height = static_cast<int>(size[1]);
   if (size[0] != cam.width || size[1] != cam.height)
     throw c.error("image_size", "expected two positive integers [width, height]");
 
-  if (!node["P"].empty()) {
+  if (hasKey(node, "P")) {
     cam.has_P = true;
     cam.P = readMatrix(c, node, "P", 3, 4);
   } else {
-    if (node["K"].empty()) throw c.error("K", "missing (give K, R and t, or P)");
+    if (!hasKey(node, "K")) throw c.error("K", "missing (give K, R and t, or P)");
     cam.K = readMatrix(c, node, "K", 3, 3);
-    if (node["R"].empty()) throw c.error("R", "missing (give K, R and t, or P)");
+    if (!hasKey(node, "R")) throw c.error("R", "missing (give K, R and t, or P)");
     const Eigen::MatrixXd R = readMatrixAny(c, node, "R");
     if (R.rows() == 3 && R.cols() == 3) {
       cam.R = R;
@@ -50,11 +50,11 @@ Camera readCamera(const YamlContext& ctx, const cv::FileNode& node, std::size_t 
         << R.cols();
       throw c.error("R", m.str());
     }
-    if (node["t"].empty()) throw c.error("t", "missing (give K, R and t, or P)");
+    if (!hasKey(node, "t")) throw c.error("t", "missing (give K, R and t, or P)");
     const Eigen::MatrixXd t = readMatrixAny(c, node, "t");
     if (t.size() != 3) throw c.error("t", "expected a 3x1 translation");
     cam.t = Eigen::Vector3d(t(0), t(1), t(2));
-    if (!node["dist"].empty()) {
+    if (hasKey(node, "dist")) {
       const Eigen::MatrixXd d = readMatrixAny(c, node, "dist");
       if (d.size() != 4 && d.size() != 5)
         throw c.error("dist", "expected 4 or 5 coefficients k1 k2 p1 p2 [k3]");
@@ -68,8 +68,9 @@ Camera readCamera(const YamlContext& ctx, const cv::FileNode& node, std::size_t 
   if (cam.silhouettes.empty() && cam.images.empty())
     throw c.error("silhouettes", "missing (give silhouettes, or images and background)");
   if (!cam.images.empty() && cam.background.empty())
-    throw c.error("background", "missing: raw footage (images) needs an image or video of the "
-                                "empty scene");
+    throw c.error("background",
+                  "missing: raw footage (images) needs an image or video of the "
+                  "empty scene");
   for (const std::string* pattern : {&cam.silhouettes, &cam.images}) {
     if (pattern->empty()) continue;
     try {
@@ -103,45 +104,35 @@ std::pair<int, int> parseFrameRange(const std::string& text, const std::string& 
   }
 }
 
-namespace {
-Rig readRigUnchecked(const std::string& path);
-}  // namespace
-
 Rig readRig(const std::string& path) {
-  return withYamlErrors(path, [&] { return readRigUnchecked(path); });
-}
-
-namespace {
-Rig readRigUnchecked(const std::string& path) {
   const YamlContext ctx{path, ""};
-  cv::FileStorage fs = openYaml(path);
-  const cv::FileNode root = fs.root();
+  const YamlNode root = loadYaml(path);
   Rig rig;
   rig.base_dir = parentDir(path);
   rig.up = readUp(ctx, root);
   rig.front = readFront(ctx, root, rig.up);
-  const cv::FileNode vol = root["volume"];
-  if (vol.empty()) throw ctx.error("volume", "missing (expected {min: [x,y,z], max: [x,y,z]})");
+  static const YamlNode kNone;
+  const YamlNode& vol = hasKey(root, "volume") ? *root.find("volume") : kNone;
+  if (!vol.isMap()) throw ctx.error("volume", "missing (expected {min: [x,y,z], max: [x,y,z]})");
   const YamlContext vctx = ctx.child("volume");
   rig.volume_min = readVector(vctx, vol, "min", 3);
   rig.volume_max = readVector(vctx, vol, "max", 3);
   if (!((rig.volume_max - rig.volume_min).minCoeff() > 0))
     throw vctx.error("max", "must be greater than min on every axis");
-  if (!root["silhouette_threshold"].empty()) {
+  if (hasKey(root, "silhouette_threshold")) {
     const double thr = readNumber(ctx, root, "silhouette_threshold");
     if (thr < 0 || thr > 255) throw ctx.error("silhouette_threshold", "expected 0..255");
     rig.silhouette_threshold = static_cast<int>(thr);
   }
-  if (!root["frames"].empty())
+  if (hasKey(root, "frames"))
     rig.frames = parseFrameRange(readString(ctx, root, "frames", ""), path + ": key \"frames\"");
-  const cv::FileNode cams = root["cameras"];
-  if (cams.empty() || !cams.isSeq() || cams.size() == 0)
+  const YamlNode& cams = hasKey(root, "cameras") ? *root.find("cameras") : kNone;
+  if (!cams.isSequence() || cams.items.empty())
     throw ctx.error("cameras", "missing or empty (expected a list of cameras)");
-  for (std::size_t i = 0; i < cams.size(); ++i)
-    rig.cameras.push_back(readCamera(ctx, cams[static_cast<int>(i)], i));
+  for (std::size_t i = 0; i < cams.items.size(); ++i)
+    rig.cameras.push_back(readCamera(ctx, cams.items[i], i));
   return rig;
 }
-}  // namespace
 
 void writeRig(const Rig& rig, const std::string& path) {
   writeAtomicWith(path, [&](const std::string& tmp) {
@@ -149,18 +140,22 @@ void writeRig(const Rig& rig, const std::string& path) {
     if (!fs.isOpened()) throw InputError(path + ": cannot open for writing");
     writeVector(fs, "up", rig.up);
     if (rig.front) writeVector(fs, "front", *rig.front);
-    fs << "volume" << "{";
+    fs << "volume"
+       << "{";
     writeVector(fs, "min", rig.volume_min);
     writeVector(fs, "max", rig.volume_max);
     fs << "}";
     fs << "silhouette_threshold" << rig.silhouette_threshold;
     if (rig.frames)
-      fs << "frames" << (std::to_string(rig.frames->first) + ":" + std::to_string(rig.frames->second));
-    fs << "cameras" << "[";
+      fs << "frames"
+         << (std::to_string(rig.frames->first) + ":" + std::to_string(rig.frames->second));
+    fs << "cameras"
+       << "[";
     for (const Camera& c : rig.cameras) {
       fs << "{";
       fs << "name" << c.name;
-      fs << "image_size" << "[:" << c.width << c.height << "]";
+      fs << "image_size"
+         << "[:" << c.width << c.height << "]";
       if (c.has_P) {
         writeMatrix(fs, "P", c.P);
       } else {

@@ -1,11 +1,16 @@
-#include "topopose/io/yaml_util.h"
+#include "yaml_util.h"
 
 #include "topopose/common/error.h"
 #include "topopose/io/files.h"
 
+#include <charconv>
 #include <cmath>
 #include <filesystem>
+#include <memory>
+#include <optional>
 #include <sstream>
+
+#include <yaml.h>
 
 namespace topopose::io {
 
@@ -18,15 +23,16 @@ InputError YamlContext::error(const std::string& key, const std::string& what) c
 
 namespace {
 
-// OpenCV's YAML parser builds the whole file in memory and recurses on its
-// nesting; bound both before it sees the file. The largest rig we know
-// (9 cameras) is 6 kB and 3 levels deep.
+// The parsed tree is the whole file in memory, nested as deep as the file;
+// bound both before the parser sees the file. The largest rig we know (9 cameras) is
+// 6 kB and 3 levels deep.
 constexpr std::size_t kMaxYamlBytes = 1u << 20;
 constexpr int kMaxYamlFlowDepth = 16;  // [ and { inside one another
 constexpr std::size_t kMaxYamlIndent = 128;
 
 // Nesting, without parsing: flow brackets outside quotes and comments, and
-// the indentation of block lines.
+// the indentation of block lines, where the block indicators "- " and "? "
+// that open a nested node on the same line count as indentation.
 void checkYamlNesting(const std::string& path, const std::string& text) {
   int depth = 0, line = 1;
   char quote = 0;
@@ -39,26 +45,33 @@ void checkYamlNesting(const std::string& path, const std::string& text) {
       comment = false;
       line_start = true;
       indent = 0;
-      if (quote == '\'') quote = 0;  // OpenCV's single-quoted scalars end at the line
+      if (quote == '\'') quote = 0;  // a rig's single-quoted scalars end at their line
       continue;
     }
     if (line_start) {
-      if (c == ' ') {
+      const bool indicator = (c == '-' || c == '?') &&
+                             (i + 1 == text.size() || text[i + 1] == ' ' || text[i + 1] == '\n');
+      if (c == ' ' || indicator) {
         if (++indent > kMaxYamlIndent)
           throw InputError(path + ": line " + std::to_string(line) + ": indented more than " +
-                           std::to_string(kMaxYamlIndent) + " spaces (nested too deep for a rig file)");
+                           std::to_string(kMaxYamlIndent) +
+                           " spaces (nested too deep for a rig file)");
         continue;
       }
       line_start = false;
     }
     if (comment) continue;
     if (quote) {
-      if (c == '\\' && quote == '"') ++i;
-      else if (c == quote) quote = 0;
+      if (c == '\\' && quote == '"')
+        ++i;
+      else if (c == quote)
+        quote = 0;
       continue;
     }
-    if (c == '#') comment = true;
-    else if (c == '"' || c == '\'') quote = c;
+    if (c == '#')
+      comment = true;
+    else if (c == '"' || c == '\'')
+      quote = c;
     else if (c == '[' || c == '{') {
       if (++depth > kMaxYamlFlowDepth)
         throw InputError(path + ": line " + std::to_string(line) + ": more than " +
@@ -70,9 +83,9 @@ void checkYamlNesting(const std::string& path, const std::string& text) {
   }
 }
 
-// A document marker (--- or ...) alone on its line: OpenCV's parser never
-// returns from "--- v: 1" followed by a block sequence (found by
-// fuzz_depth_rig; a rig file has the marker alone on its line).
+// A document marker (--- or ...) alone on its line, as in every rig file
+// (OpenCV's parser, which topopose once used, never returned from "--- v: 1"
+// followed by a block sequence).
 void checkYamlMarkers(const std::string& path, const std::string& text) {
   std::size_t start = 0;
   for (int line = 1; start < text.size(); ++line) {
@@ -90,103 +103,243 @@ void checkYamlMarkers(const std::string& path, const std::string& text) {
 
 }  // namespace
 
-cv::FileStorage openYaml(const std::string& path) {
-  if (!std::filesystem::exists(path)) throw InputError(path + ": no such file");
-  const std::string text = readTextFile(path, kMaxYamlBytes);
-  checkYamlNesting(path, text);
-  checkYamlMarkers(path, text);
-  try {
-    cv::FileStorage fs(text, cv::FileStorage::READ | cv::FileStorage::MEMORY |
-                                 cv::FileStorage::FORMAT_YAML);
-    if (!fs.isOpened()) throw InputError(path + ": cannot read as YAML");
-    return fs;
-  } catch (const cv::Exception& e) {
-    throw InputError(path + ": not a valid OpenCV YAML file (" + e.err + ")");
-  } catch (const InputError&) {
-    throw;
-  } catch (const std::exception& e) {
-    // OpenCV's parser throws more than cv::Exception on malformed files.
-    throw InputError(path + ": not a valid OpenCV YAML file (" + e.what() + ")");
-  }
+bool YamlNode::isNull() const {
+  return kind == Kind::Scalar && plain &&
+         (scalar.empty() || scalar == "~" || scalar == "null" || scalar == "Null" ||
+          scalar == "NULL");
+}
+
+const YamlNode* YamlNode::find(const std::string& key) const {
+  if (kind != Kind::Map) return nullptr;
+  for (const auto& [k, v] : entries)
+    if (k == key) return &v;
+  return nullptr;
 }
 
 namespace {
-cv::FileNode need(const YamlContext& ctx, const cv::FileNode& parent, const std::string& key) {
-  if (!parent.isMap()) throw ctx.error(key, "the enclosing node is not a mapping");
-  cv::FileNode n = parent[key];
-  if (n.isNone()) throw ctx.error(key, "missing");
-  return n;
+
+// Builds the tree of one libyaml event stream without recursion: the
+// containers being read are a stack, each node is moved into its parent
+// when it ends.
+class YamlTreeBuilder {
+ public:
+  explicit YamlTreeBuilder(const std::string& path) : path_(path) {}
+
+  std::vector<YamlNode> documents;
+
+  void add(const yaml_event_t& e) {
+    const int line = static_cast<int>(e.start_mark.line) + 1;
+    switch (e.type) {
+      case YAML_SCALAR_EVENT: {
+        YamlNode n;
+        n.line = line;
+        n.scalar.assign(reinterpret_cast<const char*>(e.data.scalar.value), e.data.scalar.length);
+        n.plain = e.data.scalar.style == YAML_PLAIN_SCALAR_STYLE;
+        attach(std::move(n));
+        break;
+      }
+      case YAML_SEQUENCE_START_EVENT:
+      case YAML_MAPPING_START_EVENT: {
+        if (open_.size() >= kMaxDepth)
+          throw InputError(path_ + ": line " + std::to_string(line) + ": nodes nested more than " +
+                           std::to_string(kMaxDepth) + " deep (nested too deep for a rig file)");
+        Open o;
+        o.node.line = line;
+        o.node.kind =
+            e.type == YAML_MAPPING_START_EVENT ? YamlNode::Kind::Map : YamlNode::Kind::Sequence;
+        open_.push_back(std::move(o));
+        break;
+      }
+      case YAML_SEQUENCE_END_EVENT:
+      case YAML_MAPPING_END_EVENT: {
+        YamlNode n = std::move(open_.back().node);
+        open_.pop_back();
+        attach(std::move(n));
+        break;
+      }
+      case YAML_ALIAS_EVENT:
+        throw InputError(path_ + ": line " + std::to_string(line) +
+                         ": YAML aliases (*name) are not read in a rig file; write the value");
+      default:  // stream and document bounds
+        break;
+    }
+  }
+
+ private:
+  static constexpr std::size_t kMaxDepth = 32;
+  struct Open {
+    YamlNode node;
+    std::optional<std::string> key;  // a mapping's key waiting for its value
+  };
+
+  void attach(YamlNode n) {
+    if (open_.empty()) {
+      documents.push_back(std::move(n));
+      return;
+    }
+    Open& parent = open_.back();
+    if (parent.node.isSequence()) {
+      parent.node.items.push_back(std::move(n));
+    } else if (!parent.key) {
+      if (!n.isScalar())
+        throw InputError(path_ + ": line " + std::to_string(n.line) +
+                         ": a mapping's key must be a plain word or string");
+      if (parent.node.find(n.scalar))
+        throw InputError(path_ + ": line " + std::to_string(n.line) + ": key \"" + n.scalar +
+                         "\" given twice in one mapping");
+      parent.key = std::move(n.scalar);
+    } else {
+      parent.node.entries.emplace_back(std::move(*parent.key), std::move(n));
+      parent.key.reset();
+    }
+  }
+
+  std::string path_;
+  std::vector<Open> open_;
+};
+
+// OpenCV writes "%YAML:1.0" as its first line, which is not a YAML 1.1
+// directive ("%YAML 1.0"); OpenCV's own reader skips it, so do we (the line
+// stays, blank, so that line numbers hold).
+std::string withoutOpenCvHeader(std::string text) {
+  if (text.rfind("%YAML:", 0) == 0) {
+    const std::size_t end = std::min(text.find('\n'), text.size());
+    text.replace(0, end, std::string());
+  }
+  return text;
 }
 
-Eigen::MatrixXd toEigen(const YamlContext& ctx, const std::string& key, const cv::FileNode& n) {
-  if (n.isSeq()) {
-    Eigen::MatrixXd m(static_cast<Eigen::Index>(n.size()), 1);
-    for (std::size_t i = 0; i < n.size(); ++i) {
-      const cv::FileNode e = n[static_cast<int>(i)];
-      if (!e.isReal() && !e.isInt()) throw ctx.error(key, "expected a list of numbers");
-      m(static_cast<Eigen::Index>(i), 0) = static_cast<double>(e);
+}  // namespace
+
+YamlNode loadYaml(const std::string& path) {
+  if (!std::filesystem::exists(path)) throw InputError(path + ": no such file");
+  const std::string text = withoutOpenCvHeader(readTextFile(path, kMaxYamlBytes));
+  checkYamlNesting(path, text);
+  checkYamlMarkers(path, text);
+
+  yaml_parser_t parser;
+  if (!yaml_parser_initialize(&parser)) throw std::bad_alloc();
+  std::unique_ptr<yaml_parser_t, void (*)(yaml_parser_t*)> parser_guard(&parser,
+                                                                        yaml_parser_delete);
+  yaml_parser_set_input_string(&parser, reinterpret_cast<const unsigned char*>(text.data()),
+                               text.size());
+  YamlTreeBuilder builder(path);
+  for (bool done = false; !done;) {
+    yaml_event_t event;
+    if (!yaml_parser_parse(&parser, &event)) {
+      std::string problem = parser.problem ? parser.problem : "unreadable";
+      if (parser.context)  // e.g. "while scanning a quoted scalar", where it started
+        problem += std::string(" ") + parser.context + " that starts on line " +
+                   std::to_string(parser.context_mark.line + 1);
+      throw InputError(path + ": line " + std::to_string(parser.problem_mark.line + 1) +
+                       ": not valid YAML (" + problem + ")");
     }
+    std::unique_ptr<yaml_event_t, void (*)(yaml_event_t*)> event_guard(&event, yaml_event_delete);
+    done = event.type == YAML_STREAM_END_EVENT;
+    builder.add(event);
+  }
+  std::vector<YamlNode>& docs = builder.documents;
+  if (docs.empty() || docs[0].isNull())
+    throw InputError(path + ": empty (expected a YAML mapping of keys such as \"volume\")");
+  if (docs.size() > 1)
+    throw InputError(path + ": holds " + std::to_string(docs.size()) +
+                     " YAML documents (expected one)");
+  if (!docs[0].isMap())
+    throw InputError(path + ": expected a YAML mapping of keys at the top level");
+  return std::move(docs[0]);
+}
+
+bool hasKey(const YamlNode& parent, const std::string& key) {
+  const YamlNode* n = parent.find(key);
+  return n && !n->isNull();
+}
+
+const YamlNode& needKey(const YamlContext& ctx, const YamlNode& parent, const std::string& key) {
+  if (!parent.isMap()) throw ctx.error(key, "the enclosing node is not a mapping");
+  if (!hasKey(parent, key)) throw ctx.error(key, "missing");
+  return *parent.find(key);
+}
+
+namespace {
+// A plain (unquoted) scalar that is a whole number in C syntax ("1.", "-2e-3").
+std::optional<double> toNumber(const YamlNode& n) {
+  if (!n.isScalar() || !n.plain) return std::nullopt;
+  const std::string& s = n.scalar;
+  double v = 0;
+  const char* first = s.data() + (!s.empty() && s[0] == '+' ? 1 : 0);
+  const auto [end, ec] = std::from_chars(first, s.data() + s.size(), v);
+  if (ec != std::errc() || end != s.data() + s.size() || first == end) return std::nullopt;
+  return v;
+}
+
+Eigen::MatrixXd toEigen(const YamlContext& ctx, const std::string& key, const YamlNode& n) {
+  if (n.isSequence()) {
+    Eigen::MatrixXd m(static_cast<Eigen::Index>(n.items.size()), 1);
+    for (std::size_t i = 0; i < n.items.size(); ++i) {
+      const std::optional<double> v = toNumber(n.items[i]);
+      if (!v) throw ctx.error(key, "expected a list of numbers");
+      m(static_cast<Eigen::Index>(i), 0) = *v;
+    }
+    if (!m.allFinite()) throw ctx.error(key, "contains a non-finite number");
     return m;
   }
-  // OpenCV allocates rows x cols before reading the data: check that the
-  // data is there, and that the size is one of a camera's matrices (3x4 at
-  // most; distortion 1x14), before it does.
   if (!n.isMap()) throw ctx.error(key, "expected an opencv-matrix or a list of numbers");
-  const cv::FileNode rows = n["rows"], cols = n["cols"], data = n["data"], dt = n["dt"];
-  if (!rows.isInt() || !cols.isInt() || !data.isSeq() || !dt.isString())
-    throw ctx.error(key, "expected an opencv-matrix {rows, cols, dt, data}");
-  const int r = static_cast<int>(rows), cl = static_cast<int>(cols);
+  const std::string expected = "expected an opencv-matrix {rows, cols, dt, data}";
+  for (const char* k : {"rows", "cols", "dt", "data"})
+    if (!hasKey(n, k)) throw ctx.error(key, expected + " (no " + k + ")");
+  const YamlNode &data = *n.find("data"), &dt = *n.find("dt");
+  const std::optional<double> rows = toNumber(*n.find("rows")), cols = toNumber(*n.find("cols"));
+  if (!rows || !cols || !data.isSequence() || !dt.isScalar()) throw ctx.error(key, expected);
+  // A camera's matrices are 3x4 at most (distortion 1x14).
   constexpr int kMaxSide = 64;
-  if (r < 1 || cl < 1 || r > kMaxSide || cl > kMaxSide)
-    throw ctx.error(key, "an opencv-matrix of " + std::to_string(r) + "x" + std::to_string(cl) +
-                             " (expected 1 to " + std::to_string(kMaxSide) + " rows and columns)");
-  const std::string type = static_cast<std::string>(dt);
+  if (!(*rows >= 1 && *cols >= 1 && *rows <= kMaxSide && *cols <= kMaxSide) ||
+      *rows != static_cast<int>(*rows) || *cols != static_cast<int>(*cols))
+    throw ctx.error(key, "an opencv-matrix of " + n.find("rows")->scalar + "x" +
+                             n.find("cols")->scalar + " (expected 1 to " +
+                             std::to_string(kMaxSide) + " rows and columns, whole numbers)");
+  const int r = static_cast<int>(*rows), cl = static_cast<int>(*cols);
+  const std::string type = dt.scalar;
   if (type.size() != 1 || std::string("ucwsifd").find(type[0]) == std::string::npos)
     throw ctx.error(key, "an opencv-matrix of dt \"" + type +
                              "\" (expected one channel of u, c, w, s, i, f or d)");
-  if (data.size() != static_cast<std::size_t>(r) * static_cast<std::size_t>(cl))
+  if (data.items.size() != static_cast<std::size_t>(r) * static_cast<std::size_t>(cl))
     throw ctx.error(key, "an opencv-matrix of " + std::to_string(r) + "x" + std::to_string(cl) +
-                             " with " + std::to_string(data.size()) + " values in data");
-  cv::Mat mat;
-  try {
-    n >> mat;
-  } catch (const cv::Exception& e) {
-    throw ctx.error(key, "expected an opencv-matrix (" + e.err + ")");
-  }
-  if (mat.empty() || mat.channels() != 1) throw ctx.error(key, "expected an opencv-matrix");
-  mat.convertTo(mat, CV_64F);
-  Eigen::MatrixXd m(mat.rows, mat.cols);
-  for (int r = 0; r < mat.rows; ++r)
-    for (int c = 0; c < mat.cols; ++c) m(r, c) = mat.at<double>(r, c);
+                             " with " + std::to_string(data.items.size()) + " values in data");
+  Eigen::MatrixXd m(r, cl);
+  for (int i = 0; i < r; ++i)
+    for (int j = 0; j < cl; ++j) {
+      const std::optional<double> v = toNumber(data.items[static_cast<std::size_t>(i * cl + j)]);
+      if (!v) throw ctx.error(key, "an opencv-matrix whose data is not all numbers");
+      m(i, j) = *v;
+    }
   if (!m.allFinite()) throw ctx.error(key, "contains a non-finite number");
   return m;
 }
 }  // namespace
 
-double readNumber(const YamlContext& ctx, const cv::FileNode& parent, const std::string& key) {
-  const cv::FileNode n = need(ctx, parent, key);
-  if (!n.isReal() && !n.isInt()) throw ctx.error(key, "expected a number");
-  const double v = static_cast<double>(n);
-  if (!std::isfinite(v)) throw ctx.error(key, "expected a finite number");
-  return v;
+double readNumber(const YamlContext& ctx, const YamlNode& parent, const std::string& key) {
+  const std::optional<double> v = toNumber(needKey(ctx, parent, key));
+  if (!v) throw ctx.error(key, "expected a number");
+  if (!std::isfinite(*v)) throw ctx.error(key, "expected a finite number");
+  return *v;
 }
 
-std::string readString(const YamlContext& ctx, const cv::FileNode& parent, const std::string& key,
+std::string readString(const YamlContext& ctx, const YamlNode& parent, const std::string& key,
                        const std::string& fallback) {
   if (!parent.isMap()) throw ctx.error(key, "the enclosing node is not a mapping");
-  const cv::FileNode n = parent[key];
-  if (n.isNone() || n.empty()) return fallback;
-  if (!n.isString()) throw ctx.error(key, "expected a string");
-  return static_cast<std::string>(n);
+  if (!hasKey(parent, key)) return fallback;
+  const YamlNode& n = *parent.find(key);
+  if (!n.isScalar()) throw ctx.error(key, "expected a string");
+  return n.scalar.empty() ? fallback : n.scalar;
 }
 
-Eigen::MatrixXd readMatrixAny(const YamlContext& ctx, const cv::FileNode& parent,
+Eigen::MatrixXd readMatrixAny(const YamlContext& ctx, const YamlNode& parent,
                               const std::string& key) {
-  return toEigen(ctx, key, need(ctx, parent, key));
+  return toEigen(ctx, key, needKey(ctx, parent, key));
 }
 
-Eigen::VectorXd readVector(const YamlContext& ctx, const cv::FileNode& parent,
-                           const std::string& key, int n) {
+Eigen::VectorXd readVector(const YamlContext& ctx, const YamlNode& parent, const std::string& key,
+                           int n) {
   const Eigen::MatrixXd m = readMatrixAny(ctx, parent, key);
   if (m.size() != n) {
     std::ostringstream msg;
@@ -196,8 +349,8 @@ Eigen::VectorXd readVector(const YamlContext& ctx, const cv::FileNode& parent,
   return Eigen::Map<const Eigen::VectorXd>(m.data(), n);
 }
 
-Eigen::MatrixXd readMatrix(const YamlContext& ctx, const cv::FileNode& parent,
-                           const std::string& key, int rows, int cols) {
+Eigen::MatrixXd readMatrix(const YamlContext& ctx, const YamlNode& parent, const std::string& key,
+                           int rows, int cols) {
   const Eigen::MatrixXd m = readMatrixAny(ctx, parent, key);
   if (m.rows() != rows || m.cols() != cols) {
     std::ostringstream msg;
@@ -207,21 +360,22 @@ Eigen::MatrixXd readMatrix(const YamlContext& ctx, const cv::FileNode& parent,
   return m;
 }
 
-Eigen::Vector3d readUp(const YamlContext& ctx, const cv::FileNode& root) {
+Eigen::Vector3d readUp(const YamlContext& ctx, const YamlNode& root) {
   Eigen::Vector3d up = Eigen::Vector3d::UnitZ();
-  if (!root["up"].empty()) up = readVector(ctx, root, "up", 3);
+  if (hasKey(root, "up")) up = readVector(ctx, root, "up", 3);
   if (!(up.norm() > 0)) throw ctx.error("up", "expected a non-zero direction [x, y, z]");
   return up.normalized();
 }
 
-std::optional<Eigen::Vector3d> readFront(const YamlContext& ctx, const cv::FileNode& root,
+std::optional<Eigen::Vector3d> readFront(const YamlContext& ctx, const YamlNode& root,
                                          const Eigen::Vector3d& up) {
-  if (root["front"].empty()) return std::nullopt;
+  if (!hasKey(root, "front")) return std::nullopt;
   const Eigen::Vector3d front = readVector(ctx, root, "front", 3);
   // Only its part across `up` tells left from right.
   const Eigen::Vector3d across = front - front.dot(up) * up;
   if (!(across.norm() > 1e-6 * front.norm()) || !(front.norm() > 0))
-    throw ctx.error("front", "expected a direction [x, y, z] not along up (where the subject faces)");
+    throw ctx.error("front",
+                    "expected a direction [x, y, z] not along up (where the subject faces)");
   return front.normalized();
 }
 

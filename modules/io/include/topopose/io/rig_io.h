@@ -1,6 +1,6 @@
 /** \file rig_io.h
- * \brief Reading and writing `rig.yaml` (FORMATS.md section 1) with
- * cv::FileStorage, so OpenCV calibration output drops in unchanged. Every
+ * \brief Reading (yaml-cpp) and writing (cv::FileStorage) `rig.yaml`
+ * (FORMATS.md section 1), so OpenCV calibration output drops in unchanged. Every
  * error names the file, the camera and the key at fault.
  */
 #pragma once
