@@ -120,8 +120,9 @@ std::function<int()> setup(CLI::App& sub) {
       "does not label (partial or aborted frames) has empty cells. Positions are the\n"
       "`position` of FORMATS.md section 3 (limb tips), in the rig's world units.\n"
       "`_l` and `_r` are the two sides of a symmetric pair, kept through the take by\n"
-      "the sequence pass (topopose track): the subject's left and right when the run knew\n"
-      "the subject's front (rig.yaml `front`, run --front), else not necessarily.\n\n"
+      "the sequence pass (topopose track): the subject's left and right as the feet point\n"
+      "(the model's `facing` parts) or as the run's front says (rig.yaml `front`, run\n"
+      "--front); for a model with neither (hand, quadruped without a front), not necessarily.\n\n"
       "Examples:\n"
       "  topopose export out --trc take.trc --fps 30\n"
       "  topopose export out --csv take.csv");

@@ -17,7 +17,7 @@ namespace fs = std::filesystem;
 namespace topopose::app {
 
 TrackSummary trackRun(const std::string& out_dir, const std::string& model, int max_gap,
-                      const std::optional<Eigen::Vector3d>& front) {
+                      const std::optional<Eigen::Vector3d>& front, double facing_weight) {
   std::vector<FrameResult> results = readResults(out_dir);
   std::string name = model;
   if (name.empty())
@@ -30,6 +30,7 @@ TrackSummary trackRun(const std::string& out_dir, const std::string& model, int 
   const ModelTree tree = loadModel(name);
   sequence::TrackOptions options;
   options.max_gap = max_gap;
+  options.facing_weight = facing_weight;
   options.front = front ? front : settingVector(results, "front");
   if (const auto up = settingVector(results, "up")) options.up = *up;
   if (front && !((*front - front->dot(options.up.normalized()) * options.up.normalized()).norm() > 1e-6))
@@ -46,6 +47,7 @@ TrackSummary trackRun(const std::string& out_dir, const std::string& model, int 
   nlohmann::ordered_json j;
   j["model"] = tree.name;
   j["max_gap"] = max_gap;
+  j["facing_weight"] = facing_weight;
   j["front"] = options.front ? nlohmann::ordered_json::array({options.front->x(), options.front->y(),
                                                              options.front->z()})
                              : nlohmann::ordered_json(nullptr);

@@ -5,6 +5,8 @@
  */
 #pragma once
 
+#include "topopose/sequence/identity_tracking.h"
+
 #include <Eigen/Core>
 
 #include <optional>
@@ -25,8 +27,9 @@ struct TrackSummary {
  * OUT/track.json (FORMATS.md section 3). `model` is a built-in name or file;
  * empty: the model the results name. `front`: where the subject faces at
  * the start (default: the `front` the results' settings record, from the
- * rig or run --front; none: the sides are consistent, not absolute). */
+ * rig or run --front). `facing_weight`: sequence::TrackOptions. */
 TrackSummary trackRun(const std::string& out_dir, const std::string& model, int max_gap,
-                      const std::optional<Eigen::Vector3d>& front = std::nullopt);
+                      const std::optional<Eigen::Vector3d>& front = std::nullopt,
+                      double facing_weight = sequence::TrackOptions{}.facing_weight);
 
 }  // namespace topopose::app

@@ -121,7 +121,8 @@ TEST(RealData, HorseScanMatchesTheQuadrupedModel) {
 // writes where the subject faces in the first frame): the sequence pass
 // names the sides, so scoring hand_l against the subject's left hand
 // (eval --sides) finds no more faults than scoring the pairs as sets; the
-// opposite front makes the right frames wrong.
+// opposite front makes the right frames wrong, unless the feet's facing
+// cue is on to bring the sides back.
 TEST(RealData, ATakeWithItsFrontNamesTheSubjectsLeft) {
   TOPOPOSE_REQUIRE_SHARED_DATA("bvh/cmu_131_01.bvh");
   const std::string dir = topopose::test::scratchDir("front");
@@ -146,7 +147,18 @@ TEST(RealData, ATakeWithItsFrontNamesTheSubjectsLeft) {
   const Eigen::Vector3d back = -*rig.front;
   std::ostringstream opposite;
   opposite << back.x() << "," << back.y() << "," << back.z();
-  ASSERT_EQ(runTopopose("track " + dir + "/out --front " + opposite.str(), dir), 0) << stderrOf(dir);
+  // With the feet's cue off, the opposite front mirrors every right frame.
+  ASSERT_EQ(runTopopose("track " + dir + "/out --facing-weight 0 --front " + opposite.str(), dir), 0)
+      << stderrOf(dir);
   const auto mirrored = score(" --sides");
   EXPECT_GE(mirrored["false_positives"].get<int>(), sets["right"].get<int>() - 1) << mirrored.dump(2);
+  // With it, the front still names the first frame's sides, but the feet
+  // (toes forward) bring the subject's sides back in the frames after.
+  ASSERT_EQ(runTopopose("track " + dir + "/out --front " + opposite.str(), dir), 0) << stderrOf(dir);
+  const auto recovered = score(" --sides");
+  EXPECT_LT(recovered["false_positives"].get<int>(), mirrored["false_positives"].get<int>())
+      << recovered.dump(2);
+  const auto track = topopose::io::readJsonFile(dir + "/out/track.json");
+  EXPECT_EQ(track["per_frame"][0]["why"], "front");
+  EXPECT_EQ(track["facing_weight"], 0.25);
 }

@@ -27,7 +27,8 @@ json goodModel() {
               {"a": "hub", "b": "right", "length": 2.0}],
     "coordinate_constraints": [{"part": "up", "of": "hub", "direction": "up"}],
     "between_constraints": [["left", "up", "right"]],
-    "symmetric": [["left", "right"]]
+    "symmetric": [["left", "right"]],
+    "facing": ["left", "right"]
   })");
 }
 
@@ -60,6 +61,8 @@ TEST(ModelFiles, BuiltInModelsLoad) {
   for (const auto& c : human.coordinate_constraints) EXPECT_GT(c.margin, 0.0);
   for (const auto& e : human.edges) EXPECT_GT(e.thickness, 0.0);
   EXPECT_EQ(human.symmetric.size(), 2u);
+  // The feet tell where the person faces.
+  EXPECT_EQ(human.facing, (std::vector<int>{human.partIndex("foot_l"), human.partIndex("foot_r")}));
 
   const ModelTree hand = topopose::io::readModel("hand", dirs());
   for (const char* p : {"palm", "thumb", "index", "middle", "ring", "little", "forearm"})
@@ -92,6 +95,8 @@ TEST(ModelFiles, RoundTrip) {
   EXPECT_EQ(a.edges.size(), b.edges.size());
   EXPECT_EQ(a.between_constraints, b.between_constraints);
   EXPECT_EQ(a.symmetric, b.symmetric);
+  EXPECT_EQ(a.facing, (std::vector<int>{2, 3}));
+  EXPECT_EQ(a.facing, b.facing);
 }
 
 TEST(ModelFiles, UnknownPart) {
@@ -107,6 +112,12 @@ TEST(ModelFiles, UnknownPart) {
   j = goodModel();
   j["symmetric"][0][0] = "lefty";
   expectMentions(refusal(j), {"symmetric[0][0]", "lefty"});
+  j = goodModel();
+  j["facing"][1] = "toes";
+  expectMentions(refusal(j), {"facing[1]", "toes"});
+  j = goodModel();
+  j["facing"] = "left";
+  expectMentions(refusal(j), {"facing", "expected an array of part names"});
 }
 
 TEST(ModelFiles, NotATree) {

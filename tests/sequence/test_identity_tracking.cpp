@@ -185,6 +185,65 @@ TEST(IdentityTracking, AKnownFrontNamesTheSubjectsLeftInEverySegment) {
   for (int i : {0, 10, 29}) EXPECT_FALSE(straight(c[static_cast<std::size_t>(i)], "hand_l"));
 }
 
+// Feet whose tips point along `forward` from their skeleton ends (toes),
+// but for the frames in `backward`.
+std::vector<FrameResult> withToes(std::vector<FrameResult> take, const Eigen::Vector3d& forward,
+                                  const std::vector<int>& backward = {}) {
+  for (FrameResult& r : take)
+    for (LabelledPart& p : r.parts) {
+      const bool back = std::count(backward.begin(), backward.end(), r.frame) > 0;
+      p.skeleton_position = p.position;
+      if (p.name.rfind("foot", 0) == 0) p.skeleton_position -= (back ? -0.12 : 0.12) * forward;
+    }
+  return take;
+}
+
+TEST(IdentityTracking, TheFeetTellTheSubjectsLeftWithoutAFront) {
+  ModelTree model = human();
+  model.facing = {5, 6};
+  std::mt19937 rng(11);
+  std::bernoulli_distribution coin(0.5);
+  std::vector<FrameResult> take;
+  for (int f = 0; f < 40; ++f) take.push_back(frame(f, f == 0 || coin(rng), f == 0 || coin(rng)));
+  // Toes along +x: the subject's left is +y, where the truth has hand_l and
+  // foot_l; the cue is wrong on three frames (a foot pointing back).
+  std::vector<FrameResult> a = withToes(take, Eigen::Vector3d(1, 0, 0), {7, 20, 21});
+  const auto report = sequence::trackIdentities(a, model);
+  for (const FrameResult& r : a) {
+    EXPECT_TRUE(straight(r, "hand_l")) << "frame " << r.frame;
+    EXPECT_TRUE(straight(r, "foot_l")) << "frame " << r.frame;
+  }
+  EXPECT_EQ(report.frames[0].why, "facing");
+  EXPECT_TRUE(report.frames[0].changed);  // frame 0 had both pairs the wrong way
+  // Toes along -x: the mirror.
+  std::vector<FrameResult> b = withToes(take, Eigen::Vector3d(-1, 0, 0));
+  sequence::trackIdentities(b, model);
+  for (const FrameResult& r : b) EXPECT_FALSE(straight(r, "hand_l")) << "frame " << r.frame;
+  // Weight 0: the cue is off, frame 0 keeps its (swapped) labelling.
+  std::vector<FrameResult> c = withToes(take, Eigen::Vector3d(1, 0, 0));
+  sequence::TrackOptions off;
+  off.facing_weight = 0;
+  const auto rc = sequence::trackIdentities(c, model, off);
+  EXPECT_EQ(rc.frames[0].why, "segment start");
+  for (int i : {0, 10, 39}) EXPECT_FALSE(straight(c[static_cast<std::size_t>(i)], "hand_l"));
+}
+
+TEST(IdentityTracking, AGivenFrontOutweighsTheFeetAtTheStart) {
+  ModelTree model = human();
+  model.facing = {5, 6};
+  std::vector<FrameResult> take;
+  for (int f = 0; f < 3; ++f) take.push_back(frame(f, false, false));
+  // Three frames whose feet point back: the front (+x, left +y) still names
+  // the sides at the start, and motion keeps them.
+  std::vector<FrameResult> a = withToes(take, Eigen::Vector3d(-1, 0, 0));
+  sequence::TrackOptions options;
+  options.front = Eigen::Vector3d(1, 0, 0);
+  const auto report = sequence::trackIdentities(a, model, options);
+  EXPECT_EQ(report.frames[0].why, "front");
+  EXPECT_TRUE(straight(a[0], "hand_l"));
+  EXPECT_TRUE(straight(a[0], "foot_l"));
+}
+
 TEST(IdentityTracking, LeftOfAPairIsTheOneNamedL) {
   EXPECT_EQ(sequence::leftOf("hand_l", "hand_r"), "hand_l");
   EXPECT_EQ(sequence::leftOf("foot_r", "foot_l"), "foot_l");

@@ -81,6 +81,8 @@ std::string ModelTree::check() const {
     }
   }
   std::set<int> in_group;
+  for (int p : facing)
+    if (!valid(p)) return "a facing part is unknown";
   for (const auto& group : symmetric) {
     if (group.size() < 2) return "a symmetric group needs at least 2 parts";
     for (int p : group) {

@@ -215,6 +215,7 @@ ModelTree modelFromJson(const json& j, const std::string& source) {
       m.symmetric.push_back(group);
     }
   }
+  if (j.contains("facing")) m.facing = partList(m, j["facing"], source, "facing");
   if (j.contains("chirality") && !j["chirality"].is_null()) {
     const json& c = j["chirality"];
     const auto ch = c.is_string() ? chiralityFromString(c.get<std::string>()) : std::nullopt;
@@ -272,6 +273,7 @@ json modelToJson(const ModelTree& m) {
   };
   j["between_constraints"] = groups(m.between_constraints);
   j["symmetric"] = groups(m.symmetric);
+  if (!m.facing.empty()) j["facing"] = groups({m.facing})[0];
   if (m.chirality != Chirality::None) j["chirality"] = toString(m.chirality);
   return j;
 }

@@ -13,13 +13,18 @@ namespace topopose::sequence {
 
 namespace {
 
+// The front is given for the first frame: its word outweighs any motion.
+constexpr double kFrontWeight = 100.0;
+// Without other evidence, a segment's first frame keeps its labelling.
+constexpr double kStartSwapCost = 1e-9;
+
 struct Pair {
   std::string a, b;
 };
 
 // Where each part of a frame is once the pairs of `pattern` are swapped.
-std::map<std::string, Eigen::Vector3d> positions(const FrameResult& r, const std::vector<Pair>& pairs,
-                                                 unsigned pattern) {
+std::map<std::string, Eigen::Vector3d> positions(const FrameResult& r,
+                                                 const std::vector<Pair>& pairs, unsigned pattern) {
   std::map<std::string, Eigen::Vector3d> at;
   for (const LabelledPart& p : r.parts) at[p.name] = p.position;
   for (std::size_t k = 0; k < pairs.size(); ++k) {
@@ -60,6 +65,38 @@ void apply(FrameResult& r, const std::vector<Pair>& pairs, unsigned pattern) {
   for (std::string& m : r.missing) m = renamed(m, pairs, pattern);
 }
 
+// The subject's left in frame r as its facing parts show it: up x the sum
+// of their tips' horizontal offsets from the ends of their skeleton limbs.
+std::optional<Eigen::Vector3d> facingLeft(const FrameResult& r, const ModelTree& model,
+                                          const Eigen::Vector3d& up) {
+  Eigen::Vector3d forward = Eigen::Vector3d::Zero();
+  for (int f : model.facing)
+    for (const LabelledPart& p : r.parts)
+      if (p.name == model.parts[static_cast<std::size_t>(f)]) {
+        const Eigen::Vector3d d = p.position - p.skeleton_position;
+        forward += d - d.dot(up) * up;
+      }
+  const Eigen::Vector3d left = up.cross(forward);
+  if (!(left.norm() > 1e-9)) return std::nullopt;
+  return left.normalized();
+}
+
+// How far the pairs `which` of a frame (positions `at`) have their left part
+// on the right of `left`: the sum of the lateral overlaps (0 when on their sides).
+double wrongSide(const std::map<std::string, Eigen::Vector3d>& at, const std::vector<Pair>& pairs,
+                 unsigned which, const Eigen::Vector3d& left) {
+  double cost = 0.0;
+  for (std::size_t k = 0; k < pairs.size(); ++k) {
+    if (!(which >> k & 1u)) continue;
+    const std::string& l = leftOf(pairs[k].a, pairs[k].b);
+    const std::string& r = &l == &pairs[k].a ? pairs[k].b : pairs[k].a;
+    const auto pl = at.find(l), pr = at.find(r);
+    if (pl == at.end() || pr == at.end()) continue;
+    cost += std::max(0.0, -(pl->second - pr->second).dot(left));
+  }
+  return cost;
+}
+
 }  // namespace
 
 const std::string& leftOf(const std::string& a, const std::string& b) {
@@ -95,31 +132,60 @@ TrackReport trackIdentities(std::vector<FrameResult>& results, const ModelTree& 
     last = results[i].frame;
   }
   report.segments = static_cast<int>(segments.size());
+  const Eigen::Vector3d up = options.up.normalized();
   // The subject's left, across up, when the front is known.
   std::optional<Eigen::Vector3d> left;
   if (options.front) {
-    const Eigen::Vector3d up = options.up.normalized();
     const Eigen::Vector3d l = up.cross(*options.front - options.front->dot(up) * up);
     if (l.norm() > 1e-9) left = l.normalized();
   }
+  const bool facing = options.facing_weight > 0 && !model.facing.empty();
+  const unsigned all_pairs = patterns - 1;
   auto swaps = [](unsigned s) { return static_cast<int>(std::bitset<32>(s).count()); };
   for (const auto& seg : segments) {
+    // Per frame, the cost of each pattern apart from motion: the facing
+    // cue's wrong-side overlap, and at the first frame where a pair is
+    // labelled whole, the front's (heavy: the front is given for it).
+    std::vector<unsigned> front_pairs(seg.size(), 0);
+    if (left) {
+      for (std::size_t k = 0; k < pairs.size(); ++k)
+        for (std::size_t t = 0; t < seg.size(); ++t) {
+          const auto at = positions(results[seg[t]], pairs, 0);
+          if (at.count(pairs[k].a) && at.count(pairs[k].b)) {
+            front_pairs[t] |= 1u << k;
+            break;
+          }
+        }
+    }
+    std::vector<std::optional<Eigen::Vector3d>> cue(seg.size());
+    if (facing)
+      for (std::size_t t = 0; t < seg.size(); ++t) cue[t] = facingLeft(results[seg[t]], model, up);
+    auto unary = [&](std::size_t t, const std::map<std::string, Eigen::Vector3d>& here) {
+      double c = 0.0;
+      if (front_pairs[t]) c += kFrontWeight * wrongSide(here, pairs, front_pairs[t], *left);
+      if (cue[t]) c += options.facing_weight * wrongSide(here, pairs, all_pairs, *cue[t]);
+      return c;
+    };
     // Viterbi: cost[s] of the best labelling of the segment so far that
-    // ends with pattern s; the segment's first frame keeps its own (s = 0).
+    // ends with pattern s. Without a cue or a front the segment's first
+    // frame keeps its own labelling (a swap there costs a hair more).
     const double inf = std::numeric_limits<double>::infinity();
     std::vector<std::vector<unsigned>> back(seg.size(), std::vector<unsigned>(patterns, 0));
     std::vector<double> cost(patterns, inf);
-    cost[0] = 0.0;
     std::vector<std::map<std::string, Eigen::Vector3d>> prev(patterns);
-    for (unsigned s = 0; s < patterns; ++s) prev[s] = positions(results[seg[0]], pairs, s);
+    for (unsigned s = 0; s < patterns; ++s) {
+      prev[s] = positions(results[seg[0]], pairs, s);
+      cost[s] = unary(0, prev[s]) + kStartSwapCost * swaps(s);
+    }
     for (std::size_t t = 1; t < seg.size(); ++t) {
       std::vector<std::map<std::string, Eigen::Vector3d>> cur(patterns);
       std::vector<double> next(patterns, inf);
       for (unsigned s = 0; s < patterns; ++s) {
         const auto here = positions(results[seg[t]], pairs, s);
+        const double u = unary(t, here);
         for (unsigned q = 0; q < patterns; ++q) {
           if (cost[q] == inf) continue;
-          const double c = cost[q] + motion(prev[q], here);
+          const double c = cost[q] + motion(prev[q], here) + u;
           if (c < next[s] - 1e-12) {
             next[s] = c;
             back[t][s] = q;
@@ -146,27 +212,11 @@ TrackReport trackIdentities(std::vector<FrameResult>& results, const ModelTree& 
       path[t] = best;
       best = back[t][best];
     }
-    // The subject's front names the sides: a pair swapped on every frame of
-    // the segment moves as little, so each pair is turned as a whole.
-    unsigned flip = 0;
-    if (left) {
-      for (std::size_t k = 0; k < pairs.size(); ++k) {
-        const std::string& l = leftOf(pairs[k].a, pairs[k].b);
-        const std::string& r = &l == &pairs[k].a ? pairs[k].b : pairs[k].a;
-        for (std::size_t t = 0; t < seg.size(); ++t) {
-          const auto at = positions(results[seg[t]], pairs, path[t]);
-          const auto pl = at.find(l), pr = at.find(r);
-          if (pl == at.end() || pr == at.end()) continue;
-          if ((pl->second - pr->second).dot(*left) < 0) flip |= 1u << k;
-          break;
-        }
-      }
-    }
     for (std::size_t t = 0; t < seg.size(); ++t) {
       const std::size_t i = seg[t];
-      const unsigned pattern = path[t] ^ flip;
+      const unsigned pattern = path[t];
       FrameTrack& ft = report.frames[i];
-      ft.why = t > 0 ? "motion" : left ? "front" : "segment start";
+      ft.why = t > 0 ? "motion" : left ? "front" : cue[0] ? "facing" : "segment start";
       if (pattern != 0) {
         ft.changed = true;
         ++report.changed;

@@ -71,6 +71,10 @@ struct ModelTree {
   std::vector<std::vector<int>> between_constraints;
   /** \brief Groups of parts that shape cannot tell apart (left/right). */
   std::vector<std::vector<int>> symmetric;
+  /** \brief Parts whose tip points where the subject faces, seen from the
+   * end of their skeleton limb (a person's feet: the toes point forward);
+   * the sequence pass reads the subject's left from them. */
+  std::vector<int> facing;
   Chirality chirality = Chirality::None;
   std::string source;  ///< file it was read from, or "built-in"/"bvh:<file>"
 

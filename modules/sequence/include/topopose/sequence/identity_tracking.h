@@ -8,10 +8,14 @@
  * states are the 2^g swap patterns of the model's g pairs and whose cost is
  * the sum over consecutive labelled frames of each part's displacement
  * (from where the path last saw it, when the previous frame misses it).
- * The first frame of a segment keeps its own labelling, unless the subject's
- * front is known: then each pair is named so that its left part (hand_l)
- * is on the subject's left (up x front) in the first frame of the segment
- * where both are labelled, and stays so through the segment. Frames without parts
+ * Each frame adds the cost of its facing cue: the model's `facing` parts (a
+ * person's feet, toes forward) point where the subject faces, which tells
+ * its left (up x forward); a pair whose left part lies on that frame's
+ * right by d costs facing_weight x d. When the subject's front is known,
+ * each pair is named so that its left part (hand_l) is on the subject's
+ * left (up x front) in the first frame of the segment where both are
+ * labelled (a cost that outweighs any other). With neither, the first
+ * frame of a segment keeps its own labelling. Frames without parts
  * (aborted) are bridged when the gap is at most `max_gap` frame numbers, and
  * a longer gap starts a new segment. Symmetric groups of more than two parts
  * are left as they are. Deterministic (ties: fewer swaps, then the lower
@@ -36,6 +40,11 @@ struct TrackOptions {
    * `front`); nullopt: the sides are consistent but not absolute. */
   std::optional<Eigen::Vector3d> front;
   Eigen::Vector3d up = Eigen::Vector3d::UnitZ();  ///< world up, for the left of `front`
+  /** \brief Weight of the facing cue (0: off): in each frame, the model's
+   * facing parts (a person's feet) point where the subject faces, which
+   * tells its left; a labelling pays this weight times how far (world
+   * units, across) a pair's left part lies on the right of it. */
+  double facing_weight = 0.25;
 };
 
 /** \brief Of a symmetric pair, the part on the subject's left: the one
