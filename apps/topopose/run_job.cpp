@@ -74,7 +74,10 @@ BatchReport runJob(const PipelineInput& input, const PipelineOptions& options,
     // The sequence pass needs every frame: not on a shard (topopose track
     // runs it after them), not on an interrupted run.
     if (options.track && batch.shard_count == 1 && !report.interrupted) {
-      const TrackSummary t = trackRun(batch.out_dir, options.model, options.track_max_gap);
+      TrackRequest request;
+      request.model = options.model;
+      request.options.max_gap = options.track_max_gap;
+      const TrackSummary t = trackRun(batch.out_dir, request);
       if (!batch.quiet)
         std::cerr << "topopose run: left/right kept through the take: " << t.changed
                   << " frame(s) relabelled (" << batch.out_dir << "/track.json)\n";

@@ -22,14 +22,19 @@ struct TrackSummary {
   std::vector<int> changed_frames;  ///< the frame numbers relabelled
 };
 
+/** \brief What `topopose track` was asked. */
+struct TrackRequest {
+  std::string model;  ///< a built-in name or file; empty: the model the results name
+  /** \brief max_gap, facing_weight and velocity as given; `front` and `up`
+   * are the results' recorded settings unless front_given. */
+  sequence::TrackOptions options;
+  bool front_given = false;  ///< options.front is the user's (nullopt: no front at all)
+};
+
 /** \brief Reads OUT/frames, keeps left/right identities through the take
  * (sequence::trackIdentities), rewrites the frames it changed and writes
- * OUT/track.json (FORMATS.md section 3). `model` is a built-in name or file;
- * empty: the model the results name. `front`: where the subject faces at
- * the start (default: the `front` the results' settings record, from the
- * rig or run --front). `facing_weight`: sequence::TrackOptions. */
-TrackSummary trackRun(const std::string& out_dir, const std::string& model, int max_gap,
-                      const std::optional<Eigen::Vector3d>& front = std::nullopt,
-                      double facing_weight = sequence::TrackOptions{}.facing_weight);
+ * OUT/track.json (FORMATS.md section 3). The front, unless given, is the
+ * `front` the results' settings record (from the rig or run --front). */
+TrackSummary trackRun(const std::string& out_dir, const TrackRequest& request = {});
 
 }  // namespace topopose::app

@@ -121,8 +121,8 @@ TEST(RealData, HorseScanMatchesTheQuadrupedModel) {
 // writes where the subject faces in the first frame): the sequence pass
 // names the sides, so scoring hand_l against the subject's left hand
 // (eval --sides) finds no more faults than scoring the pairs as sets; the
-// opposite front makes the right frames wrong, unless the feet's facing
-// cue is on to bring the sides back.
+// opposite front makes the right frames wrong when the feet's facing cue is
+// off; with no front at all, the feet name the sides.
 TEST(RealData, ATakeWithItsFrontNamesTheSubjectsLeft) {
   TOPOPOSE_REQUIRE_SHARED_DATA("bvh/cmu_131_01.bvh");
   const std::string dir = topopose::test::scratchDir("front");
@@ -152,13 +152,12 @@ TEST(RealData, ATakeWithItsFrontNamesTheSubjectsLeft) {
       << stderrOf(dir);
   const auto mirrored = score(" --sides");
   EXPECT_GE(mirrored["false_positives"].get<int>(), sets["right"].get<int>() - 1) << mirrored.dump(2);
-  // With it, the front still names the first frame's sides, but the feet
-  // (toes forward) bring the subject's sides back in the frames after.
-  ASSERT_EQ(runTopopose("track " + dir + "/out --front " + opposite.str(), dir), 0) << stderrOf(dir);
-  const auto recovered = score(" --sides");
-  EXPECT_LT(recovered["false_positives"].get<int>(), mirrored["false_positives"].get<int>())
-      << recovered.dump(2);
+  // Without any front, the feet (toes forward) name the sides by themselves.
+  ASSERT_EQ(runTopopose("track " + dir + "/out --front none", dir), 0) << stderrOf(dir);
+  const auto feet = score(" --sides");
+  EXPECT_EQ(feet["false_positives"], sets["false_positives"]) << feet.dump(2);
   const auto track = topopose::io::readJsonFile(dir + "/out/track.json");
-  EXPECT_EQ(track["per_frame"][0]["why"], "front");
+  EXPECT_EQ(track["per_frame"][0]["why"], "facing");
+  EXPECT_EQ(track["front"], nullptr);
   EXPECT_EQ(track["facing_weight"], 0.25);
 }

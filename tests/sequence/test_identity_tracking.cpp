@@ -244,6 +244,42 @@ TEST(IdentityTracking, AGivenFrontOutweighsTheFeetAtTheStart) {
   EXPECT_TRUE(straight(a[0], "foot_l"));
 }
 
+// Two hands that pass each other along x: from the last place alone, the
+// crossing looks like two hands that stop and turn back; carried on by their
+// velocity, they keep their names.
+TEST(IdentityTracking, PartsThatCrossKeepTheirNamesWithTheirVelocity) {
+  auto take = [] {
+    std::vector<FrameResult> t;
+    for (int f = 0; f < 12; ++f) {
+      FrameResult r;
+      r.frame = f;
+      r.matched = true;
+      LabelledPart l, rr;
+      l.name = "hand_l";
+      rr.name = "hand_r";
+      l.position = {-0.55 + 0.1 * f, 0.0, 1.0};  // meets hand_r between frames 5 and 6
+      rr.position = {0.55 - 0.1 * f, 0.0, 1.0};
+      r.parts = {l, rr};
+      t.push_back(r);
+    }
+    return t;
+  };
+  auto keptNames = [](const std::vector<FrameResult>& t) {
+    for (const FrameResult& r : t)
+      if (std::abs(part(r, "hand_l").position.x() - (-0.55 + 0.1 * r.frame)) > 1e-9) return false;
+    return true;
+  };
+  sequence::TrackOptions options;
+  options.velocity = 1.0;
+  std::vector<FrameResult> a = take();
+  sequence::trackIdentities(a, human(), options);
+  EXPECT_TRUE(keptNames(a));
+  options.velocity = 0.0;
+  std::vector<FrameResult> b = take();
+  sequence::trackIdentities(b, human(), options);
+  EXPECT_FALSE(keptNames(b));  // from frame 6 on, hand_l is the other hand
+}
+
 TEST(IdentityTracking, LeftOfAPairIsTheOneNamedL) {
   EXPECT_EQ(sequence::leftOf("hand_l", "hand_r"), "hand_l");
   EXPECT_EQ(sequence::leftOf("foot_r", "foot_l"), "foot_l");

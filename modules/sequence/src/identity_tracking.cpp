@@ -41,6 +41,37 @@ std::map<std::string, Eigen::Vector3d> positions(const FrameResult& r,
   return at;
 }
 
+// Where each part was last seen on the best path into a state, and how fast
+// it moved there: a part a frame does not label keeps its place, so that
+// naming a part the last frame missed is not free (a partial frame with one
+// hand would otherwise give that hand either name at no cost).
+struct Trail {
+  std::map<std::string, Eigen::Vector3d> at, velocity;  // velocity: per frame number
+  std::map<std::string, int> seen;                      // frame number
+
+  // `from` followed by the parts `here` of frame `frame`.
+  void extend(const Trail& from, const std::map<std::string, Eigen::Vector3d>& here, int frame) {
+    *this = from;
+    for (const auto& [name, p] : here) {
+      const auto was = from.at.find(name);
+      if (was != from.at.end())
+        velocity[name] = (p - was->second) / static_cast<double>(frame - from.seen.at(name));
+      at[name] = p;
+      seen[name] = frame;
+    }
+  }
+  // Where the parts should be at `frame`: the last place plus `share` of
+  // the last velocity times the frames since.
+  std::map<std::string, Eigen::Vector3d> predict(int frame, double share) const {
+    std::map<std::string, Eigen::Vector3d> out = at;
+    for (auto& [name, p] : out) {
+      const auto v = velocity.find(name);
+      if (v != velocity.end()) p += share * static_cast<double>(frame - seen.at(name)) * v->second;
+    }
+    return out;
+  }
+};
+
 double motion(const std::map<std::string, Eigen::Vector3d>& from,
               const std::map<std::string, Eigen::Vector3d>& to) {
   double d = 0.0;
@@ -172,32 +203,31 @@ TrackReport trackIdentities(std::vector<FrameResult>& results, const ModelTree& 
     const double inf = std::numeric_limits<double>::infinity();
     std::vector<std::vector<unsigned>> back(seg.size(), std::vector<unsigned>(patterns, 0));
     std::vector<double> cost(patterns, inf);
-    std::vector<std::map<std::string, Eigen::Vector3d>> prev(patterns);
+    std::vector<Trail> prev(patterns);
     for (unsigned s = 0; s < patterns; ++s) {
-      prev[s] = positions(results[seg[0]], pairs, s);
-      cost[s] = unary(0, prev[s]) + kStartSwapCost * swaps(s);
+      const auto here = positions(results[seg[0]], pairs, s);
+      prev[s].extend(Trail{}, here, results[seg[0]].frame);
+      cost[s] = unary(0, here) + kStartSwapCost * swaps(s);
     }
     for (std::size_t t = 1; t < seg.size(); ++t) {
-      std::vector<std::map<std::string, Eigen::Vector3d>> cur(patterns);
+      const int frame = results[seg[t]].frame;
+      std::vector<std::map<std::string, Eigen::Vector3d>> predicted(patterns);
+      for (unsigned q = 0; q < patterns; ++q)
+        if (cost[q] < inf) predicted[q] = prev[q].predict(frame, options.velocity);
+      std::vector<Trail> cur(patterns);
       std::vector<double> next(patterns, inf);
       for (unsigned s = 0; s < patterns; ++s) {
         const auto here = positions(results[seg[t]], pairs, s);
         const double u = unary(t, here);
         for (unsigned q = 0; q < patterns; ++q) {
           if (cost[q] == inf) continue;
-          const double c = cost[q] + motion(prev[q], here) + u;
+          const double c = cost[q] + motion(predicted[q], here) + u;
           if (c < next[s] - 1e-12) {
             next[s] = c;
             back[t][s] = q;
           }
         }
-        // Where each part was last seen on the best path into s: a part a
-        // frame does not label keeps its place, so that naming a part the
-        // last frame missed is not free (a partial frame with one hand
-        // would otherwise give that hand either name at no cost).
-        if (next[s] == inf) continue;
-        cur[s] = prev[back[t][s]];
-        for (const auto& [name, p] : here) cur[s][name] = p;
+        if (next[s] < inf) cur[s].extend(prev[back[t][s]], here, frame);
       }
       cost.swap(next);
       prev.swap(cur);

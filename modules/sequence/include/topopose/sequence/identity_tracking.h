@@ -6,8 +6,9 @@
  * labelled frame, which pairs to swap so that the parts move least from
  * frame to frame: a dynamic programme over the frames (Viterbi), whose
  * states are the 2^g swap patterns of the model's g pairs and whose cost is
- * the sum over consecutive labelled frames of each part's displacement
- * (from where the path last saw it, when the previous frame misses it).
+ * the sum over consecutive labelled frames of each part's distance from
+ * where the path predicts it: where it was last seen plus a share of its
+ * last velocity.
  * Each frame adds the cost of its facing cue: the model's `facing` parts (a
  * person's feet, toes forward) point where the subject faces, which tells
  * its left (up x forward); a pair whose left part lies on that frame's
@@ -45,6 +46,10 @@ struct TrackOptions {
    * tells its left; a labelling pays this weight times how far (world
    * units, across) a pair's left part lies on the right of it. */
   double facing_weight = 0.25;
+  /** \brief Share of a part's last velocity (on the path being scored)
+   * carried into where it should be in the next frame; the motion cost is
+   * the distance from there. 0: from its last place. */
+  double velocity = 0.5;
 };
 
 /** \brief Of a symmetric pair, the part on the subject's left: the one
