@@ -2,6 +2,7 @@
 // silhouettes (or raw footage), depth images or point clouds.
 #include "cli_util.h"
 #include "command.h"
+#include "model_spec.h"
 
 #include "topopose/common/error.h"
 #include "topopose/common/voxel_grid.h"
@@ -37,7 +38,7 @@ std::vector<std::string> splitCommas(const std::vector<std::string>& items) {
 
 std::function<int()> setupHull(CLI::App& sub) {
   struct Opts {
-    std::string rig, depth_rig, box, out;
+    std::string rig, depth_rig, box, out, model;
     std::vector<std::string> clouds;
     int frame = -1, grid = 100, threads = 1, close = -1;
     double thickness = 0.0;
@@ -57,10 +58,11 @@ std::function<int()> setupHull(CLI::App& sub) {
       "Then post-processing: tunnel closing (--closing), the largest 26-connected component,\n"
       "cavities filled. The grid has --grid voxels along the longest side of the volume.\n"
       "The PCD carries its grid (voxel size, origin, dimensions: FORMATS.md section 6), which\n"
-      "the later stages read from it. Prints the grid and what the post-processing did. Exit 0 also for an empty hull (it is reported).\n\n"
+      "the later stages read from it. Prints the grid and what the post-processing did. Exit 0 "
+      "also for an empty hull (it is reported).\n\n"
       "Examples:\n"
       "  topopose hull --rig capture/rig.yaml --frame 0 --grid 100 --out hull.pcd\n"
-      "  topopose hull --depth-rig hand/depth_rig.yaml --frame 30 --grid 64 --thickness 0.04 \\\n"
+      "  topopose hull --depth-rig hand/depth_rig.yaml --frame 30 --grid 64 --model hand \\\n"
       "      --incomplete --out hand.pcd\n"
       "  topopose hull --cloud scan.pcd --grid 100 --out body.pcd\n"
       "  topopose hull --cloud frame.pcd --box -1,-1,0,1,1,2 --grid 80 --out crop.pcd");
@@ -76,8 +78,10 @@ std::function<int()> setupHull(CLI::App& sub) {
                  "this box as the volume (default: the points' bounding box)");
   sub.add_option("--thickness", o->thickness,
                  "depth input: how far behind the measured surface a voxel still counts as "
-                 "inside, world units (default: the rig's per-camera value, else 0.3; use "
-                 "~0.04 for a hand)");
+                 "inside, world units (default: the rig's per-camera value, else the model's "
+                 "as in run: 0.04 with --model hand, 0.3 for a body)");
+  sub.add_option("--model", o->model,
+                 "the model the hull is for, for the defaults run takes from it (--thickness)");
   sub.add_option("--closing,--close", o->close,
                  "tunnel closing radius in voxels before the other steps, as run --closing "
                  "(default: 1 for silhouettes and depth images, run's default hypothesis, where "
@@ -95,9 +99,12 @@ std::function<int()> setupHull(CLI::App& sub) {
   sub.add_option("--out", o->out, "output: PCD of the voxel centres")->required();
 
   return [o]() {
+    // A model given is read (and checked) whatever the input.
+    const double default_thickness =
+        defaultThickness(o->model.empty() ? ModelTree{} : loadModel(o->model));
+    auto thickness = [&] { return o->thickness > 0 ? o->thickness : default_thickness; };
     const int sources = !o->rig.empty() + !o->depth_rig.empty() + !o->clouds.empty();
-    if (sources != 1)
-      throw InputError("give exactly one input: --rig, --depth-rig or --cloud");
+    if (sources != 1) throw InputError("give exactly one input: --rig, --depth-rig or --cloud");
     if (!o->box.empty() && o->clouds.empty())
       throw InputError("--box: only with --cloud (rigs give their own volume)");
     const auto t0 = std::chrono::steady_clock::now();
@@ -135,7 +142,7 @@ std::function<int()> setupHull(CLI::App& sub) {
       src.setDepthRig(rig);
       src.setGridSize(o->grid);
       src.setThreads(o->threads);
-      if (o->thickness > 0) src.setThickness(o->thickness);
+      src.setThickness(thickness());
       src.setFrame(frame);
       src.compute(grid);
       closing = o->close >= 0 ? o->close : 1;
@@ -150,29 +157,28 @@ std::function<int()> setupHull(CLI::App& sub) {
       auto cloud = std::make_shared<pcl::PointCloud<pcl::PointXYZ>>(io::readClouds(files));
       vox.setInputCloud(cloud);
       vox.setGridSize(o->grid);
-      if (o->thickness > 0) vox.setThickness(o->thickness);
+      vox.setThickness(thickness());
       vox.compute(grid);
       closing = o->close >= 0 ? o->close : 0;
-      what = "cloud of " + std::to_string(cloud->size()) + " points" +
-             (vox.usedDepthCarving() ? " (organized: carved as a depth image)"
-                                     : " (closing radius " + std::to_string(vox.usedClosing()) +
-                                           ")");
+      what =
+          "cloud of " + std::to_string(cloud->size()) + " points" +
+          (vox.usedDepthCarving() ? " (organized: carved as a depth image)"
+                                  : " (closing radius " + std::to_string(vox.usedClosing()) + ")");
     }
     std::ostringstream msg;
-    msg << what << ": grid " << grid.nx() << "x" << grid.ny() << "x" << grid.nz()
-        << ", voxel size " << grid.voxelSize() << ", origin " << grid.origin().x() << ","
-        << grid.origin().y() << "," << grid.origin().z() << ", " << grid.count()
-        << " voxels";
+    msg << what << ": grid " << grid.nx() << "x" << grid.ny() << "x" << grid.nz() << ", voxel size "
+        << grid.voxelSize() << ", origin " << grid.origin().x() << "," << grid.origin().y() << ","
+        << grid.origin().z() << ", " << grid.count() << " voxels";
     if (!o->raw) {
       hull::PostprocessOptions post;
       post.closing = closing;
       post.incomplete = o->incomplete;
       post.pad = 0;  // a PCD of centres has no grid to pad
       const hull::HullReport r = hull::postprocessHull(grid, post);
-      msg << "; after post-processing " << grid.count() << " voxels (closing +"
-          << r.closing_voxels << ", dropped " << r.dropped_components << " components / "
-          << r.dropped_voxels << " voxels, filled " << r.cavities_filled << " cavities / "
-          << r.cavity_voxels << " voxels)";
+      msg << "; after post-processing " << grid.count() << " voxels (closing +" << r.closing_voxels
+          << ", dropped " << r.dropped_components << " components / " << r.dropped_voxels
+          << " voxels, filled " << r.cavities_filled << " cavities / " << r.cavity_voxels
+          << " voxels)";
       if (r.empty) msg << "; the hull is EMPTY";
       if (r.touches_border)
         msg << (o->incomplete ? "; leaves the volume at " + std::to_string(r.anchors.size()) +
@@ -189,7 +195,8 @@ std::function<int()> setupHull(CLI::App& sub) {
 
 }  // namespace
 
-TOPOPOSE_COMMAND("hull", "stage 1: the voxel hull of one frame (silhouettes, depth images, point clouds)",
+TOPOPOSE_COMMAND("hull",
+                 "stage 1: the voxel hull of one frame (silhouettes, depth images, point clouds)",
                  setupHull);
 
 }  // namespace topopose::app

@@ -3,6 +3,7 @@
 #include "command.h"
 
 #include "cli_util.h"
+#include "matching_options.h"
 #include "topopose/common/error.h"
 #include "topopose/io/model_io.h"
 #include "topopose/io/result_io.h"
@@ -21,6 +22,7 @@ struct Options {
   int frame = 0;
   int max_vertices = 40, max_degree = 6;
   bool no_coordinate = false, no_between = false, keep_best = false;
+  topopose::app::MatchingChoices choices;  // the options run has too
 };
 
 std::function<int()> setup(CLI::App& sub) {
@@ -69,6 +71,7 @@ std::function<int()> setup(CLI::App& sub) {
                  "refuse larger data trees (tree_too_large; default 40; time grows as its square)");
   sub.add_option("--max-tree-degree", o->max_degree,
                  "refuse data trees with a vertex of higher degree (default 6, at most 8)");
+  o->choices.addTo(sub);
   sub.add_option("--frame", o->frame, "frame number written in the result (default 0)");
   sub.add_option("--out", o->out, "result JSON to write")->required();
   sub.footer(
@@ -82,7 +85,7 @@ std::function<int()> setup(CLI::App& sub) {
     const topopose::ModelTree model =
         topopose::io::readModel(o->model, topopose::io::modelSearchDirs(TOPOPOSE_DATA_DIR));
     const topopose::SkeletonTree tree = topopose::io::readTree(o->tree);
-    topopose::matching::MatchingParameters p;
+    topopose::matching::MatchingParameters p = o->choices.resolve();
     if (!(o->threshold >= 0))
       throw InputError("--threshold: expected a number >= 0, got " + std::to_string(o->threshold));
     if (!(o->tolerance >= 0)) throw InputError("--between-tolerance: expected a number >= 0");

@@ -101,33 +101,10 @@ TOPOPOSE_COMMAND("run", "the whole pipeline over every frame of a capture", [](C
                  "the lowest distance)")
       ->check(CLI::IsMember({"closing", "distance"}))
       ->capture_default_str();
-  sub.add_option("--min-confidence", o->pipe.min_confidence,
-                 "a frame whose labelling is less confident than this (0..1) is aborted as "
-                 "ambiguous (default: see docs/ALGORITHMS.md section 7)")
-      ->check(CLI::Range(0.0, 1.0));
-  sub.add_option("--min-part-confidence", o->pipe.min_part_confidence,
-                 "an extremity whose labelling is less confident than this (0..1) is reported "
-                 "missing, the frame partial (default 0: off; docs/ALGORITHMS.md section 7 has "
-                 "what 0.05 does on the bench)")
-      ->check(CLI::Range(0.0, 1.0));
-  sub.add_option("--min-limb-ratio", o->pipe.min_limb_ratio,
-                 "an extremity whose limb (junction to tip) has less than this share of the data "
-                 "tree's length, relative to its model limb's share of the model's, is a stub: "
-                 "reported missing, the frame partial (0: off; default: see docs/ALGORITHMS.md "
-                 "section 7)")
-      ->check(CLI::Range(0.0, 1.0));
+  o->pipe.matching.addTo(sub);
   sub.add_flag("--no-track", [o](std::int64_t) { o->pipe.track = false; },
                "keep each frame's own left/right labelling (no sequence pass at the end; "
                "see topopose track --help)");
-  sub.add_option("--resting-ends", o->pipe.resting_ends,
-                 "an extremity on an end made by cutting a loop of the skeleton, where the hull "
-                 "goes on past it (a hand resting on the hip), is reported missing (drop) or "
-                 "labelled there (keep); default: see docs/ALGORITHMS.md section 7")
-      ->check(CLI::IsMember({"keep", "drop"}));
-  sub.add_option("--thickness-weight", o->pipe.thickness_weight,
-                 "weight of the limb-thickness term of the alignment cost (0: the paper's cost; "
-                 "default: see docs/ALGORITHMS.md section 4)")
-      ->check(CLI::Range(0.0, 10.0));
   sub.add_option("--persistence", o->pipe.persistence,
                  "ACK3p persistence: fewer spurious branches on noisy hulls (0 = ACK3a)")
       ->capture_default_str();

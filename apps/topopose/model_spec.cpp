@@ -28,4 +28,6 @@ ScoringSpec scoringSpec(const ModelTree& model) {
   return spec;
 }
 
+double defaultThickness(const ModelTree& model) { return model.name == "hand" ? 0.04 : 0.3; }
+
 }  // namespace topopose::app

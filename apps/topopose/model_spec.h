@@ -24,4 +24,10 @@ ModelTree loadModel(const std::string& name_or_path);
  * symmetric groups of a model, by part name. */
 ScoringSpec scoringSpec(const ModelTree& model);
 
+/** \brief The inside thickness of depth and cloud hulls (world units) for
+ * the cameras whose rig gives none and no --thickness: 0.04 for the hand
+ * model (fingers are a few centimetres thick), 0.3 for a body. run and hull
+ * (with --model) use the same. */
+double defaultThickness(const ModelTree& model);
+
 }  // namespace topopose::app

@@ -35,7 +35,6 @@ using Clock = std::chrono::steady_clock;
 
 // Defaults, chosen by measurement (docs/ALGORITHMS.md section 7, bench/accuracy).
 const std::vector<int> kSilhouetteClosings{0, 1, 2};
-constexpr double kMinConfidence = 0.0;
 
 // The absolute path of a file, so that a resume from another folder names
 // the same input.
@@ -189,7 +188,7 @@ Pipeline::Pipeline(const PipelineInput& input, const PipelineOptions& options)
     if (!c) throw InputError("--chirality: expected left or right, got \"" + options.chirality + "\"");
     m.model.chirality = *c;
   }
-  m.thickness = options.thickness > 0 ? options.thickness : (m.model.name == "hand" ? 0.04 : 0.3);
+  m.thickness = options.thickness > 0 ? options.thickness : defaultThickness(m.model);
   const int sources = !input.rig.empty() + !input.depth_rig.empty() + !input.clouds.empty();
   if (sources != 1) throw InputError("give exactly one input: --rig, --depth-rig or --cloud");
   if (options.box && input.clouds.empty())
@@ -252,23 +251,12 @@ Pipeline::Pipeline(const PipelineInput& input, const PipelineOptions& options)
   m.default_closing = m.closings.size() > 1 ? 1 : m.closings.front();
   if (options.pick != "closing" && options.pick != "distance")
     throw InputError("--pick: expected closing or distance, got \"" + options.pick + "\"");
-  m.min_confidence = options.min_confidence >= 0 ? options.min_confidence : kMinConfidence;
-  m.thickness_weight = options.thickness_weight >= 0 ? options.thickness_weight
-                                                     : matching::MatchingParameters{}.thickness_weight;
-  m.min_part_confidence = options.min_part_confidence >= 0
-                              ? options.min_part_confidence
-                              : matching::MatchingParameters{}.min_part_confidence;
-  m.min_limb_ratio = options.min_limb_ratio >= 0 ? options.min_limb_ratio
-                                                 : matching::MatchingParameters{}.min_limb_ratio;
-  if (!options.resting_ends.empty() && options.resting_ends != "keep" &&
-      options.resting_ends != "drop")
-    throw InputError("--resting-ends: expected keep or drop, got \"" + options.resting_ends + "\"");
-  m.drop_resting_ends = options.resting_ends.empty()
-                            ? matching::MatchingParameters{}.drop_resting_ends
-                            : options.resting_ends == "drop";
-  if (m.min_confidence > 1) throw InputError("--min-confidence: expected a number in [0, 1]");
-  if (m.min_part_confidence > 1)
-    throw InputError("--min-part-confidence: expected a number in [0, 1]");
+  const matching::MatchingParameters chosen = options.matching.resolve();
+  m.min_confidence = chosen.min_confidence;
+  m.min_part_confidence = chosen.min_part_confidence;
+  m.min_limb_ratio = chosen.min_limb_ratio;
+  m.drop_resting_ends = chosen.drop_resting_ends;
+  m.thickness_weight = chosen.thickness_weight;
   if (options.up) {
     if (!(options.up->norm() > 0)) throw InputError("--up: expected a non-zero direction");
     m.up = options.up->normalized();

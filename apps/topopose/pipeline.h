@@ -8,6 +8,8 @@
  */
 #pragma once
 
+#include "matching_options.h"
+
 #include "topopose/common/model.h"
 #include "topopose/common/result.h"
 #include "topopose/common/voxel_grid.h"
@@ -43,15 +45,11 @@ struct PipelineOptions {
    * lowest distance) or "distance" (the lowest distance; docs/ALGORITHMS.md
    * section 7 has the measurements). */
   std::string pick = "closing";
-  double min_confidence = -1.0;    ///< below it a frame is ambiguous (-1: the default)
-  double min_part_confidence = -1.0;  ///< below it an extremity is missing (-1: the default)
-  double min_limb_ratio = -1.0;  ///< a shorter limb is a stub, missing (-1: the default)
-  /** \brief "keep" or "drop" the extremities on cut ends that rest on the
-   * body (MatchingParameters::drop_resting_ends; empty: the default). */
-  std::string resting_ends;
+  /** \brief --min-confidence, --min-part-confidence, --min-limb-ratio,
+   * --resting-ends, --thickness-weight (shared with topopose match). */
+  MatchingChoices matching;
   bool track = true;      ///< run: the sequence pass at the end of an unsharded run
   int track_max_gap = 5;  ///< its gap bridged, in frame numbers
-  double thickness_weight = -1.0;  ///< lambda of the thickness term (-1: the default)
   int persistence = 0;          ///< ACK3p persistence (0: ACK3a)
   bool abort_on_cycle = false;  ///< the paper's behaviour: a cyclic skeleton aborts the frame
   std::string chirality;        ///< "left"/"right": overrides the model's

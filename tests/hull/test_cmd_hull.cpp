@@ -86,6 +86,20 @@ TEST(CmdHull, DepthRigAndCloudInputs) {
   const VoxelGrid g = io::readVolume(dir + "/d.pcd", 0.02);
   // 40 px at 1 m with f = 200: 0.2 m square, 0.1 m deep (+ half a voxel in front).
   EXPECT_NEAR(static_cast<double>(g.count()), 10.0 * 10 * 5.5, 60.0);
+  // Without --thickness, the model's default, as in run: 0.04 for the hand
+  // (3 voxels deep), 0.3 for a body (15, widening with depth).
+  auto depthVoxels = [&](const std::string& extra) {
+    EXPECT_EQ(test::runTopopose("hull --depth-rig \"" + dir + "/depth_rig.yaml\" --grid 30 " + extra +
+                                    " --out \"" + dir + "/m.pcd\"",
+                                dir),
+              0)
+        << readAll(dir + "/stderr.txt");
+    return static_cast<double>(io::readVolume(dir + "/m.pcd", 0.02).count());
+  };
+  EXPECT_EQ(depthVoxels("--model hand"), depthVoxels("--thickness 0.04"));
+  EXPECT_EQ(depthVoxels("--model human"), depthVoxels("--thickness 0.3"));
+  EXPECT_GT(depthVoxels("--model human"), 5 * depthVoxels("--model hand"));
+  EXPECT_EQ(depthVoxels(""), depthVoxels("--model human"));
 
   // Clouds: two files of one frame, merged.
   pcl::PointCloud<pcl::PointXYZ> a, b;
@@ -134,6 +148,7 @@ TEST(CmdHull, BadInputIsExitOneWithOneLine) {
       {"hull --rig \"" + rig + "\" --cloud a.pcd --out x.pcd", "exactly one input"},
       {"hull --cloud \"" + dir + "/corrupt.pcd\" --box 1,2,3 --out x.pcd", "--box"},
       {"hull --depth-rig \"" + dir + "/nothere.yaml\" --out x.pcd", "nothere.yaml"},
+      {"hull --depth-rig \"" + dir + "/nothere.yaml\" --model dragon --out x.pcd", "dragon"},
   };
   for (const auto& [args, needle] : cases) {
     EXPECT_EQ(test::runTopopose(args, dir), 1) << args;

@@ -65,6 +65,46 @@ TEST(CmdMatch, MatchesATreeFile) {
   EXPECT_EQ(r2.reason, topopose::AbortReason::DistanceAboveThreshold);
 }
 
+// match takes run's matching options, with the same names, help and checks.
+TEST(CmdMatch, TakesTheMatchingOptionsOfRun) {
+  const std::string dir = topopose::test::scratchDir("options");
+  const std::string tree = personTree(dir);
+  // The arms' share of the tree (0.95 of 4.47) is just under their share of
+  // the model (0.569 of 2.668): a stub at --min-limb-ratio 1, the head (with
+  // its tip) and the feet are not.
+  ASSERT_EQ(topopose::test::runTopopose("match --model human --min-limb-ratio 1 --tree " + tree +
+                                            " --out " + dir + "/r.json",
+                                        dir),
+            0)
+      << slurp(dir + "/stderr.txt");
+  const topopose::FrameResult r = topopose::io::readResult(dir + "/r.json");
+  EXPECT_EQ(std::string(r.status()), "partial");
+  EXPECT_EQ(r.missing, (std::vector<std::string>{"hand_l", "hand_r"}));
+  EXPECT_EQ(topopose::test::runTopopose("match --model human --min-confidence 2 --tree " + tree +
+                                            " --out " + dir + "/r.json",
+                                        dir),
+            1);
+  EXPECT_NE(slurp(dir + "/stderr.txt").find("--min-confidence"), std::string::npos);
+  // The same option lines in both --help texts.
+  auto optionLines = [&](const std::string& command) {
+    EXPECT_EQ(topopose::test::runTopopose(command + " --help", dir), 0);
+    std::istringstream help(slurp(dir + "/stdout.txt"));
+    std::string line, out;
+    bool in = false;
+    while (std::getline(help, line)) {
+      const bool starts = line.rfind("  --", 0) == 0;
+      if (starts)
+        in = line.find("--min-") != std::string::npos || line.find("--resting-ends") != std::string::npos ||
+             line.find("--thickness-weight") != std::string::npos;
+      if (in) out += line + "\n";
+    }
+    return out;
+  };
+  const std::string run = optionLines("run"), match = optionLines("match");
+  EXPECT_NE(run.find("--min-limb-ratio"), std::string::npos) << run;
+  EXPECT_EQ(run, match);
+}
+
 TEST(CmdMatch, BadInputIsOneLineAndExitOne) {
   const std::string dir = topopose::test::scratchDir("bad");
   const std::string tree = personTree(dir);

@@ -1,0 +1,70 @@
+#include "matching_options.h"
+
+#include "topopose/common/error.h"
+
+#include <CLI/CLI.hpp>
+
+#include <sstream>
+
+namespace topopose::app {
+
+namespace {
+// "default <the library's value>" for a help text.
+std::string byDefault(double v, const char* off = "") {
+  std::ostringstream s;
+  s << "default " << v << (v == 0 ? off : "");
+  return s.str();
+}
+}  // namespace
+
+void MatchingChoices::addTo(CLI::App& app) {
+  const matching::MatchingParameters d;
+  app.add_option("--min-confidence", min_confidence,
+                 "a frame whose labelling is less confident than this (0..1) is aborted as "
+                 "ambiguous (" +
+                     byDefault(d.min_confidence, ": off") + "; docs/ALGORITHMS.md section 7)")
+      ->check(CLI::Range(0.0, 1.0));
+  app.add_option("--min-part-confidence", min_part_confidence,
+                 "an extremity whose labelling is less confident than this (0..1) is reported "
+                 "missing, the frame partial (" +
+                     byDefault(d.min_part_confidence, ": off") +
+                     "; docs/ALGORITHMS.md section 7 has what 0.05 does on the bench)")
+      ->check(CLI::Range(0.0, 1.0));
+  app.add_option("--min-limb-ratio", min_limb_ratio,
+                 "an extremity whose limb (junction to tip) has less than this share of the data "
+                 "tree's length, relative to its model limb's share of the model's, is a stub: "
+                 "reported missing, the frame partial (0: off; " +
+                     byDefault(d.min_limb_ratio) + ", docs/ALGORITHMS.md section 7)")
+      ->check(CLI::Range(0.0, 1.0));
+  app.add_option("--resting-ends", resting_ends,
+                 "an extremity on an end made by cutting a loop of the skeleton, where the hull "
+                 "goes on past it (a hand resting on the hip), is reported missing (drop) or "
+                 "labelled there (keep); default " +
+                     std::string(d.drop_resting_ends ? "drop" : "keep") +
+                     ", docs/ALGORITHMS.md section 7")
+      ->check(CLI::IsMember({"keep", "drop"}));
+  app.add_option("--thickness-weight", thickness_weight,
+                 "weight of the limb-thickness term of the alignment cost (0: the paper's cost; " +
+                     byDefault(d.thickness_weight) + ", docs/ALGORITHMS.md sections 4 and 7)")
+      ->check(CLI::Range(0.0, 10.0));
+}
+
+matching::MatchingParameters MatchingChoices::resolve(matching::MatchingParameters p) const {
+  auto unit = [](double v, const char* flag) {
+    if (v > 1) throw InputError(std::string(flag) + ": expected a number in [0, 1]");
+    return v;
+  };
+  if (min_confidence >= 0) p.min_confidence = unit(min_confidence, "--min-confidence");
+  if (min_part_confidence >= 0)
+    p.min_part_confidence = unit(min_part_confidence, "--min-part-confidence");
+  if (min_limb_ratio >= 0) p.min_limb_ratio = unit(min_limb_ratio, "--min-limb-ratio");
+  if (thickness_weight >= 0) p.thickness_weight = thickness_weight;
+  if (!resting_ends.empty()) {
+    if (resting_ends != "keep" && resting_ends != "drop")
+      throw InputError("--resting-ends: expected keep or drop, got \"" + resting_ends + "\"");
+    p.drop_resting_ends = resting_ends == "drop";
+  }
+  return p;
+}
+
+}  // namespace topopose::app

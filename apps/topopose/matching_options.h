@@ -1,0 +1,33 @@
+// The matching options that `topopose run` and `topopose match` share: one
+// struct, one registration (names, help, checks) and one resolution to the
+// library's parameters, so that both commands label a tree the same way.
+#pragma once
+
+#include "topopose/matching/tree_matching_registration.h"
+
+#include <string>
+
+namespace CLI {
+class App;
+}
+
+namespace topopose::app {
+
+/** \brief What the user chose; -1 or "" is the library's default
+ * (matching::MatchingParameters), resolved by resolve(). */
+struct MatchingChoices {
+  double min_confidence = -1.0;       ///< below it a frame is ambiguous
+  double min_part_confidence = -1.0;  ///< below it an extremity is missing
+  double min_limb_ratio = -1.0;       ///< a shorter limb is a stub, missing
+  std::string resting_ends;           ///< "keep" or "drop"
+  double thickness_weight = -1.0;     ///< lambda of the thickness term
+
+  /** \brief Registers --min-confidence, --min-part-confidence,
+   * --min-limb-ratio, --resting-ends and --thickness-weight on `app`. */
+  void addTo(CLI::App& app);
+  /** \brief The library's parameters with these choices applied (InputError,
+   * naming the option, for a value out of range). */
+  matching::MatchingParameters resolve(matching::MatchingParameters p = {}) const;
+};
+
+}  // namespace topopose::app
