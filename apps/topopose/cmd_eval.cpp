@@ -90,6 +90,7 @@ struct SweepOptions {
   std::vector<int> grids = {40, 100};
   std::vector<double> thresholds = {0.4, 2.0};
   int threads = 0;
+  bool force = false;  // recompute the results a sweep folder already holds
 };
 
 // The paper's Table 1: matching rate and false positives per grid size and threshold.
@@ -115,6 +116,7 @@ nlohmann::ordered_json runSweep(const SweepOptions& sw, const std::string& model
     BatchOptions bo;
     bo.out_dir = (fs::path(out_dir) / "sweep" / ("grid" + std::to_string(grid))).string();
     bo.threads = sw.threads;
+    bo.force = sw.force;
     bo.quiet = true;
     std::cerr << "sweep: grid " << grid << " -> " << bo.out_dir << "\n";
     runJob(sw.input, po, bo);
@@ -194,6 +196,9 @@ TOPOPOSE_COMMAND("eval", "score results against ground truth", [](CLI::App& sub)
   sub.add_option("--grids", o->grids, "--sweep: grid sizes")->capture_default_str();
   sub.add_option("--thresholds", o->thresholds, "--sweep: thresholds")->capture_default_str();
   sub.add_option("--threads", o->sw.threads, "--sweep: frames in parallel (default: all cores)");
+  sub.add_flag("--force", o->sw.force,
+               "--sweep: compute again the results RESULTS/sweep already holds (a sweep keeps "
+               "those made with its settings and refuses others)");
   return [o]() {
     const std::map<int, io::Truth> truth = io::readTruthDir(o->truth);
     if (o->sweep) {

@@ -120,3 +120,24 @@ TEST(EvalCli, RefusesWhatItCannotScore) {
             std::string::npos)
       << slurp(dir + "/stderr.txt");
 }
+
+// A sweep keeps the results its folder holds when they were made with its
+// settings, refuses others (naming --force), and --force computes them again.
+TEST(EvalCli, ASweepRefusesOtherResultsUnlessForced) {
+  const std::string dir = topopose::test::scratchDir("sweep");
+  ASSERT_EQ(runTopopose("synth --model human --poses 1 --seed 3 --cameras 4 --out " + dir + "/cap", dir), 0)
+      << slurp(dir + "/stderr.txt");
+  const std::string sweep = "eval --sweep --rig " + dir + "/cap/rig.yaml --model human --truth " + dir +
+                            "/cap/truth --results " + dir + "/res --grids 32 --thresholds 2.0";
+  ASSERT_EQ(runTopopose(sweep, dir), 0) << slurp(dir + "/stderr.txt");
+  // A result of that folder made with other settings (here, another grid).
+  const std::string frame = dir + "/res/sweep/grid32/frames/0.json";
+  topopose::FrameResult r = topopose::io::readResult(frame);
+  for (auto& [key, value] : r.settings)
+    if (key == "grid") value = "48";
+  topopose::io::writeResult(r, frame);
+  EXPECT_EQ(runTopopose(sweep, dir), 1);
+  EXPECT_NE(slurp(dir + "/stderr.txt").find("--force"), std::string::npos) << slurp(dir + "/stderr.txt");
+  EXPECT_EQ(runTopopose(sweep + " --force", dir), 0) << slurp(dir + "/stderr.txt");
+  EXPECT_TRUE(fs::exists(dir + "/res/eval.json"));
+}
