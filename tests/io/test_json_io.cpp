@@ -205,6 +205,8 @@ TEST(ResultIo, RoundTripOfAPartialFrameWithConfidenceAndHypotheses) {
   r.parts = {{"head", {0.0, 0.0, 1.7}, {0.0, 0.0, 1.6}, 2, 0.42}};
   r.hypotheses = {{"closing 0", "aborted", std::nullopt}, {"closing 1", "partial", 0.31}};
   r.hypothesis = 1;
+  r.labellings = {{0.31, {{"head", {0.0, 0.0, 1.7}, {0.0, 0.0, 1.6}, 2, std::nullopt}}},
+                  {0.5, {{"head", {0.3, 0.0, 1.2}, {0.3, 0.0, 1.2}, 4, std::nullopt}}}};
   io::writeResult(r, dir + "/7.json");
   const auto j = io::readJsonFile(dir + "/7.json");
   EXPECT_EQ(j["status"], "partial");
@@ -223,6 +225,20 @@ TEST(ResultIo, RoundTripOfAPartialFrameWithConfidenceAndHypotheses) {
   ASSERT_EQ(back.hypotheses.size(), 2u);
   EXPECT_EQ(back.hypothesis, 1);
   EXPECT_EQ(back.hypotheses[1].status, "partial");
+  ASSERT_EQ(back.labellings.size(), 2u);
+  EXPECT_DOUBLE_EQ(back.labellings[1].distance, 0.5);
+  ASSERT_EQ(back.labellings[1].parts.size(), 1u);
+  EXPECT_EQ(back.labellings[1].parts[0].vertex, 4);
+  EXPECT_TRUE(back.labellings[1].parts[0].position.isApprox(Eigen::Vector3d(0.3, 0.0, 1.2)));
+  // A labelling without its distance is refused naming the key.
+  std::ofstream(dir + "/badl.json")
+      << R"({"frame": 1, "status": "matched", "parts": [], "labellings": [{"parts": []}]})";
+  try {
+    io::readResult(dir + "/badl.json");
+    FAIL() << "accepted a labelling without a distance";
+  } catch (const topopose::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("labellings[0]"), std::string::npos) << e.what();
+  }
   // A status that is none of the three is refused naming the key.
   std::ofstream(dir + "/bad.json") << R"({"frame": 1, "status": "maybe", "parts": []})";
   try {

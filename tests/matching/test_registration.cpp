@@ -462,6 +462,9 @@ TEST(TreeMatchingRegistration, ConfidenceOnFrameAndParts) {
     if (part.name != "neck" && part.name != "pelvis") smallest = std::min(smallest, *part.confidence);
   }
   EXPECT_DOUBLE_EQ(*r.confidence, smallest);
+  // A clear person has no alternative labelling: only its own.
+  ASSERT_EQ(r.labellings.size(), 1u);
+  EXPECT_DOUBLE_EQ(r.labellings[0].distance, *r.distance);
   // A hand raised beside the head, its branch as long as the head's: head
   // and hand trade places at no cost, and a minimum confidence rejects it.
   Person q;
@@ -471,6 +474,39 @@ TEST(TreeMatchingRegistration, ConfidenceOnFrameAndParts) {
   const FrameResult tie = match(builtin("human"), q.b.tree);
   ASSERT_TRUE(tie.confidence.has_value()) << tie.message;
   EXPECT_LT(*tie.confidence, 0.05);
+  // The labellings weighed (here, with alternatives): the frame's own first, then the alternatives,
+  // best first, each distinct; every part's confidence is 1 - d / d_alt of
+  // one of them.
+  ASSERT_GE(tie.labellings.size(), 2u);
+  EXPECT_LE(tie.labellings.size(), topopose::matching::kMaxLabellings);
+  EXPECT_DOUBLE_EQ(tie.labellings[0].distance, *tie.distance);
+  // (its own as aligned: it may hold a part the frame then drops)
+  ASSERT_GE(tie.labellings[0].parts.size(), tie.parts.size());
+  for (const auto& part : tie.parts)
+    EXPECT_TRUE(std::any_of(tie.labellings[0].parts.begin(), tie.labellings[0].parts.end(),
+                            [&](const topopose::LabelledPart& l) {
+                              return l.name == part.name && l.vertex == part.vertex;
+                            }))
+        << part.name;
+  auto extremities = [](const topopose::Labelling& l) {
+    std::map<std::string, int> v;
+    for (const auto& p : l.parts) v[p.name] = p.vertex;
+    return std::vector<int>{v["head"], std::min(v["hand_l"], v["hand_r"]),
+                            std::max(v["hand_l"], v["hand_r"]), std::min(v["foot_l"], v["foot_r"]),
+                            std::max(v["foot_l"], v["foot_r"]), v["neck"], v["pelvis"]};
+  };
+  for (std::size_t i = 1; i < tie.labellings.size(); ++i) {
+    EXPECT_GE(tie.labellings[i].distance, tie.labellings[i - 1].distance - 1e-12);
+    for (std::size_t k = 0; k < i; ++k)
+      EXPECT_NE(extremities(tie.labellings[i]), extremities(tie.labellings[k])) << i << " " << k;
+  }
+  for (const auto& part : tie.parts) {
+    if (!(*part.confidence < 1.0)) continue;
+    const double d_alt = *tie.distance / (1.0 - *part.confidence);
+    EXPECT_TRUE(std::any_of(tie.labellings.begin() + 1, tie.labellings.end(),
+                            [&](const topopose::Labelling& l) { return std::abs(l.distance - d_alt) < 1e-9; }))
+        << part.name << " " << d_alt;
+  }
   topopose::matching::MatchingParameters picky;
   picky.min_confidence = 0.2;
   const FrameResult a = match(builtin("human"), q.b.tree, picky);

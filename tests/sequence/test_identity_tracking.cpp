@@ -280,6 +280,24 @@ TEST(IdentityTracking, PartsThatCrossKeepTheirNamesWithTheirVelocity) {
   EXPECT_FALSE(keptNames(b));  // from frame 6 on, hand_l is the other hand
 }
 
+// A frame's labellings are renamed with its parts: the first stays its own.
+TEST(IdentityTracking, LabellingsAreRenamedWithTheParts) {
+  std::vector<FrameResult> take;
+  for (int f = 0; f < 6; ++f) {
+    take.push_back(frame(f, f % 2 == 1, false));
+    take.back().labellings = {{0.2, take.back().parts}};
+  }
+  const auto report = sequence::trackIdentities(take, human());
+  EXPECT_GT(report.changed, 0);
+  for (const FrameResult& r : take) {
+    ASSERT_EQ(r.labellings.size(), 1u);
+    for (std::size_t i = 0; i < r.parts.size(); ++i) {
+      EXPECT_EQ(r.labellings[0].parts[i].name, r.parts[i].name) << "frame " << r.frame;
+      EXPECT_TRUE(r.labellings[0].parts[i].position.isApprox(r.parts[i].position));
+    }
+  }
+}
+
 TEST(IdentityTracking, LeftOfAPairIsTheOneNamedL) {
   EXPECT_EQ(sequence::leftOf("hand_l", "hand_r"), "hand_l");
   EXPECT_EQ(sequence::leftOf("foot_r", "foot_l"), "foot_l");

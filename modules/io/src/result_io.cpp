@@ -10,6 +10,48 @@ using detail::jsonError;
 using detail::need;
 using json = nlohmann::ordered_json;
 
+namespace {
+
+json partsToJson(const std::vector<LabelledPart>& parts) {
+  json out = json::array();
+  for (const LabelledPart& p : parts) {
+    json jp = {{"name", p.name},
+               {"position", detail::toJson(p.position)},
+               {"skeleton_position", detail::toJson(p.skeleton_position)}};
+    if (p.vertex >= 0) jp["vertex"] = p.vertex;
+    if (p.confidence) jp["confidence"] = *p.confidence;
+    out.push_back(jp);
+  }
+  return out;
+}
+
+std::vector<LabelledPart> partsFromJson(const json& parts, const std::string& source,
+                                        const std::string& key) {
+  if (!parts.is_array()) throw jsonError(source, key, "expected an array");
+  std::vector<LabelledPart> out;
+  for (std::size_t i = 0; i < parts.size(); ++i) {
+    const std::string where = key + "[" + std::to_string(i) + "]";
+    LabelledPart p;
+    const json& name = need(parts[i], "name", source, where);
+    if (!name.is_string()) throw jsonError(source, where + ".name", "expected a string");
+    p.name = name;
+    p.position =
+        detail::vec3(need(parts[i], "position", source, where), source, where + ".position");
+    p.skeleton_position =
+        parts[i].contains("skeleton_position")
+            ? detail::vec3(parts[i]["skeleton_position"], source, where + ".skeleton_position")
+            : p.position;
+    if (parts[i].contains("vertex") && parts[i]["vertex"].is_number_integer())
+      p.vertex = parts[i]["vertex"];
+    if (parts[i].contains("confidence") && !parts[i]["confidence"].is_null())
+      p.confidence = detail::number(parts[i]["confidence"], source, where + ".confidence");
+    out.push_back(p);
+  }
+  return out;
+}
+
+}  // namespace
+
 json resultToJson(const FrameResult& r) {
   json j;
   j["frame"] = r.frame;
@@ -32,18 +74,15 @@ json resultToJson(const FrameResult& r) {
   json t = json::object();
   for (const auto& [k, v] : r.timings_ms) t[k] = v;
   j["timings_ms"] = t;
-  json parts = json::array();
-  for (const LabelledPart& p : r.parts) {
-    json jp = {{"name", p.name},
-               {"position", detail::toJson(p.position)},
-               {"skeleton_position", detail::toJson(p.skeleton_position)}};
-    if (p.vertex >= 0) jp["vertex"] = p.vertex;
-    if (p.confidence) jp["confidence"] = *p.confidence;
-    parts.push_back(jp);
-  }
-  j["parts"] = parts;
+  j["parts"] = partsToJson(r.parts);
   j["cycles_broken"] = r.cycles_broken;
   j["dropped"] = {{"components", r.dropped_components}, {"voxels", r.dropped_voxels}};
+  if (!r.labellings.empty()) {
+    json ls = json::array();
+    for (const Labelling& l : r.labellings)
+      ls.push_back({{"distance", l.distance}, {"parts", partsToJson(l.parts)}});
+    j["labellings"] = ls;
+  }
   if (!r.hypotheses.empty()) {
     json hs = json::array();
     for (const HypothesisInfo& h : r.hypotheses)
@@ -76,7 +115,8 @@ FrameResult resultFromJson(const json& j, const std::string& source) {
     const json& missing = j["missing"];
     if (!missing.is_array()) throw jsonError(source, "missing", "expected an array of part names");
     for (const json& m : missing) {
-      if (!m.is_string()) throw jsonError(source, "missing", "expected part names, got " + m.dump());
+      if (!m.is_string())
+        throw jsonError(source, "missing", "expected part names, got " + m.dump());
       r.missing.push_back(m.get<std::string>());
     }
   }
@@ -84,8 +124,8 @@ FrameResult resultFromJson(const json& j, const std::string& source) {
     r.confidence = detail::number(j["confidence"], source, "confidence");
   if (j.contains("reason") && !j["reason"].is_null()) {
     const json& reason = j["reason"];
-    const auto rr = reason.is_string() ? abortReasonFromString(reason.get<std::string>())
-                                       : std::nullopt;
+    const auto rr =
+        reason.is_string() ? abortReasonFromString(reason.get<std::string>()) : std::nullopt;
     if (!rr) throw jsonError(source, "reason", "unknown reason " + reason.dump());
     r.reason = *rr;
   }
@@ -98,46 +138,44 @@ FrameResult resultFromJson(const json& j, const std::string& source) {
     const json& g = j["grid"];
     GridInfo gi;
     const json& dims = need(g, "dims", source, "grid");
-    if (!dims.is_array() || dims.size() != 3) throw jsonError(source, "grid.dims", "expected [nx, ny, nz]");
+    if (!dims.is_array() || dims.size() != 3)
+      throw jsonError(source, "grid.dims", "expected [nx, ny, nz]");
     for (int i = 0; i < 3; ++i) {
       const double d = detail::number(dims[static_cast<std::size_t>(i)], source, "grid.dims");
       // Range first: a double beyond int's converts to nothing defined.
       if (!(d >= 0 && d <= 1e6) || d != std::floor(d))
-        throw jsonError(source, "grid.dims", "expected three integers 0..1000000, got " + dims.dump());
+        throw jsonError(source, "grid.dims",
+                        "expected three integers 0..1000000, got " + dims.dump());
       gi.dims[i] = static_cast<int>(d);
     }
-    gi.voxel_size = detail::number(need(g, "voxel_size", source, "grid"), source, "grid.voxel_size");
+    gi.voxel_size =
+        detail::number(need(g, "voxel_size", source, "grid"), source, "grid.voxel_size");
     gi.origin = detail::vec3(need(g, "origin", source, "grid"), source, "grid.origin");
     r.grid = gi;
   }
   if (j.contains("timings_ms") && j["timings_ms"].is_object())
     for (const auto& [k, v] : j["timings_ms"].items())
       if (v.is_number()) r.timings_ms[k] = v.get<double>();
-  const json& parts = need(j, "parts", source, "");
-  if (!parts.is_array()) throw jsonError(source, "parts", "expected an array");
-  for (std::size_t i = 0; i < parts.size(); ++i) {
-    const std::string where = "parts[" + std::to_string(i) + "]";
-    LabelledPart p;
-    const json& name = need(parts[i], "name", source, where);
-    if (!name.is_string()) throw jsonError(source, where + ".name", "expected a string");
-    p.name = name;
-    p.position = detail::vec3(need(parts[i], "position", source, where), source, where + ".position");
-    p.skeleton_position = parts[i].contains("skeleton_position")
-                              ? detail::vec3(parts[i]["skeleton_position"], source,
-                                             where + ".skeleton_position")
-                              : p.position;
-    if (parts[i].contains("vertex") && parts[i]["vertex"].is_number_integer())
-      p.vertex = parts[i]["vertex"];
-    if (parts[i].contains("confidence") && !parts[i]["confidence"].is_null())
-      p.confidence = detail::number(parts[i]["confidence"], source, where + ".confidence");
-    r.parts.push_back(p);
+  r.parts = partsFromJson(need(j, "parts", source, ""), source, "parts");
+  if (j.contains("labellings") && !j["labellings"].is_null()) {
+    const json& ls = j["labellings"];
+    if (!ls.is_array()) throw jsonError(source, "labellings", "expected an array");
+    for (std::size_t i = 0; i < ls.size(); ++i) {
+      const std::string where = "labellings[" + std::to_string(i) + "]";
+      Labelling l;
+      l.distance =
+          detail::number(need(ls[i], "distance", source, where), source, where + ".distance");
+      l.parts = partsFromJson(need(ls[i], "parts", source, where), source, where + ".parts");
+      r.labellings.push_back(std::move(l));
+    }
   }
   if (j.contains("cycles_broken") && j["cycles_broken"].is_number_integer())
     r.cycles_broken = j["cycles_broken"];
   if (j.contains("dropped") && j["dropped"].is_object()) {
     const json& d = j["dropped"];
-    for (const auto& [key, field] : {std::pair<const char*, std::size_t*>{"components", &r.dropped_components},
-                                     {"voxels", &r.dropped_voxels}})
+    for (const auto& [key, field] :
+         {std::pair<const char*, std::size_t*>{"components", &r.dropped_components},
+          {"voxels", &r.dropped_voxels}})
       if (d.contains(key)) {
         const double v = detail::number(d[key], source, std::string("dropped.") + key);
         if (!(v >= 0 && v <= 1e15) || v != std::floor(v))
@@ -154,7 +192,8 @@ FrameResult resultFromJson(const json& j, const std::string& source) {
         HypothesisInfo info;
         if (e.contains("name") && e["name"].is_string()) info.name = e["name"];
         if (e.contains("status") && e["status"].is_string()) info.status = e["status"];
-        if (e.contains("distance") && e["distance"].is_number()) info.distance = e["distance"].get<double>();
+        if (e.contains("distance") && e["distance"].is_number())
+          info.distance = e["distance"].get<double>();
         r.hypotheses.push_back(info);
       }
   }

@@ -53,14 +53,16 @@ using EdgeLengths = std::map<std::pair<int, int>, double>;
 EdgeLengths edgeLengths(const ModelTree& m) {
   EdgeLengths out;
   for (const ModelEdge& e : m.edges)
-    out[{e.a, e.b}] = out[{e.b, e.a}] = e.infinite ? std::numeric_limits<double>::infinity() : e.length;
+    out[{e.a, e.b}] = out[{e.b, e.a}] =
+        e.infinite ? std::numeric_limits<double>::infinity() : e.length;
   return out;
 }
 
 EdgeLengths edgeLengths(const SkeletonTree& t) {
   EdgeLengths out;
   for (const TreeEdge& e : t.edges)
-    out[{e.a, e.b}] = out[{e.b, e.a}] = e.infinite ? std::numeric_limits<double>::infinity() : e.weight;
+    out[{e.a, e.b}] = out[{e.b, e.a}] =
+        e.infinite ? std::numeric_limits<double>::infinity() : e.weight;
   return out;
 }
 
@@ -151,15 +153,17 @@ HomeomorphicAlignment::PairFilter TreeMatchingRegistration::constraintFilter() c
         const double share = len != mlen.end() && model_total > 0 && std::isfinite(len->second)
                                  ? len->second / model_total
                                  : 0.0;
-        (*at)[static_cast<std::size_t>(a * n + c)].push_back(
-            {oq < op ? 1.0 : -1.0, cc.resolve(params_.up).normalized(), cc.margin * share * data_total});
+        (*at)[static_cast<std::size_t>(a * n + c)].push_back({oq < op ? 1.0 : -1.0,
+                                                              cc.resolve(params_.up).normalized(),
+                                                              cc.margin * share * data_total});
       }
     }
   std::vector<Eigen::Vector3d> pos;
   for (const TreeVertex& v : tree_.vertices) pos.push_back(v.position);
   return [at, pos, n](int a, int c, int b, int d) {
     for (const Need& need : (*at)[static_cast<std::size_t>(a * n + c)])
-      if (need.sign * (pos[static_cast<std::size_t>(d)] - pos[static_cast<std::size_t>(b)]).dot(need.dir) <=
+      if (need.sign *
+              (pos[static_cast<std::size_t>(d)] - pos[static_cast<std::size_t>(b)]).dot(need.dir) <=
           need.min)
         return false;
     return true;
@@ -192,15 +196,20 @@ void TreeMatchingRegistration::prepareChainGeometry(const std::vector<int>& data
     mean_len += starts[d].length;
     geo_.tip[d] = tipOf(d);
   }
-  const double delta = params_.base_fraction * mean_len / static_cast<double>(std::max<std::size_t>(1, data.size()));
+  const double delta =
+      params_.base_fraction * mean_len / static_cast<double>(std::max<std::size_t>(1, data.size()));
   for (int d : data) geo_.base[d] = starts[d].junction + delta * starts[d].direction;
   // The wrist: the data vertex of the model's infinite limb end.
   const auto deg = model_.degrees();
   int ref = -1;
   for (const ModelEdge& e : model_.edges)
     if (e.infinite) ref = deg[static_cast<std::size_t>(e.a)] == 1 ? e.a : e.b;
-  if (ref < 0 || alignment_.model_to_data[static_cast<std::size_t>(ref)] < 0 || data.empty()) return;
-  geo_.wrist = tree_.vertices[static_cast<std::size_t>(alignment_.model_to_data[static_cast<std::size_t>(ref)])].position;
+  if (ref < 0 || alignment_.model_to_data[static_cast<std::size_t>(ref)] < 0 || data.empty())
+    return;
+  geo_.wrist = tree_
+                   .vertices[static_cast<std::size_t>(
+                       alignment_.model_to_data[static_cast<std::size_t>(ref)])]
+                   .position;
   Eigen::Vector3d mean = Eigen::Vector3d::Zero();
   for (int d : data) mean += geo_.base[d];
   mean /= static_cast<double>(data.size());
@@ -248,7 +257,8 @@ bool TreeMatchingRegistration::chainsHold(const std::vector<int>& m2d) const {
 }
 
 int TreeMatchingRegistration::palmSide(const std::vector<int>& m2d) const {
-  const Chirality chir = params_.chirality != Chirality::None ? params_.chirality : model_.chirality;
+  const Chirality chir =
+      params_.chirality != Chirality::None ? params_.chirality : model_.chirality;
   if (chir == Chirality::None || !geo_.has_axis || !geo_.has_normal) return 0;
   std::vector<Eigen::Vector3d> B;
   for (int m : model_.between_constraints.front()) {
@@ -309,18 +319,21 @@ void TreeMatchingRegistration::settleBetween(FrameResult& result) {
   between_.orders_kept = static_cast<int>(kept.size());
   // A conclusive palm side beats an unknown one.
   if (std::any_of(kept.begin(), kept.end(), [](const Candidate& c) { return c.side > 0; }))
-    kept.erase(std::remove_if(kept.begin(), kept.end(), [](const Candidate& c) { return c.side <= 0; }),
-               kept.end());
+    kept.erase(
+        std::remove_if(kept.begin(), kept.end(), [](const Candidate& c) { return c.side <= 0; }),
+        kept.end());
   for (const Candidate& c : kept)
     if (c.identity) return;  // the optimum itself satisfies everything
   Alignment best;
   const std::size_t max_runs = 24;
   for (std::size_t k = 0; k < kept.size() && k < max_runs; ++k) {
     std::vector<int> pins(model_.parts.size(), -1);
-    for (int m : members) pins[static_cast<std::size_t>(m)] = kept[k].m2d[static_cast<std::size_t>(m)];
+    for (int m : members)
+      pins[static_cast<std::size_t>(m)] = kept[k].m2d[static_cast<std::size_t>(m)];
     Alignment a;
     std::string why;
-    if (run(pins, params_.coordinate_constraints, a, why) != HomeomorphicAlignment::Status::Ok) continue;
+    if (run(pins, params_.coordinate_constraints, a, why) != HomeomorphicAlignment::Status::Ok)
+      continue;
     if (a.distance < best.distance) best = std::move(a);
   }
   const double limit = std::min(alignment_.distance + params_.between_tolerance, params_.threshold);
@@ -332,7 +345,8 @@ void TreeMatchingRegistration::settleBetween(FrameResult& result) {
   between_.satisfied = false;
   const std::string why =
       "no order of the between-constrained parts satisfies the chain" +
-      std::string(between_.palm_side_rejected ? " on the palm side of the declared chirality" : "") +
+      std::string(between_.palm_side_rejected ? " on the palm side of the declared chirality"
+                                              : "") +
       " within " + fmt(params_.between_tolerance) + " of the optimal distance " +
       fmt(alignment_.distance) + " (" + std::to_string(between_.orders_tried) + " orders tried, " +
       std::to_string(kept.size()) + " kept)";
@@ -359,8 +373,10 @@ void TreeMatchingRegistration::settleSymmetric() {
     std::vector<int> pins(model_.parts.size(), -1);
     if (between_.applied)
       for (const auto& chain : model_.between_constraints)
-        for (int m : chain) pins[static_cast<std::size_t>(m)] = alignment_.model_to_data[static_cast<std::size_t>(m)];
-    for (std::size_t i = 0; i < group.size(); ++i) pins[static_cast<std::size_t>(group[i])] = sorted[i];
+        for (int m : chain)
+          pins[static_cast<std::size_t>(m)] = alignment_.model_to_data[static_cast<std::size_t>(m)];
+    for (std::size_t i = 0; i < group.size(); ++i)
+      pins[static_cast<std::size_t>(group[i])] = sorted[i];
     Alignment a;
     std::string why;
     if (run(pins, params_.coordinate_constraints, a, why) == HomeomorphicAlignment::Status::Ok &&
@@ -370,7 +386,11 @@ void TreeMatchingRegistration::settleSymmetric() {
 }
 
 void TreeMatchingRegistration::fillParts(FrameResult& result) const {
-  result.parts.clear();
+  result.parts = partsOf(alignment_);
+}
+
+std::vector<LabelledPart> TreeMatchingRegistration::partsOf(const Alignment& alignment) const {
+  std::vector<LabelledPart> parts;
   const auto deg = model_.degrees();
   const EdgeLengths model_len = edgeLengths(model_);
   const EdgeLengths data_len = edgeLengths(tree_);
@@ -378,16 +398,16 @@ void TreeMatchingRegistration::fillParts(FrameResult& result) const {
   for (std::size_t m = 0; m < model_.parts.size(); ++m) {
     LabelledPart part;
     part.name = model_.parts[m];
-    const int d = alignment_.model_to_data[m];
+    const int d = alignment.model_to_data[m];
     if (d >= 0) {
       part.vertex = d;
       part.skeleton_position = vpos(d);
       part.position = deg[m] == 1 ? tipOf(d) : vpos(d);
-      result.parts.push_back(part);
+      parts.push_back(part);
       continue;
     }
     // Inside a merged model path: the same fraction of length along the data path.
-    for (const MergedEdge& me : alignment_.merged) {
+    for (const MergedEdge& me : alignment.merged) {
       auto it = std::find(me.model_path.begin() + 1, me.model_path.end() - 1, static_cast<int>(m));
       if (me.model_path.size() < 3 || it == me.model_path.end() - 1) continue;
       double before = 0, total = 0;
@@ -408,7 +428,7 @@ void TreeMatchingRegistration::fillParts(FrameResult& result) const {
           part.skeleton_position = vpos(a) + t * (vpos(b) - vpos(a));
           part.position = part.skeleton_position;
           part.vertex = t < 0.5 ? a : b;
-          result.parts.push_back(part);
+          parts.push_back(part);
           break;
         }
         acc += l;
@@ -416,6 +436,7 @@ void TreeMatchingRegistration::fillParts(FrameResult& result) const {
       break;
     }
   }
+  return parts;
 }
 
 bool TreeMatchingRegistration::align(FrameResult& result) {
@@ -445,7 +466,8 @@ bool TreeMatchingRegistration::align(FrameResult& result) {
     return false;
   }
   if (tree_.has_cycle || (!tree_.isTree() && tree_.edges.size() >= tree_.vertices.size())) {
-    result.abort(AbortReason::SkeletonHasCycle, "the skeleton has a cycle: its graph is not a tree");
+    result.abort(AbortReason::SkeletonHasCycle,
+                 "the skeleton has a cycle: its graph is not a tree");
     return false;
   }
   if (!tree_.isTree()) {
@@ -476,7 +498,8 @@ bool TreeMatchingRegistration::align(FrameResult& result) {
     Alignment free;
     std::string w2;
     if (params_.coordinate_constraints && !model_.coordinate_constraints.empty() &&
-        run({}, false, free, w2) == HomeomorphicAlignment::Status::Ok && std::isfinite(free.distance)) {
+        run({}, false, free, w2) == HomeomorphicAlignment::Status::Ok &&
+        std::isfinite(free.distance)) {
       result.abort(AbortReason::ConstraintsUnsatisfiable,
                    "no alignment satisfies the coordinate constraints of model \"" + model_.name +
                        "\" with up = (" + fmt(params_.up.x()) + ", " + fmt(params_.up.y()) + ", " +
@@ -513,7 +536,8 @@ bool TreeMatchingRegistration::align(FrameResult& result) {
   std::string msg;
   if (result.missing.empty()) {
     result.matched = true;
-    msg = "matched: distance " + fmt(alignment_.distance) + " <= threshold " + fmt(params_.threshold);
+    msg =
+        "matched: distance " + fmt(alignment_.distance) + " <= threshold " + fmt(params_.threshold);
   } else {
     result.partial = true;
     int endings = 0, extremities = 0;
@@ -527,15 +551,17 @@ bool TreeMatchingRegistration::align(FrameResult& result) {
       msg += "the branch labelled so is shorter than " + fmt(params_.min_limb_ratio) +
              " of the model's limb (a stub: the limb may lie along the body)";
     else if (!resting.empty())
-      msg += "the branch labelled so ends where a loop of the skeleton was cut, and the hull "
-             "goes on past it (the limb rests on the body: where it ends is unknown)";
+      msg +=
+          "the branch labelled so ends where a loop of the skeleton was cut, and the hull "
+          "goes on past it (the limb rests on the body: where it ends is unknown)";
     else if (endings < extremities)
       msg += "the data tree has " + std::to_string(endings) + " endings for the model's " +
              std::to_string(extremities) +
              " extremities (a limb lying along the body or against another one merges into it)";
     else
-      msg += "no alignment puts every extremity on an ending of the data tree within the "
-             "constraints";
+      msg +=
+          "no alignment puts every extremity on an ending of the data tree within the "
+          "constraints";
     msg += "; distance " + fmt(alignment_.distance);
   }
   result.reason = AbortReason::None;
@@ -623,9 +649,10 @@ std::vector<std::string> TreeMatchingRegistration::dropStubs(FrameResult& result
       if (p.name == name) dl += (p.position - p.skeleton_position).norm();
     if ((dl / dt) / (ml / mt) >= params_.min_limb_ratio) continue;
     stubs.push_back(name);
-    result.parts.erase(std::remove_if(result.parts.begin(), result.parts.end(),
-                                      [&](const LabelledPart& p) { return p.name == stubs.back(); }),
-                       result.parts.end());
+    result.parts.erase(
+        std::remove_if(result.parts.begin(), result.parts.end(),
+                       [&](const LabelledPart& p) { return p.name == stubs.back(); }),
+        result.parts.end());
   }
   return stubs;
 }
@@ -650,6 +677,26 @@ std::vector<std::string> TreeMatchingRegistration::dropRestingEnds(FrameResult& 
   return resting;
 }
 
+void TreeMatchingRegistration::keepSymmetricNames(Alignment& alt) const {
+  for (const auto& g : model_.symmetric) {
+    std::vector<int> free;  // the alternative's data vertices of the group
+    for (int p : g) free.push_back(alt.model_to_data[static_cast<std::size_t>(p)]);
+    std::vector<int> named(g.size(), -2);
+    for (std::size_t i = 0; i < g.size(); ++i) {
+      const int own = alignment_.model_to_data[static_cast<std::size_t>(g[i])];
+      const auto it = std::find(free.begin(), free.end(), own);
+      if (own >= 0 && it != free.end()) {
+        named[i] = own;
+        free.erase(it);
+      }
+    }
+    for (std::size_t i = 0, f = 0; i < g.size(); ++i)
+      if (named[i] == -2) named[i] = free[f++];
+    for (std::size_t i = 0; i < g.size(); ++i)
+      alt.model_to_data[static_cast<std::size_t>(g[i])] = named[i];
+  }
+}
+
 void TreeMatchingRegistration::computeConfidence(FrameResult& result) const {
   // The parts a part may trade places with without being "elsewhere": its
   // symmetric group, or its between chain (whose order the chain decides).
@@ -670,11 +717,25 @@ void TreeMatchingRegistration::computeConfidence(FrameResult& result) const {
   double extent = 0.0;
   for (std::size_t v = 0; v < nv; ++v) where[v] = tipOf(static_cast<int>(v));
   for (std::size_t a = 0; a < nv; ++a)
-    for (std::size_t b = a + 1; b < nv; ++b) extent = std::max(extent, (where[a] - where[b]).norm());
+    for (std::size_t b = a + 1; b < nv; ++b)
+      extent = std::max(extent, (where[a] - where[b]).norm());
   const double near = 0.1 * extent;
   const auto deg = model_.degrees();
   const double d = alignment_.distance;
   std::optional<double> frame;
+  // The labellings weighed, told apart up to swaps within symmetric groups.
+  auto key = [&](const Alignment& al) {
+    std::vector<int> k = al.model_to_data;
+    for (const auto& g : model_.symmetric) {
+      std::vector<int> vs;
+      for (int p : g) vs.push_back(k[static_cast<std::size_t>(p)]);
+      std::sort(vs.begin(), vs.end());
+      for (std::size_t i = 0; i < g.size(); ++i) k[static_cast<std::size_t>(g[i])] = vs[i];
+    }
+    return k;
+  };
+  std::vector<std::pair<std::vector<int>, Labelling>> weighed{
+      {key(alignment_), Labelling{d, partsOf(alignment_)}}};
   for (LabelledPart& part : result.parts) {
     const int m = model_.partIndex(part.name);
     if (m < 0 || alignment_.model_to_data[static_cast<std::size_t>(m)] < 0) continue;
@@ -689,13 +750,27 @@ void TreeMatchingRegistration::computeConfidence(FrameResult& result) const {
     Alignment alt;
     std::string why;
     double c = 1.0;
-    if (run({}, params_.coordinate_constraints, alt, why, forbidden) == HomeomorphicAlignment::Status::Ok &&
-        std::isfinite(alt.distance))
+    if (run({}, params_.coordinate_constraints, alt, why, forbidden) ==
+            HomeomorphicAlignment::Status::Ok &&
+        std::isfinite(alt.distance)) {
       c = alt.distance > 0 ? std::clamp(1.0 - d / alt.distance, 0.0, 1.0) : 0.0;
+      std::vector<int> k = key(alt);
+      if (std::none_of(weighed.begin(), weighed.end(),
+                       [&](const auto& w) { return w.first == k; })) {
+        keepSymmetricNames(alt);
+        weighed.push_back({std::move(k), Labelling{alt.distance, partsOf(alt)}});
+      }
+    }
     part.confidence = c;
     if (deg[static_cast<std::size_t>(m)] == 1) frame = frame ? std::min(*frame, c) : c;
   }
   result.confidence = frame;
+  std::stable_sort(weighed.begin() + 1, weighed.end(), [](const auto& a, const auto& b) {
+    return a.second.distance < b.second.distance;
+  });
+  if (weighed.size() > kMaxLabellings) weighed.resize(kMaxLabellings);
+  result.labellings.clear();
+  for (auto& w : weighed) result.labellings.push_back(std::move(w.second));
 }
 
 }  // namespace topopose::matching

@@ -94,6 +94,8 @@ std::string renamed(const std::string& name, const std::vector<Pair>& pairs, uns
 void apply(FrameResult& r, const std::vector<Pair>& pairs, unsigned pattern) {
   for (LabelledPart& p : r.parts) p.name = renamed(p.name, pairs, pattern);
   for (std::string& m : r.missing) m = renamed(m, pairs, pattern);
+  for (Labelling& l : r.labellings)
+    for (LabelledPart& p : l.parts) p.name = renamed(p.name, pairs, pattern);
 }
 
 // The subject's left in frame r as its facing parts show it: up x the sum

@@ -45,6 +45,12 @@ struct LabelledPart {
   std::optional<double> confidence;
 };
 
+/** \brief One labelling of a frame's data tree and its alignment cost. */
+struct Labelling {
+  double distance = 0.0;            ///< normalised alignment distance
+  std::vector<LabelledPart> parts;  ///< as FrameResult::parts (no confidences)
+};
+
 /** \brief One alternative the pipeline aligned for a frame (a hull closing
  * and a way of cutting the skeleton's loops) and how it fared. */
 struct HypothesisInfo {
@@ -86,6 +92,13 @@ struct FrameResult {
   int cycles_broken = 0;
   /** \brief 0..1, the smallest part confidence (unset when not computed). */
   std::optional<double> confidence;
+  /** \brief The distinct labellings the matching weighed, best first (at
+   * most 8): the alignment's own (before stubs, resting ends or ambiguous
+   * parts are dropped), then for each labelled extremity the best alignment
+   * that puts it elsewhere, against which its confidence is measured. Each
+   * stands for its left/right variants too: swapping the parts of a
+   * symmetric group costs nothing. Empty when confidences were not computed. */
+  std::vector<Labelling> labellings;
   std::vector<HypothesisInfo> hypotheses;  ///< what the pipeline tried (empty: one tree)
   int hypothesis = -1;                     ///< index of the one reported
   ResultSettings settings;                 ///< what made it (empty: not recorded)

@@ -38,7 +38,9 @@
  *     there is no alternative). The frame's is the smallest over the
  *     extremities; below `min_confidence` the frame aborts (`ambiguous`),
  *     and an extremity below `min_part_confidence` is reported missing
- *     instead (the frame partial);
+ *     instead (the frame partial); the distinct labellings weighed (the
+ *     frame's own and these alternatives, best first, up to
+ *     kMaxLabellings) go to FrameResult::labellings;
  *  6. parts: every model part matched (or merged by a contraction) to a
  *     data vertex is reported at the limb tip for an extremity with a tip,
  *     else at the vertex; a part inside a merged path (degree 2 in the
@@ -72,6 +74,10 @@
 #include <vector>
 
 namespace topopose::matching {
+
+/** \brief FrameResult::labellings holds at most this many (the frame's
+ * own and the best alternatives its confidences were measured against). */
+constexpr std::size_t kMaxLabellings = 8;
 
 /** \brief Parameters of the matching stage. */
 struct MatchingParameters {
@@ -168,6 +174,10 @@ class TreeMatchingRegistration {
                                     Alignment& out, std::string& why,
                                     const std::vector<std::vector<int>>& forbidden = {}) const;
   void computeConfidence(FrameResult& result) const;
+  /** \brief Names the parts of each symmetric group of `alt` as in the
+   * current alignment wherever they hold the same data vertex (a swap within
+   * a group is not a different labelling). */
+  void keepSymmetricNames(Alignment& alt) const;
   /** \brief Moves the extremities below min_part_confidence to `missing`. */
   void dropAmbiguousParts(FrameResult& result) const;
   /** \brief The coordinate constraints as a filter on (model path, data path) pairs. */
@@ -184,6 +194,8 @@ class TreeMatchingRegistration {
   void settleBetween(FrameResult& result);
   void settleSymmetric();
   void fillParts(FrameResult& result) const;
+  /** \brief The labelled parts of an alignment of the current trees. */
+  std::vector<LabelledPart> partsOf(const Alignment& alignment) const;
   Eigen::Vector3d tipOf(int data_vertex) const;
 
   ModelTree model_;
