@@ -17,6 +17,9 @@ std::function<int()> setup(CLI::App& sub) {
     int max_gap = sequence::TrackOptions{}.max_gap;
     double facing_weight = sequence::TrackOptions{}.facing_weight;
     double velocity = sequence::TrackOptions{}.velocity;
+    double alignment_weight = sequence::TrackOptions{}.alignment_weight;
+    double lift_margin = sequence::TrackOptions{}.lift_margin;
+    double jump = sequence::TrackOptions{}.jump;
   };
   auto o = std::make_shared<Options>();
   sub.description(
@@ -27,6 +30,14 @@ std::function<int()> setup(CLI::App& sub) {
       "docs/ALGORITHMS.md section 7: the motion cost is each part's distance from its\n"
       "last place plus --velocity times its last velocity), rewrites the frames it\n"
       "changed and writes OUT/track.json (what changed, per frame).\n"
+      "It also chooses among each frame's labellings (the matching's own and, per part,\n"
+      "the best that puts it elsewhere: `labellings` in the result): another costs\n"
+      "--alignment-weight times its extra alignment distance, so it is reported only\n"
+      "when the motion clearly prefers it. An ambiguous frame (run --min-confidence)\n"
+      "between two labelled ones is lifted when one labelling lies nearer the path\n"
+      "between them by --lift-margin body sizes than any other; a frame whose hand or\n"
+      "foot lies more than --jump body sizes off that path is flagged (`jumps`).\n"
+      "Every frame's result records what the pass did (`track`).\n"
       "The sides are named by the model's `facing` parts, a person's feet: the toes\n"
       "point where the subject faces, so in every frame they tell its left (up x\n"
       "forward), and a labelling pays --facing-weight times how far a pair's left part\n"
@@ -59,19 +70,37 @@ std::function<int()> setup(CLI::App& sub) {
                  "frame (the motion cost is the distance from there); 0: from its last place")
       ->check(CLI::Range(0.0, 1.0))
       ->capture_default_str();
+  sub.add_option("--alignment-weight", o->alignment_weight,
+                 "cost of reporting a labelling other than the frame's own, per unit of "
+                 "normalised alignment distance above it (motion is in body sizes); 0: only "
+                 "swaps, every frame keeps its labelling")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  sub.add_option("--lift-margin", o->lift_margin,
+                 "an ambiguous frame is labelled when one labelling lies nearer the path "
+                 "between its neighbours than any other by this (body sizes); 0: never")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  sub.add_option("--jump", o->jump,
+                 "an extremity farther than this (body sizes) from the path between the "
+                 "frames either side is flagged as a jump")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
   return [o]() {
     TrackRequest request;
     request.model = o->model;
     request.options.max_gap = o->max_gap;
     request.options.facing_weight = o->facing_weight;
     request.options.velocity = o->velocity;
+    request.options.alignment_weight = o->alignment_weight;
+    request.options.lift_margin = o->lift_margin;
+    request.options.jump = o->jump;
     if (!o->front.empty()) {
       request.front_given = true;
       if (o->front != "none") request.options.front = parseVec3(o->front, "--front");
     }
     const TrackSummary s = trackRun(o->out, request);
-    std::cout << s.frames << " frame(s), " << s.changed << " relabelled (left/right kept), "
-              << s.segments << " segment(s); " << o->out << "/track.json\n";
+    std::cout << s.frames << " frame(s): " << trackLine(s) << "; " << o->out << "/track.json\n";
     return 0;
   };
 }

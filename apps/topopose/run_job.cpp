@@ -79,8 +79,8 @@ BatchReport runJob(const PipelineInput& input, const PipelineOptions& options,
       request.options.max_gap = options.track_max_gap;
       const TrackSummary t = trackRun(batch.out_dir, request);
       if (!batch.quiet)
-        std::cerr << "topopose run: left/right kept through the take: " << t.changed
-                  << " frame(s) relabelled (" << batch.out_dir << "/track.json)\n";
+        std::cerr << "topopose run: sequence pass: " << trackLine(t) << " ("
+                  << batch.out_dir << "/track.json)\n";
       // Their pictures showed the labels before the pass: drawn again, with
       // the stages when they were saved (the tree and labels otherwise).
       for (int frame : t.changed_frames) {

@@ -1,6 +1,8 @@
 // Time of the sequence pass (sequence::trackIdentities) per frame: a take of
 // N frames of the human (two symmetric pairs, feet as facing parts) whose
-// frames label the sides at random, with gaps. Target: well under 1 ms per
+// frames label the sides at random, with gaps, and L labellings each (the
+// frame's own, and L - 1 that put one part 0.3 m elsewhere; at most 8 in a
+// result): 4 x L states per frame. Target: well under 1 ms per
 // frame (issue "Sequences"), so that a run keeps >= 30 frames/s.
 #include "topopose/sequence/identity_tracking.h"
 
@@ -23,7 +25,7 @@ topopose::ModelTree human() {
   return m;
 }
 
-std::vector<FrameResult> take(int n) {
+std::vector<FrameResult> take(int n, int labellings) {
   std::mt19937 rng(1);
   std::bernoulli_distribution coin(0.5), gap(0.05);
   std::vector<FrameResult> out;
@@ -52,6 +54,11 @@ std::vector<FrameResult> take(int n) {
     add(sh ? "hand_l" : "hand_r", {x - s, -0.2, 0.9}, none);
     add(sf ? "foot_r" : "foot_l", {x - s, 0.1, 0.05}, toe);
     add(sf ? "foot_l" : "foot_r", {x + s, -0.1, 0.05}, toe);
+    r.labellings.push_back({0.3, r.parts});
+    for (int k = 1; k < labellings; ++k) {
+      r.labellings.push_back({0.3 + 0.01 * k, r.parts});
+      r.labellings.back().parts[static_cast<std::size_t>(k) % r.parts.size()].position.z() += 0.3;
+    }
     out.push_back(r);
   }
   return out;
@@ -59,7 +66,7 @@ std::vector<FrameResult> take(int n) {
 
 void BM_TrackIdentities(benchmark::State& state) {
   const int n = static_cast<int>(state.range(0));
-  const std::vector<FrameResult> frames = take(n);
+  const std::vector<FrameResult> frames = take(n, static_cast<int>(state.range(1)));
   const topopose::ModelTree model = human();
   for (auto _ : state) {
     state.PauseTiming();
@@ -69,7 +76,11 @@ void BM_TrackIdentities(benchmark::State& state) {
   }
   state.SetItemsProcessed(state.iterations() * n);  // items: frames
 }
-BENCHMARK(BM_TrackIdentities)->Arg(100)->Arg(1000)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_TrackIdentities)
+    ->Args({100, 1})
+    ->Args({1000, 1})
+    ->Args({1000, 8})
+    ->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

@@ -10,6 +10,8 @@
 
 #include <filesystem>
 #include <fstream>
+#include <map>
+#include <set>
 #include <sstream>
 
 namespace fs = std::filesystem;
@@ -160,4 +162,75 @@ TEST(RealData, ATakeWithItsFrontNamesTheSubjectsLeft) {
   EXPECT_EQ(track["per_frame"][0]["why"], "facing");
   EXPECT_EQ(track["front"], nullptr);
   EXPECT_EQ(track["facing_weight"], 0.25);
+}
+
+// Real motion with --min-confidence (the whole CMU take: the rig's volume
+// depends on the frames): the frames the matching calls
+// ambiguous keep their labellings, and the sequence pass at the end of the
+// run lifts those that lie between clear frames, each labelled within the
+// scoring tolerance of the truth (FORMATS.md section 4, parts of a
+// symmetric pair as a set, the extremities deciding); summary.json counts
+// them with their new status.
+TEST(RealData, TheSequenceLiftsAmbiguousFramesOfATakeRight) {
+  TOPOPOSE_REQUIRE_SHARED_DATA("bvh/cmu_131_02.bvh");
+  const std::string dir = topopose::test::scratchDir("lift");
+  ASSERT_EQ(runTopopose("synth --model human --bvh " + sharedData("bvh/cmu_131_02.bvh") +
+                            " --frame-step 12 --cameras 8 --overhead --out " + dir +
+                            "/cap",
+                        dir),
+            0)
+      << stderrOf(dir);
+  ASSERT_EQ(runTopopose("run --rig " + dir + "/cap/rig.yaml --model human --min-confidence 0.05 "
+                        "--quiet --out " + dir + "/out",
+                        dir),
+            0)
+      << stderrOf(dir);
+  const auto track = topopose::io::readJsonFile(dir + "/out/track.json");
+  ASSERT_GE(track["lifted"].get<int>(), 1) << track.dump(1);
+  const int frames = track["frames"].get<int>();
+  ASSERT_GE(frames, 100);
+  int lifted = 0, ambiguous = 0;
+  std::map<std::string, int> by_status;
+  for (int f = 0; f < frames; ++f) {
+    const auto r = topopose::io::readResult(dir + "/out/frames/" + std::to_string(f) + ".json");
+    ++by_status[r.status()];
+    ASSERT_TRUE(r.track) << "frame " << f;
+    ambiguous += r.reason == topopose::AbortReason::Ambiguous;
+    if (!r.track->lifted) continue;
+    ++lifted;
+    EXPECT_TRUE(r.matched || r.partial) << "frame " << f;
+    EXPECT_EQ(r.track->why, "lifted");
+    const auto truth = topopose::io::readJsonFile(dir + "/cap/truth/" + std::to_string(f) + ".json")["parts"];
+    double extent = 0;
+    for (const auto& [a, pa] : truth.items())
+      for (const auto& [b, pb] : truth.items())
+        extent = std::max(extent, (Eigen::Vector3d(pa[0], pa[1], pa[2]) - Eigen::Vector3d(pb[0], pb[1], pb[2])).norm());
+    for (const auto& p : r.parts) {
+      // The extremities decide (FORMATS.md section 4).
+      static const std::set<std::string> extremities{"head", "hand_l", "hand_r", "foot_l", "foot_r"};
+      if (!truth.contains(p.name) || !extremities.count(p.name)) continue;
+      std::string other = p.name;
+      if (other.size() > 2 && other[other.size() - 2] == '_')
+        other.back() = other.back() == 'l' ? 'r' : other.back() == 'r' ? 'l' : other.back();
+      double err = 1e9;
+      for (const std::string& n : {p.name, other})
+        if (truth.contains(n))
+          err = std::min(err, (p.position - Eigen::Vector3d(truth[n][0], truth[n][1], truth[n][2])).norm());
+      EXPECT_LE(err, 0.1 * extent) << "frame " << f << " " << p.name;
+    }
+  }
+  EXPECT_EQ(lifted, track["lifted"].get<int>());
+  const auto summary = topopose::io::readJsonFile(dir + "/out/summary.json");
+  for (const char* s : {"matched", "partial", "aborted"})
+    EXPECT_EQ(summary["by_status"][s].get<int>(), by_status[s]) << s << ": " << summary.dump(1);
+  // Again without lifting: they are ambiguous again, and counted so.
+  ASSERT_EQ(runTopopose("track " + dir + "/out --lift-margin 0", dir), 0) << stderrOf(dir);
+  EXPECT_EQ(topopose::io::readJsonFile(dir + "/out/track.json")["lifted"], 0);
+  int now_ambiguous = 0;
+  for (int f = 0; f < frames; ++f)
+    now_ambiguous += topopose::io::readResult(dir + "/out/frames/" + std::to_string(f) + ".json").reason ==
+                     topopose::AbortReason::Ambiguous;
+  EXPECT_EQ(now_ambiguous, ambiguous + lifted);
+  EXPECT_EQ(topopose::io::readJsonFile(dir + "/out/summary.json")["by_status"]["aborted"].get<int>(),
+            by_status["aborted"] + lifted);
 }

@@ -248,3 +248,47 @@ TEST(ResultIo, RoundTripOfAPartialFrameWithConfidenceAndHypotheses) {
     EXPECT_NE(std::string(e.what()).find("status"), std::string::npos) << e.what();
   }
 }
+
+// What the sequence pass did goes with the frame; an ambiguous frame keeps
+// the extremities its labelling could not place.
+TEST(ResultIo, RoundTripOfTheSequencePassAndAnAmbiguousFrame) {
+  const std::string dir = topopose::test::scratchDir("result_track");
+  topopose::FrameResult r;
+  r.frame = 3;
+  r.labellings = {{0.4, {{"head", {0.0, 0.0, 1.7}, {0.0, 0.0, 1.6}, 2, std::nullopt}}}};
+  r.abort(topopose::AbortReason::Ambiguous, "ambiguous");
+  r.missing = {"hand_r"};
+  topopose::TrackInfo t;
+  t.labelling = 2;
+  t.changed = true;
+  t.swapped = {"hand_l/hand_r"};
+  t.jumps = {"foot_l"};
+  t.why = "motion";
+  r.track = t;
+  io::writeResult(r, dir + "/3.json");
+  const auto j = io::readJsonFile(dir + "/3.json");
+  EXPECT_EQ(j["status"], "aborted");
+  EXPECT_EQ(j["missing"].dump(), R"(["hand_r"])");
+  EXPECT_EQ(j["track"].dump(),
+            R"({"labelling":2,"changed":true,"lifted":false,"swapped":["hand_l/hand_r"],)"
+            R"("jumps":["foot_l"],"why":"motion"})");
+  const topopose::FrameResult back = io::readResult(dir + "/3.json");
+  EXPECT_EQ(back.reason, topopose::AbortReason::Ambiguous);
+  EXPECT_EQ(back.missing, r.missing);
+  ASSERT_TRUE(back.track.has_value());
+  EXPECT_EQ(*back.track, t);
+  // Without the pass, no track; a bad one is refused naming its key.
+  r.track.reset();
+  io::writeResult(r, dir + "/4.json");
+  EXPECT_FALSE(io::readJsonFile(dir + "/4.json").contains("track"));
+  EXPECT_FALSE(io::readResult(dir + "/4.json").track.has_value());
+  std::ofstream(dir + "/bad.json")
+      << R"({"frame": 1, "status": "matched", "parts": [], "track": {"labelling": -1,)"
+      << R"( "changed": false, "lifted": false, "swapped": [], "jumps": [], "why": ""}})";
+  try {
+    io::readResult(dir + "/bad.json");
+    FAIL() << "accepted a bad track";
+  } catch (const topopose::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("track.labelling"), std::string::npos) << e.what();
+  }
+}

@@ -21,6 +21,9 @@ ModelTree human() {
   m.name = "human";
   m.parts = {"head", "neck", "pelvis", "hand_l", "hand_r", "foot_l", "foot_r"};
   m.symmetric = {{3, 4}, {5, 6}};
+  // head-neck-pelvis, the hands on the neck, the feet on the pelvis.
+  for (const auto& [a, b] : std::vector<std::pair<int, int>>{{0, 1}, {1, 2}, {1, 3}, {1, 4}, {2, 5}, {2, 6}})
+    m.edges.push_back({a, b, 1.0});
   return m;
 }
 
@@ -93,8 +96,16 @@ TEST(IdentityTracking, RandomSidesComeOutConsistent) {
   EXPECT_GT(report.changed, 10);
   EXPECT_EQ(report.frames[0].why, "segment start");
   EXPECT_FALSE(report.frames[0].changed);
-  // Run again: nothing to change.
-  EXPECT_EQ(sequence::trackIdentities(take, human()).changed, 0);
+  // Run again: nothing moves, and each frame's `track` still says what the
+  // pass made of the matching's output.
+  const std::vector<FrameResult> once = take;
+  const auto again = sequence::trackIdentities(take, human());
+  EXPECT_EQ(again.changed, report.changed);
+  for (std::size_t i = 0; i < take.size(); ++i) {
+    EXPECT_EQ(*take[i].track, *once[i].track) << "frame " << take[i].frame;
+    for (std::size_t k = 0; k < take[i].parts.size(); ++k)
+      EXPECT_EQ(take[i].parts[k].name, once[i].parts[k].name);
+  }
 }
 
 // A partial frame that lost one hand: the other keeps its side; the missing
@@ -325,4 +336,142 @@ TEST(IdentityTracking, ALoneHandKeepsItsNameThroughPartialFrames) {
   const auto report = sequence::trackIdentities(take, human());
   EXPECT_EQ(report.changed, 0);
   for (const FrameResult& r : take) EXPECT_TRUE(straight(r, "hand_l")) << "frame " << r.frame;
+}
+
+namespace {
+
+// Frame f of the walk with `name` put `off` away from where it is.
+FrameResult displaced(int f, const std::string& name, const Eigen::Vector3d& off) {
+  FrameResult r = frame(f, false, false);
+  for (LabelledPart& p : r.parts)
+    if (p.name == name) p.position += off;
+  return r;
+}
+
+}  // namespace
+
+// A frame whose own labelling puts a hand 0.5 m off, while its second best
+// (a hair dearer) has it where the take says: the pass reports the second,
+// and says so; with alignment_weight 0, or when the second costs far more,
+// the frame keeps its own.
+TEST(IdentityTracking, TheMotionChoosesAmongAFramesLabellings) {
+  auto take = [](double second_distance) {
+    std::vector<FrameResult> t;
+    for (int f = 0; f < 12; ++f) {
+      t.push_back(f == 6 ? displaced(f, "hand_r", {0, 0, 0.5}) : frame(f, false, false));
+      t.back().labellings = {{0.30, t.back().parts}};
+      t.back().distance = 0.30;
+    }
+    t[6].labellings.push_back({second_distance, frame(6, false, false).parts});
+    return t;
+  };
+  std::vector<FrameResult> a = take(0.31);
+  const auto report = sequence::trackIdentities(a, human());
+  EXPECT_EQ(report.relabelled, 1);
+  EXPECT_EQ(report.changed, 1);
+  ASSERT_TRUE(a[6].track);
+  EXPECT_EQ(a[6].track->labelling, 1);
+  EXPECT_TRUE(a[6].track->changed);
+  EXPECT_TRUE(straight(a[6], "hand_r"));
+  EXPECT_DOUBLE_EQ(*a[6].distance, 0.31);
+  for (const FrameResult& r : a) {
+    ASSERT_TRUE(r.track);
+    if (r.frame != 6) {
+      EXPECT_EQ(r.track->labelling, 0);
+    }
+  }
+  // Run again: the same (the frame knows which labelling it reports).
+  const auto again = sequence::trackIdentities(a, human());
+  EXPECT_EQ(again.relabelled, 1);
+  EXPECT_EQ(again.changed, 1);
+  EXPECT_EQ(a[6].track->labelling, 1);
+  EXPECT_TRUE(straight(a[6], "hand_r"));
+
+  sequence::TrackOptions own;
+  own.alignment_weight = 0;
+  std::vector<FrameResult> b = take(0.31);
+  EXPECT_EQ(sequence::trackIdentities(b, human(), own).relabelled, 0);
+  EXPECT_FALSE(straight(b[6], "hand_r"));
+  // 0.5 m off its path, a third of the body, against 0.6 dearer (x 4).
+  std::vector<FrameResult> c = take(0.90);
+  EXPECT_EQ(sequence::trackIdentities(c, human()).relabelled, 0);
+  EXPECT_FALSE(straight(c[6], "hand_r"));
+}
+
+// An ambiguous frame (two labellings at one cost) between two clear ones
+// is labelled with the one on their path; its own stub stays missing.
+TEST(IdentityTracking, AnAmbiguousFrameBetweenClearOnesIsLifted) {
+  auto take = [](bool with_stub) {
+    std::vector<FrameResult> t;
+    for (int f = 0; f < 10; ++f) t.push_back(frame(f, false, false));
+    FrameResult& r = t[5];
+    const auto wrong = displaced(5, "foot_l", {0.6, 0, 0}).parts;
+    r.labellings = {{0.4, wrong}, {0.4, frame(5, false, false).parts}};
+    r.abort(topopose::AbortReason::Ambiguous, "ambiguous: another labelling costs nearly the same");
+    if (with_stub) r.missing = {"hand_l"};
+    return t;
+  };
+  std::vector<FrameResult> a = take(false);
+  const auto report = sequence::trackIdentities(a, human());
+  EXPECT_EQ(report.lifted, 1);
+  EXPECT_TRUE(a[5].matched);
+  EXPECT_EQ(a[5].reason, topopose::AbortReason::None);
+  ASSERT_TRUE(a[5].track);
+  EXPECT_TRUE(a[5].track->lifted);
+  EXPECT_EQ(a[5].track->labelling, 1);
+  EXPECT_EQ(a[5].track->why, "lifted");
+  EXPECT_TRUE(straight(a[5], "foot_l"));
+  EXPECT_NE(a[5].message.find("sequence pass"), std::string::npos) << a[5].message;
+  // Run again: still the lifted frame, labelled the same.
+  EXPECT_EQ(sequence::trackIdentities(a, human()).lifted, 1);
+  EXPECT_TRUE(a[5].matched);
+  EXPECT_TRUE(a[5].track->lifted);
+  EXPECT_EQ(a[5].track->why, "lifted");
+  EXPECT_TRUE(straight(a[5], "foot_l"));
+  // And once more without lifting: ambiguous again, as the matching left it.
+  sequence::TrackOptions no_lift;
+  no_lift.lift_margin = 0;
+  EXPECT_EQ(sequence::trackIdentities(a, human(), no_lift).lifted, 0);
+  EXPECT_TRUE(a[5].parts.empty());
+  EXPECT_EQ(a[5].reason, topopose::AbortReason::Ambiguous);
+  EXPECT_EQ(a[5].track->why, "ambiguous");
+
+  std::vector<FrameResult> b = take(true);
+  sequence::trackIdentities(b, human());
+  EXPECT_TRUE(b[5].partial);
+  EXPECT_EQ(b[5].missing, std::vector<std::string>{"hand_l"});
+  EXPECT_TRUE(std::none_of(b[5].parts.begin(), b[5].parts.end(),
+                           [](const LabelledPart& p) { return p.name == "hand_l"; }));
+
+  // Not lifted: with the margin off, at the end of the take, or when both
+  // labellings are off the path.
+  sequence::TrackOptions never;
+  never.lift_margin = 0;
+  std::vector<FrameResult> c = take(false);
+  EXPECT_EQ(sequence::trackIdentities(c, human(), never).lifted, 0);
+  EXPECT_TRUE(c[5].parts.empty());
+  EXPECT_EQ(c[5].track->why, "ambiguous");
+  std::vector<FrameResult> d = take(false);
+  d.resize(6);
+  EXPECT_EQ(sequence::trackIdentities(d, human()).lifted, 0);
+  std::vector<FrameResult> e = take(false);
+  e[5].labellings[1].parts = displaced(5, "foot_l", {-0.6, 0, 0}).parts;
+  EXPECT_EQ(sequence::trackIdentities(e, human()).lifted, 0);
+}
+
+// A hand 0.6 m off the path between its neighbours is flagged, not moved.
+TEST(IdentityTracking, AJumpIsFlagged) {
+  std::vector<FrameResult> take;
+  for (int f = 0; f < 8; ++f)
+    take.push_back(f == 4 ? displaced(f, "hand_l", {0, 0, 0.6}) : frame(f, false, false));
+  const auto report = sequence::trackIdentities(take, human());
+  EXPECT_EQ(report.jumps, 1);
+  ASSERT_TRUE(take[4].track);
+  EXPECT_EQ(take[4].track->jumps, std::vector<std::string>{"hand_l"});
+  EXPECT_FALSE(take[4].track->changed);
+  EXPECT_NEAR(part(take[4], "hand_l").position.z(), 1.5, 1e-9);
+  for (const FrameResult& r : take)
+    if (r.frame != 4) {
+      EXPECT_TRUE(r.track->jumps.empty()) << "frame " << r.frame;
+    }
 }

@@ -50,6 +50,37 @@ std::vector<LabelledPart> partsFromJson(const json& parts, const std::string& so
   return out;
 }
 
+TrackInfo trackFromJson(const json& t, const std::string& source) {
+  if (!t.is_object()) throw jsonError(source, "track", "expected an object");
+  TrackInfo info;
+  const json& labelling = need(t, "labelling", source, "track");
+  if (!labelling.is_number_integer() || labelling.get<long long>() < 0 ||
+      labelling.get<long long>() > 1000000)
+    throw jsonError(source, "track.labelling", "expected an index (0, 1, ...)");
+  info.labelling = labelling.get<int>();
+  for (const auto& [key, flag] :
+       {std::pair<const char*, bool*>{"changed", &info.changed}, {"lifted", &info.lifted}}) {
+    const json& b = need(t, key, source, "track");
+    if (!b.is_boolean()) throw jsonError(source, std::string("track.") + key, "expected true or false");
+    *flag = b.get<bool>();
+  }
+  for (const auto& [key, list] : {std::pair<const char*, std::vector<std::string>*>{
+                                      "swapped", &info.swapped},
+                                  {"jumps", &info.jumps}}) {
+    const json& a = need(t, key, source, "track");
+    if (!a.is_array()) throw jsonError(source, std::string("track.") + key, "expected an array of part names");
+    for (const json& n : a) {
+      if (!n.is_string())
+        throw jsonError(source, std::string("track.") + key, "expected part names, got " + n.dump());
+      list->push_back(n.get<std::string>());
+    }
+  }
+  const json& why = need(t, "why", source, "track");
+  if (!why.is_string()) throw jsonError(source, "track.why", "expected a string");
+  info.why = why.get<std::string>();
+  return info;
+}
+
 }  // namespace
 
 json resultToJson(const FrameResult& r) {
@@ -59,7 +90,8 @@ json resultToJson(const FrameResult& r) {
   j["reason"] = r.matched || r.partial || r.reason == AbortReason::None ? json(nullptr)
                                                                         : json(toString(r.reason));
   j["message"] = r.message;
-  if (r.partial) j["missing"] = r.missing;
+  if (r.partial || (r.reason == AbortReason::Ambiguous && !r.missing.empty()))
+    j["missing"] = r.missing;
   j["confidence"] = r.confidence ? json(*r.confidence) : json(nullptr);
   j["distance"] = r.distance ? json(*r.distance) : json(nullptr);
   j["threshold"] = r.threshold;
@@ -91,6 +123,10 @@ json resultToJson(const FrameResult& r) {
                     {"distance", h.distance ? json(*h.distance) : json(nullptr)}});
     j["hypotheses"] = {{"tried", r.hypotheses.size()}, {"chosen", r.hypothesis}, {"list", hs}};
   }
+  if (r.track)
+    j["track"] = {{"labelling", r.track->labelling}, {"changed", r.track->changed},
+                  {"lifted", r.track->lifted},       {"swapped", r.track->swapped},
+                  {"jumps", r.track->jumps},         {"why", r.track->why}};
   j["tree"] = r.tree ? treeToJson(*r.tree) : json(nullptr);
   if (!r.settings.empty()) {
     json settings = json::object();
@@ -197,6 +233,7 @@ FrameResult resultFromJson(const json& j, const std::string& source) {
         r.hypotheses.push_back(info);
       }
   }
+  if (j.contains("track") && !j["track"].is_null()) r.track = trackFromJson(j["track"], source);
   if (j.contains("settings")) {
     const json& settings = j["settings"];
     if (!settings.is_object()) throw jsonError(source, "settings", "expected an object");

@@ -615,6 +615,9 @@ void TreeMatchingRegistration::dropAmbiguousParts(FrameResult& result) const {
       frame = frame ? std::min(*frame, *p.confidence) : *p.confidence;
   }
   if (!frame) {
+    // An ambiguous frame's `missing` keeps only what its labelling could not
+    // place: the sequence pass may label the ambiguous parts from the take.
+    result.missing.resize(result.missing.size() - dropped.size());
     result.abort(AbortReason::Ambiguous, "ambiguous: " + why);
     return;
   }

@@ -6,7 +6,6 @@
 #include <bitset>
 #include <cmath>
 #include <limits>
-#include <map>
 #include <optional>
 
 namespace topopose::sequence {
@@ -17,28 +16,106 @@ namespace {
 constexpr double kFrontWeight = 100.0;
 // Without other evidence, a segment's first frame keeps its labelling.
 constexpr double kStartSwapCost = 1e-9;
+// A lifted frame puts each extremity within this (body sizes) of the path
+// between its neighbours: the scoring tolerance of FORMATS.md section 4.
+constexpr double kLiftNear = 0.1;
+constexpr double kInf = std::numeric_limits<double>::infinity();
 
 struct Pair {
-  std::string a, b;
+  int a, b;  // model part indices
 };
 
-// Where each part of a frame is once the pairs of `pattern` are swapped.
-std::map<std::string, Eigen::Vector3d> positions(const FrameResult& r,
-                                                 const std::vector<Pair>& pairs, unsigned pattern) {
-  std::map<std::string, Eigen::Vector3d> at;
-  for (const LabelledPart& p : r.parts) at[p.name] = p.position;
-  for (std::size_t k = 0; k < pairs.size(); ++k) {
-    if (!(pattern >> k & 1u)) continue;
-    auto ia = at.find(pairs[k].a), ib = at.find(pairs[k].b);
-    std::optional<Eigen::Vector3d> pa, pb;
-    if (ia != at.end()) pa = ia->second;
-    if (ib != at.end()) pb = ib->second;
-    at.erase(pairs[k].a);
-    at.erase(pairs[k].b);
-    if (pa) at[pairs[k].b] = *pa;
-    if (pb) at[pairs[k].a] = *pb;
+// Where each model part is in one labelling of a frame (by part index).
+struct Pose {
+  std::vector<Eigen::Vector3d> at;
+  std::vector<char> has;
+
+  explicit Pose(std::size_t n = 0) : at(n, Eigen::Vector3d::Zero()), has(n, 0) {}
+
+  Pose swapped(const std::vector<Pair>& pairs, unsigned pattern) const {
+    Pose p = *this;
+    for (std::size_t k = 0; k < pairs.size(); ++k)
+      if (pattern >> k & 1u) {
+        std::swap(p.at[static_cast<std::size_t>(pairs[k].a)],
+                  p.at[static_cast<std::size_t>(pairs[k].b)]);
+        std::swap(p.has[static_cast<std::size_t>(pairs[k].a)],
+                  p.has[static_cast<std::size_t>(pairs[k].b)]);
+      }
+    return p;
   }
-  return at;
+  bool sameAs(const Pose& o) const {
+    for (std::size_t i = 0; i < at.size(); ++i)
+      if (has[i] != o.has[i] || (has[i] && (at[i] - o.at[i]).norm() > 1e-9)) return false;
+    return true;
+  }
+  // The largest distance between two of its parts.
+  double extent() const {
+    double e = 0.0;
+    for (std::size_t i = 0; i < at.size(); ++i)
+      for (std::size_t j = i + 1; j < at.size(); ++j)
+        if (has[i] && has[j]) e = std::max(e, (at[i] - at[j]).norm());
+    return e;
+  }
+};
+
+Pose poseOf(const std::vector<LabelledPart>& parts, const ModelTree& model) {
+  Pose p(model.parts.size());
+  for (const LabelledPart& part : parts) {
+    const int m = model.partIndex(part.name);
+    if (m < 0) continue;
+    p.at[static_cast<std::size_t>(m)] = part.position;
+    p.has[static_cast<std::size_t>(m)] = 1;
+  }
+  return p;
+}
+
+// One labelling a frame may report: its parts (without the extremities the
+// frame's own labelling could not place) and its extra alignment cost.
+struct Candidate {
+  int labelling = 0;  // index into FrameResult::labellings (0 also when none)
+  double align = 0.0;
+  std::vector<LabelledPart> parts;
+  Pose pose;
+};
+
+// The frame's candidates, the labelling it reports now first.
+std::vector<Candidate> candidates(const FrameResult& r, const ModelTree& model, bool others) {
+  const Pose now = poseOf(r.parts, model);
+  std::vector<Candidate> out;
+  // Whether the reported parts' labelling is known (from an earlier pass,
+  // or as the first labelling they are).
+  bool named = r.track.has_value();
+  if (!r.parts.empty()) out.push_back({r.track ? r.track->labelling : 0, 0.0, r.parts, now});
+  if (r.labellings.empty()) return out;
+  const double own = r.labellings.front().distance;
+  const std::size_t n = others || r.parts.empty() ? r.labellings.size() : 1;
+  for (std::size_t k = 0; k < n; ++k) {
+    Candidate c{static_cast<int>(k), r.labellings[k].distance - own, {}, Pose()};
+    for (const LabelledPart& p : r.labellings[k].parts)
+      if (std::find(r.missing.begin(), r.missing.end(), p.name) == r.missing.end())
+        c.parts.push_back(p);
+    if (c.parts.empty()) continue;
+    c.pose = poseOf(c.parts, model);
+    bool seen = false;
+    for (Candidate& o : out)
+      if (o.pose.sameAs(c.pose)) {
+        // The reported parts are this labelling: it says which it is.
+        if (&o == &out.front() && !r.parts.empty() && !named) {
+          o.labelling = c.labelling;
+          named = true;
+        }
+        o.align = std::min(o.align, c.align);
+        seen = true;
+      }
+    if (!seen) out.push_back(std::move(c));
+  }
+  // What the reported parts cost: their labelling's (a pass over its own
+  // output weighs the frame's labellings as the first pass did).
+  if (!r.parts.empty()) {
+    const auto k = static_cast<std::size_t>(out.front().labelling);
+    out.front().align = k < r.labellings.size() ? r.labellings[k].distance - own : 0.0;
+  }
+  return out;
 }
 
 // Where each part was last seen on the best path into a state, and how fast
@@ -46,65 +123,88 @@ std::map<std::string, Eigen::Vector3d> positions(const FrameResult& r,
 // naming a part the last frame missed is not free (a partial frame with one
 // hand would otherwise give that hand either name at no cost).
 struct Trail {
-  std::map<std::string, Eigen::Vector3d> at, velocity;  // velocity: per frame number
-  std::map<std::string, int> seen;                      // frame number
+  Pose last;
+  std::vector<Eigen::Vector3d> velocity;  // per frame number
+  std::vector<int> seen;                  // frame number
 
-  // `from` followed by the parts `here` of frame `frame`.
-  void extend(const Trail& from, const std::map<std::string, Eigen::Vector3d>& here, int frame) {
+  explicit Trail(std::size_t n = 0)
+      : last(n), velocity(n, Eigen::Vector3d::Zero()), seen(n, 0) {}
+
+  // `from` followed by the pose `here` of frame `frame`.
+  void extend(const Trail& from, const Pose& here, int frame) {
     *this = from;
-    for (const auto& [name, p] : here) {
-      const auto was = from.at.find(name);
-      if (was != from.at.end())
-        velocity[name] = (p - was->second) / static_cast<double>(frame - from.seen.at(name));
-      at[name] = p;
-      seen[name] = frame;
+    for (std::size_t i = 0; i < here.at.size(); ++i) {
+      if (!here.has[i]) continue;
+      if (from.last.has[i])
+        velocity[i] = (here.at[i] - from.last.at[i]) / static_cast<double>(frame - from.seen[i]);
+      last.at[i] = here.at[i];
+      last.has[i] = 1;
+      seen[i] = frame;
     }
   }
-  // Where the parts should be at `frame`: the last place plus `share` of
-  // the last velocity times the frames since.
-  std::map<std::string, Eigen::Vector3d> predict(int frame, double share) const {
-    std::map<std::string, Eigen::Vector3d> out = at;
-    for (auto& [name, p] : out) {
-      const auto v = velocity.find(name);
-      if (v != velocity.end()) p += share * static_cast<double>(frame - seen.at(name)) * v->second;
+  // Each part's distance from where it should be at `frame` (its last place
+  // plus `share` of its last velocity times the frames since), per frame
+  // number since.
+  double motion(const Pose& here, int frame, double share) const {
+    double d = 0.0;
+    for (std::size_t i = 0; i < here.at.size(); ++i) {
+      if (!here.has[i] || !last.has[i]) continue;
+      const double gap = static_cast<double>(frame - seen[i]);
+      d += (here.at[i] - (last.at[i] + share * gap * velocity[i])).norm() / gap;
     }
-    return out;
+    return d;
   }
 };
 
-double motion(const std::map<std::string, Eigen::Vector3d>& from,
-              const std::map<std::string, Eigen::Vector3d>& to) {
-  double d = 0.0;
-  for (const auto& [name, p] : to) {
-    auto it = from.find(name);
-    if (it != from.end()) d += (p - it->second).norm();
-  }
-  return d;
-}
-
-std::string renamed(const std::string& name, const std::vector<Pair>& pairs, unsigned pattern) {
+std::string renamed(const std::string& name, const ModelTree& model,
+                    const std::vector<Pair>& pairs, unsigned pattern) {
   for (std::size_t k = 0; k < pairs.size(); ++k) {
     if (!(pattern >> k & 1u)) continue;
-    if (name == pairs[k].a) return pairs[k].b;
-    if (name == pairs[k].b) return pairs[k].a;
+    const std::string& a = model.parts[static_cast<std::size_t>(pairs[k].a)];
+    const std::string& b = model.parts[static_cast<std::size_t>(pairs[k].b)];
+    if (name == a) return b;
+    if (name == b) return a;
   }
   return name;
 }
 
-void apply(FrameResult& r, const std::vector<Pair>& pairs, unsigned pattern) {
-  for (LabelledPart& p : r.parts) p.name = renamed(p.name, pairs, pattern);
-  for (std::string& m : r.missing) m = renamed(m, pairs, pattern);
+void rename(FrameResult& r, const ModelTree& model, const std::vector<Pair>& pairs,
+            unsigned pattern) {
+  for (LabelledPart& p : r.parts) p.name = renamed(p.name, model, pairs, pattern);
+  for (std::string& m : r.missing) m = renamed(m, model, pairs, pattern);
   for (Labelling& l : r.labellings)
-    for (LabelledPart& p : l.parts) p.name = renamed(p.name, pairs, pattern);
+    for (LabelledPart& p : l.parts) p.name = renamed(p.name, model, pairs, pattern);
 }
 
-// The subject's left in frame r as its facing parts show it: up x the sum
+// The frame now reports candidate c: its parts, with the confidence of the
+// part they replace where it held the same vertex.
+void reportCandidate(FrameResult& r, const Candidate& c, const ModelTree& model) {
+  std::vector<LabelledPart> parts = c.parts;
+  const auto deg = model.degrees();
+  std::optional<double> frame;
+  bool every = true;
+  for (LabelledPart& p : parts) {
+    p.confidence.reset();
+    for (const LabelledPart& o : r.parts)
+      if (o.vertex == p.vertex && o.vertex >= 0) p.confidence = o.confidence;
+    const int m = model.partIndex(p.name);
+    if (m < 0 || deg[static_cast<std::size_t>(m)] != 1) continue;
+    if (!p.confidence) every = false;
+    else frame = frame ? std::min(*frame, *p.confidence) : *p.confidence;
+  }
+  r.parts = std::move(parts);
+  r.confidence = every ? frame : std::nullopt;
+  if (c.labelling < static_cast<int>(r.labellings.size()))
+    r.distance = r.labellings[static_cast<std::size_t>(c.labelling)].distance;
+}
+
+// The subject's left in a frame as its facing parts show it: up x the sum
 // of their tips' horizontal offsets from the ends of their skeleton limbs.
-std::optional<Eigen::Vector3d> facingLeft(const FrameResult& r, const ModelTree& model,
-                                          const Eigen::Vector3d& up) {
+std::optional<Eigen::Vector3d> facingLeft(const std::vector<LabelledPart>& parts,
+                                          const ModelTree& model, const Eigen::Vector3d& up) {
   Eigen::Vector3d forward = Eigen::Vector3d::Zero();
   for (int f : model.facing)
-    for (const LabelledPart& p : r.parts)
+    for (const LabelledPart& p : parts)
       if (p.name == model.parts[static_cast<std::size_t>(f)]) {
         const Eigen::Vector3d d = p.position - p.skeleton_position;
         forward += d - d.dot(up) * up;
@@ -114,20 +214,45 @@ std::optional<Eigen::Vector3d> facingLeft(const FrameResult& r, const ModelTree&
   return left.normalized();
 }
 
-// How far the pairs `which` of a frame (positions `at`) have their left part
-// on the right of `left`: the sum of the lateral overlaps (0 when on their sides).
-double wrongSide(const std::map<std::string, Eigen::Vector3d>& at, const std::vector<Pair>& pairs,
+// How far the pairs `which` of a pose have their left part on the right of
+// `left`: the sum of the lateral overlaps (0 when on their sides).
+double wrongSide(const Pose& at, const ModelTree& model, const std::vector<Pair>& pairs,
                  unsigned which, const Eigen::Vector3d& left) {
   double cost = 0.0;
   for (std::size_t k = 0; k < pairs.size(); ++k) {
     if (!(which >> k & 1u)) continue;
-    const std::string& l = leftOf(pairs[k].a, pairs[k].b);
-    const std::string& r = &l == &pairs[k].a ? pairs[k].b : pairs[k].a;
-    const auto pl = at.find(l), pr = at.find(r);
-    if (pl == at.end() || pr == at.end()) continue;
-    cost += std::max(0.0, -(pl->second - pr->second).dot(left));
+    const std::string& a = model.parts[static_cast<std::size_t>(pairs[k].a)];
+    const std::string& b = model.parts[static_cast<std::size_t>(pairs[k].b)];
+    const bool a_left = &leftOf(a, b) == &a;
+    const auto l = static_cast<std::size_t>(a_left ? pairs[k].a : pairs[k].b);
+    const auto r = static_cast<std::size_t>(a_left ? pairs[k].b : pairs[k].a);
+    if (!at.has[l] || !at.has[r]) continue;
+    cost += std::max(0.0, -(at.at[l] - at.at[r]).dot(left));
   }
   return cost;
+}
+
+int swaps(unsigned s) { return static_cast<int>(std::bitset<32>(s).count()); }
+
+// Where each part lies on the straight path from `a` (frame fa) to `b`
+// (frame fb) at frame f, for the parts both hold.
+Pose between(const Pose& a, int fa, const Pose& b, int fb, int f) {
+  Pose p(a.at.size());
+  const double t = static_cast<double>(f - fa) / static_cast<double>(fb - fa);
+  for (std::size_t i = 0; i < a.at.size(); ++i)
+    if (a.has[i] && b.has[i]) {
+      p.at[i] = a.at[i] + t * (b.at[i] - a.at[i]);
+      p.has[i] = 1;
+    }
+  return p;
+}
+
+// The sum of the distances of the parts both hold.
+double offBy(const Pose& here, const Pose& path) {
+  double d = 0.0;
+  for (std::size_t i = 0; i < here.at.size(); ++i)
+    if (here.has[i] && path.has[i]) d += (here.at[i] - path.at[i]).norm();
+  return d;
 }
 
 }  // namespace
@@ -141,27 +266,42 @@ TrackReport trackIdentities(std::vector<FrameResult>& results, const ModelTree& 
                             const TrackOptions& options) {
   std::stable_sort(results.begin(), results.end(),
                    [](const FrameResult& a, const FrameResult& b) { return a.frame < b.frame; });
+  // A frame an earlier pass lifted is ambiguous again: lifted or not, anew.
+  for (FrameResult& r : results)
+    if (r.track && r.track->lifted && !r.labellings.empty()) {
+      r.parts.clear();
+      r.matched = r.partial = false;
+      r.reason = AbortReason::Ambiguous;
+      r.message = "ambiguous: labellings of nearly the same cost, and the sequence pass did not "
+                  "lift it";
+      r.distance = r.labellings.front().distance;
+      r.track->labelling = 0;
+    }
   std::vector<Pair> pairs;
   for (const auto& g : model.symmetric)
-    if (g.size() == 2)
-      pairs.push_back({model.parts[static_cast<std::size_t>(g[0])],
-                       model.parts[static_cast<std::size_t>(g[1])]});
+    if (g.size() == 2) pairs.push_back({g[0], g[1]});
   pairs.resize(std::min<std::size_t>(pairs.size(), 8));  // 256 patterns at most
   const unsigned patterns = 1u << pairs.size();
+  const unsigned all_pairs = patterns - 1;
+  const auto deg = model.degrees();
+  const bool others = options.alignment_weight > 0;
 
   TrackReport report;
   report.frames.resize(results.size());
   for (std::size_t i = 0; i < results.size(); ++i) {
     report.frames[i].frame = results[i].frame;
     report.frames[i].why = "no parts";
+    if (results[i].track) report.frames[i].labelling = results[i].track->labelling;
   }
   // Segments of labelled frames whose gaps are at most max_gap.
   std::vector<std::vector<std::size_t>> segments;
+  std::vector<int> segment_of(results.size(), -1);
   int last = std::numeric_limits<int>::min();
   for (std::size_t i = 0; i < results.size(); ++i) {
     if (results[i].parts.empty()) continue;
     if (segments.empty() || results[i].frame - last > options.max_gap) segments.emplace_back();
     segments.back().push_back(i);
+    segment_of[i] = static_cast<int>(segments.size()) - 1;
     last = results[i].frame;
   }
   report.segments = static_cast<int>(segments.size());
@@ -173,90 +313,229 @@ TrackReport trackIdentities(std::vector<FrameResult>& results, const ModelTree& 
     if (l.norm() > 1e-9) left = l.normalized();
   }
   const bool facing = options.facing_weight > 0 && !model.facing.empty();
-  const unsigned all_pairs = patterns - 1;
-  auto swaps = [](unsigned s) { return static_cast<int>(std::bitset<32>(s).count()); };
-  for (const auto& seg : segments) {
+  std::vector<double> body_of(segments.size(), 1.0);
+  std::vector<unsigned> applied(results.size(), 0);  // the swaps this pass made
+  for (std::size_t g = 0; g < segments.size(); ++g) {
+    const auto& seg = segments[g];
+    // Candidates of each frame, and their poses under every swap pattern.
+    std::vector<std::vector<Candidate>> cand(seg.size());
+    std::vector<std::vector<Pose>> pose(seg.size());
+    // The frame's own labelling (the matching's), which a pass over its own
+    // output sees as the first pass did.
+    std::vector<const Candidate*> own(seg.size());
+    std::vector<double> extents;
+    for (std::size_t t = 0; t < seg.size(); ++t) {
+      cand[t] = candidates(results[seg[t]], model, others);
+      own[t] = &cand[t].front();
+      for (const Candidate& c : cand[t]) {
+        if (c.labelling == 0) own[t] = &c;
+        for (unsigned s = 0; s < patterns; ++s) pose[t].push_back(c.pose.swapped(pairs, s));
+      }
+      extents.push_back(own[t]->pose.extent());
+    }
+    std::nth_element(extents.begin(), extents.begin() + extents.size() / 2, extents.end());
+    const double body = extents[extents.size() / 2] > 1e-9 ? extents[extents.size() / 2] : 1.0;
+    body_of[g] = body;
     // Per frame, the cost of each pattern apart from motion: the facing
     // cue's wrong-side overlap, and at the first frame where a pair is
     // labelled whole, the front's (heavy: the front is given for it).
     std::vector<unsigned> front_pairs(seg.size(), 0);
-    if (left) {
+    if (left)
       for (std::size_t k = 0; k < pairs.size(); ++k)
         for (std::size_t t = 0; t < seg.size(); ++t) {
-          const auto at = positions(results[seg[t]], pairs, 0);
-          if (at.count(pairs[k].a) && at.count(pairs[k].b)) {
+          const Pose& p = own[t]->pose;
+          if (p.has[static_cast<std::size_t>(pairs[k].a)] &&
+              p.has[static_cast<std::size_t>(pairs[k].b)]) {
             front_pairs[t] |= 1u << k;
             break;
           }
         }
-    }
+    // The facing cue of each frame, from its own labelling's feet.
     std::vector<std::optional<Eigen::Vector3d>> cue(seg.size());
     if (facing)
-      for (std::size_t t = 0; t < seg.size(); ++t) cue[t] = facingLeft(results[seg[t]], model, up);
-    auto unary = [&](std::size_t t, const std::map<std::string, Eigen::Vector3d>& here) {
-      double c = 0.0;
-      if (front_pairs[t]) c += kFrontWeight * wrongSide(here, pairs, front_pairs[t], *left);
-      if (cue[t]) c += options.facing_weight * wrongSide(here, pairs, all_pairs, *cue[t]);
-      return c;
+      for (std::size_t t = 0; t < seg.size(); ++t) cue[t] = facingLeft(own[t]->parts, model, up);
+    auto unary = [&](std::size_t t, std::size_t state) {
+      const Pose& here = pose[t][state];
+      double u = options.alignment_weight * cand[t][state / patterns].align;
+      if (front_pairs[t])
+        u += kFrontWeight * wrongSide(here, model, pairs, front_pairs[t], *left) / body;
+      if (cue[t]) u += options.facing_weight * wrongSide(here, model, pairs, all_pairs, *cue[t]) / body;
+      return u;
     };
-    // Viterbi: cost[s] of the best labelling of the segment so far that
-    // ends with pattern s. Without a cue or a front the segment's first
-    // frame keeps its own labelling (a swap there costs a hair more).
-    const double inf = std::numeric_limits<double>::infinity();
-    std::vector<std::vector<unsigned>> back(seg.size(), std::vector<unsigned>(patterns, 0));
-    std::vector<double> cost(patterns, inf);
-    std::vector<Trail> prev(patterns);
-    for (unsigned s = 0; s < patterns; ++s) {
-      const auto here = positions(results[seg[0]], pairs, s);
-      prev[s].extend(Trail{}, here, results[seg[0]].frame);
-      cost[s] = unary(0, here) + kStartSwapCost * swaps(s);
+    // Viterbi over the states (candidate, pattern): cost[s] of the best
+    // labelling of the segment so far that ends in state s. Without a cue or
+    // a front the segment's first frame keeps its own labelling (a swap
+    // there costs a hair more).
+    std::vector<std::vector<std::size_t>> back(seg.size());
+    std::vector<double> cost(pose[0].size());
+    std::vector<Trail> prev(pose[0].size(), Trail(model.parts.size()));
+    for (std::size_t s = 0; s < pose[0].size(); ++s) {
+      prev[s].extend(Trail(model.parts.size()), pose[0][s], results[seg[0]].frame);
+      cost[s] = unary(0, s) + kStartSwapCost * swaps(static_cast<unsigned>(s % patterns));
     }
     for (std::size_t t = 1; t < seg.size(); ++t) {
       const int frame = results[seg[t]].frame;
-      std::vector<std::map<std::string, Eigen::Vector3d>> predicted(patterns);
-      for (unsigned q = 0; q < patterns; ++q)
-        if (cost[q] < inf) predicted[q] = prev[q].predict(frame, options.velocity);
-      std::vector<Trail> cur(patterns);
-      std::vector<double> next(patterns, inf);
-      for (unsigned s = 0; s < patterns; ++s) {
-        const auto here = positions(results[seg[t]], pairs, s);
-        const double u = unary(t, here);
-        for (unsigned q = 0; q < patterns; ++q) {
-          if (cost[q] == inf) continue;
-          const double c = cost[q] + motion(predicted[q], here) + u;
+      const std::size_t n = pose[t].size();
+      back[t].assign(n, 0);
+      std::vector<Trail> cur(n, Trail(model.parts.size()));
+      std::vector<double> next(n, kInf);
+      for (std::size_t s = 0; s < n; ++s) {
+        const double u = unary(t, s);
+        for (std::size_t q = 0; q < cost.size(); ++q) {
+          if (cost[q] == kInf) continue;
+          const double c = cost[q] + prev[q].motion(pose[t][s], frame, options.velocity) / body + u;
           if (c < next[s] - 1e-12) {
             next[s] = c;
             back[t][s] = q;
           }
         }
-        if (next[s] < inf) cur[s].extend(prev[back[t][s]], here, frame);
+        if (next[s] < kInf) cur[s].extend(prev[back[t][s]], pose[t][s], frame);
       }
       cost.swap(next);
       prev.swap(cur);
     }
-    unsigned best = 0;
-    for (unsigned s = 1; s < patterns; ++s)
+    std::size_t best = 0;
+    for (std::size_t s = 1; s < cost.size(); ++s) {
+      const unsigned ps = static_cast<unsigned>(s % patterns);
+      const unsigned pb = static_cast<unsigned>(best % patterns);
       if (cost[s] < cost[best] - 1e-12 ||
-          (std::abs(cost[s] - cost[best]) <= 1e-12 && swaps(s) < swaps(best)))
+          (std::abs(cost[s] - cost[best]) <= 1e-12 && s / patterns == best / patterns &&
+           swaps(ps) < swaps(pb)))
         best = s;
-    std::vector<unsigned> path(seg.size());
+    }
+    std::vector<std::size_t> path(seg.size());
     for (std::size_t t = seg.size(); t-- > 0;) {
       path[t] = best;
-      best = back[t][best];
+      best = back[t].empty() ? 0 : back[t][best];
     }
     for (std::size_t t = 0; t < seg.size(); ++t) {
       const std::size_t i = seg[t];
-      const unsigned pattern = path[t];
+      const std::size_t c = path[t] / patterns;
+      const unsigned pattern = static_cast<unsigned>(path[t] % patterns);
       FrameTrack& ft = report.frames[i];
       ft.why = t > 0 ? "motion" : left ? "front" : cue[0] ? "facing" : "segment start";
-      if (pattern != 0) {
-        ft.changed = true;
-        ++report.changed;
-        for (std::size_t k = 0; k < pairs.size(); ++k)
-          if (pattern >> k & 1u) ft.swapped.push_back(pairs[k].a + "/" + pairs[k].b);
-        apply(results[i], pairs, pattern);
-      }
+      ft.labelling = cand[t][c].labelling;
+      if (c != 0) reportCandidate(results[i], cand[t][c], model);
+      if (pattern != 0) rename(results[i], model, pairs, pattern);
+      applied[i] = pattern;
     }
+  }
+  // The labelled frames before and after frame i in its segment (or the
+  // segment either side of an unlabelled frame, when it is the same one).
+  auto neighbours = [&](std::size_t i) -> std::optional<std::pair<std::size_t, std::size_t>> {
+    std::optional<std::size_t> a, b;
+    for (std::size_t j = i; j-- > 0;)
+      if (!results[j].parts.empty()) {
+        a = j;
+        break;
+      }
+    for (std::size_t j = i + 1; j < results.size(); ++j)
+      if (!results[j].parts.empty()) {
+        b = j;
+        break;
+      }
+    if (!a || !b || segment_of[*a] < 0 || segment_of[*a] != segment_of[*b]) return std::nullopt;
+    if (segment_of[i] >= 0 && segment_of[i] != segment_of[*a]) return std::nullopt;
+    return std::make_pair(*a, *b);
+  };
+  auto extremities = [&](Pose p) {
+    for (std::size_t m = 0; m < p.has.size(); ++m) p.has[m] = p.has[m] && deg[m] == 1;
+    return p;
+  };
+  // Jumps: an extremity far from the straight path between the frames
+  // either side of it.
+  for (std::size_t i = 0; i < results.size(); ++i) {
+    if (results[i].parts.empty() || !(options.jump > 0)) continue;
+    const auto nb = neighbours(i);
+    if (!nb) continue;
+    const Pose path = between(poseOf(results[nb->first].parts, model), results[nb->first].frame,
+                              poseOf(results[nb->second].parts, model),
+                              results[nb->second].frame, results[i].frame);
+    const Pose here = extremities(poseOf(results[i].parts, model));
+    const double body = body_of[static_cast<std::size_t>(segment_of[i])];
+    for (std::size_t m = 0; m < here.has.size(); ++m)
+      if (here.has[m] && path.has[m] && (here.at[m] - path.at[m]).norm() > options.jump * body)
+        report.frames[i].jumps.push_back(model.parts[m]);
+  }
+  // Ambiguous frames: lifted when one labelling lies clearly nearest the
+  // path between the labelled frames either side.
+  for (std::size_t i = 0; i < results.size(); ++i) {
+    FrameResult& r = results[i];
+    if (!r.parts.empty() || r.reason != AbortReason::Ambiguous || r.labellings.empty()) continue;
+    FrameTrack& ft = report.frames[i];
+    ft.why = "ambiguous";
+    const auto nb = neighbours(i);
+    if (!nb || !(options.lift_margin > 0)) continue;
+    const Pose path = between(poseOf(results[nb->first].parts, model), results[nb->first].frame,
+                              poseOf(results[nb->second].parts, model),
+                              results[nb->second].frame, r.frame);
+    const double body = body_of[static_cast<std::size_t>(segment_of[nb->first])];
+    const std::vector<Candidate> cand = candidates(r, model, true);
+    std::size_t best_c = 0;
+    unsigned best_s = 0;
+    double best = kInf, second = kInf;
+    std::vector<double> of(cand.size(), kInf);  // each candidate's best
+    for (std::size_t c = 0; c < cand.size(); ++c)
+      for (unsigned s = 0; s < patterns; ++s) {
+        const double v = options.alignment_weight * cand[c].align +
+                         offBy(cand[c].pose.swapped(pairs, s), path) / body;
+        if (v < of[c] - 1e-12) of[c] = v;
+        if (v < best - 1e-12) {
+          best = v;
+          best_c = c;
+          best_s = s;
+        }
+      }
+    for (std::size_t c = 0; c < cand.size(); ++c)
+      if (c != best_c) second = std::min(second, of[c]);
+    // Not lifted unless the best puts every extremity near the path.
+    const Pose here = extremities(cand[best_c].pose.swapped(pairs, best_s));
+    bool off = false;
+    for (std::size_t m = 0; m < here.has.size(); ++m)
+      off = off || (here.has[m] && path.has[m] &&
+                    (here.at[m] - path.at[m]).norm() > kLiftNear * body);
+    if (off || !(second - best >= options.lift_margin)) continue;
+    reportCandidate(r, cand[best_c], model);
+    r.reason = AbortReason::None;
+    r.matched = r.missing.empty();
+    r.partial = !r.matched;
+    std::string names;
+    for (const std::string& m : r.missing) names += (names.empty() ? "" : ", ") + m;
+    r.message = std::string(r.matched ? "matched" : "partial: " + names + " not found") +
+                ": labelled by the sequence pass (ambiguous alone; labelling " +
+                std::to_string(cand[best_c].labelling) + " lies nearest the path from frame " +
+                std::to_string(results[nb->first].frame) + " to frame " +
+                std::to_string(results[nb->second].frame) + ")";
+    if (best_s != 0) rename(r, model, pairs, best_s);
+    applied[i] = best_s;
+    ft.labelling = cand[best_c].labelling;
+    ft.lifted = true;
+  }
+  // What the frame now is against the matching's own output: an earlier
+  // pass's swaps composed with this one's (so that a pass over its own
+  // output changes nothing).
+  auto pairName = [&](std::size_t k) {
+    return model.parts[static_cast<std::size_t>(pairs[k].a)] + "/" +
+           model.parts[static_cast<std::size_t>(pairs[k].b)];
+  };
+  for (std::size_t i = 0; i < results.size(); ++i) {
+    FrameTrack& ft = report.frames[i];
+    unsigned was = 0;
+    if (const auto& old = results[i].track) {
+      for (std::size_t k = 0; k < pairs.size(); ++k)
+        if (std::find(old->swapped.begin(), old->swapped.end(), pairName(k)) != old->swapped.end())
+          was |= 1u << k;
+    }
+    const unsigned now = was ^ applied[i];
+    for (std::size_t k = 0; k < pairs.size(); ++k)
+      if (now >> k & 1u) ft.swapped.push_back(pairName(k));
+    if (ft.lifted) ft.why = "lifted";
+    ft.changed = now != 0 || ft.labelling != 0 || ft.lifted;
+    report.changed += ft.changed;
+    report.relabelled += ft.labelling != 0;
+    report.lifted += ft.lifted;
+    report.jumps += !ft.jumps.empty();
+    results[i].track = ft;
   }
   return report;
 }

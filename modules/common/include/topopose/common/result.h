@@ -59,6 +59,27 @@ struct HypothesisInfo {
   std::optional<double> distance;
 };
 
+/** \brief What the sequence pass made of a frame, against the matching's
+ * own output (FORMATS.md section 3, `track`). */
+struct TrackInfo {
+  /** \brief The labelling reported: an index into FrameResult::labellings
+   * (0: the frame's own alignment; also 0 when there are none). */
+  int labelling = 0;
+  bool changed = false;  ///< the pass swapped pairs, chose another labelling or lifted the frame
+  bool lifted = false;   ///< an ambiguous frame the pass labelled from its neighbours
+  std::vector<std::string> swapped;  ///< "hand_l/hand_r" for each swapped pair
+  std::vector<std::string> jumps;    ///< extremities far from where both neighbours put them
+  /** \brief "motion", "segment start", "front", "facing", "lifted",
+   * "ambiguous" (not lifted), "no parts". */
+  std::string why;
+
+  bool operator==(const TrackInfo& o) const {
+    return labelling == o.labelling && changed == o.changed && lifted == o.lifted &&
+           swapped == o.swapped && jumps == o.jumps && why == o.why;
+  }
+  bool operator!=(const TrackInfo& o) const { return !(*this == o); }
+};
+
 /** \brief The grid a frame was computed on. */
 struct GridInfo {
   Eigen::Vector3i dims = Eigen::Vector3i::Zero();
@@ -79,7 +100,9 @@ struct FrameResult {
    * others in `missing`; reason None) or "aborted" (neither). */
   bool matched = false;
   bool partial = false;
-  std::vector<std::string> missing;  ///< partial: the model extremities not found
+  /** \brief Partial: the model extremities not found. Ambiguous: those its
+   * own labelling could not place (stubs, resting ends), when any. */
+  std::vector<std::string> missing;
   AbortReason reason = AbortReason::None;
   std::string message;   ///< the reason, for a person
   std::optional<double> distance;
@@ -100,6 +123,7 @@ struct FrameResult {
    * symmetric group costs nothing. Empty when confidences were not computed. */
   std::vector<Labelling> labellings;
   std::vector<HypothesisInfo> hypotheses;  ///< what the pipeline tried (empty: one tree)
+  std::optional<TrackInfo> track;          ///< set by the sequence pass
   int hypothesis = -1;                     ///< index of the one reported
   ResultSettings settings;                 ///< what made it (empty: not recorded)
   /** \brief Shapes of the hull other than the largest (other subjects,
@@ -110,11 +134,12 @@ struct FrameResult {
   /** \brief "matched", "partial" or "aborted". */
   const char* status() const { return matched ? "matched" : partial ? "partial" : "aborted"; }
 
-  /** \brief Marks the frame aborted with a reason and a message; clears parts. */
+  /** \brief Marks the frame aborted with a reason and a message; clears
+   * parts (and `missing`, but for an ambiguous frame). */
   void abort(AbortReason r, const std::string& why) {
     matched = false;
     partial = false;
-    missing.clear();
+    if (r != AbortReason::Ambiguous) missing.clear();
     reason = r;
     message = why;
     parts.clear();

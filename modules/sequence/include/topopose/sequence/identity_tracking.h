@@ -1,26 +1,36 @@
 /** \file identity_tracking.h
- * \brief Left and right kept through a take. Shape cannot tell a subject's
- * left hand from its right, so each frame's labelling picks one of the two
- * sides of every symmetric pair of the model (hand_l/hand_r, foot_l/foot_r)
- * arbitrarily, at the same alignment cost. This pass chooses, for every
- * labelled frame, which pairs to swap so that the parts move least from
- * frame to frame: a dynamic programme over the frames (Viterbi), whose
- * states are the 2^g swap patterns of the model's g pairs and whose cost is
- * the sum over consecutive labelled frames of each part's distance from
- * where the path predicts it: where it was last seen plus a share of its
- * last velocity.
- * Each frame adds the cost of its facing cue: the model's `facing` parts (a
- * person's feet, toes forward) point where the subject faces, which tells
- * its left (up x forward); a pair whose left part lies on that frame's
- * right by d costs facing_weight x d. When the subject's front is known,
- * each pair is named so that its left part (hand_l) is on the subject's
- * left (up x front) in the first frame of the segment where both are
- * labelled (a cost that outweighs any other). With neither, the first
- * frame of a segment keeps its own labelling. Frames without parts
- * (aborted) are bridged when the gap is at most `max_gap` frame numbers, and
- * a longer gap starts a new segment. Symmetric groups of more than two parts
- * are left as they are. Deterministic (ties: fewer swaps, then the lower
- * pattern); linear in the frames.
+ * \brief Identities kept through a take, and each frame's labelling chosen
+ * with its neighbours' help (docs/ALGORITHMS.md section 8).
+ *
+ * Shape cannot tell a subject's left hand from its right, so each frame's
+ * labelling picks one of the two sides of every symmetric pair of the model
+ * (hand_l/hand_r, foot_l/foot_r) arbitrarily, at the same alignment cost;
+ * and the matching keeps, besides its own labelling, the best ones that put
+ * a part elsewhere (FrameResult::labellings). This pass chooses, for every
+ * labelled frame, one of its labellings and which pairs to swap, so that
+ * the parts move least from frame to frame: a dynamic programme over the
+ * frames (Viterbi) whose states are (labelling, swap pattern) and whose
+ * cost is, in units of the body's size (the median extent of the segment's
+ * frames): each part's distance from where the path predicts it (where it
+ * was last seen plus a share of its last velocity) per frame number since,
+ * plus alignment_weight times how much more a labelling costs than the
+ * frame's own (normalised distance), plus the facing cue and the front.
+ * Facing cue: the model's `facing` parts (a person's feet, toes forward)
+ * point where the subject faces, which tells its left (up x forward); a pair
+ * whose left part lies on that frame's right by d costs facing_weight x d.
+ * When the subject's front is known, each pair is named so that its left
+ * part (hand_l) is on the subject's left (up x front) in the first frame of
+ * the segment where both are labelled (a cost that outweighs any other).
+ * With neither, the first frame of a segment keeps its own labelling.
+ * Frames without parts (aborted) are bridged when the gap is at most
+ * `max_gap` frame numbers, and a longer gap starts a new segment. An
+ * ambiguous frame (aborted so, with labellings) between two labelled frames
+ * of one segment is lifted when one of its labellings lies clearly nearer
+ * the path between them; a labelled frame whose extremity lies far from
+ * where both neighbours put it is flagged (a jump), not changed. Symmetric
+ * groups of more than two parts are left as they are. Deterministic (ties:
+ * the frame's own labelling, fewer swaps, then the lower pattern); linear in
+ * the frames.
  */
 #pragma once
 
@@ -43,13 +53,24 @@ struct TrackOptions {
   Eigen::Vector3d up = Eigen::Vector3d::UnitZ();  ///< world up, for the left of `front`
   /** \brief Weight of the facing cue (0: off): in each frame, the model's
    * facing parts (a person's feet) point where the subject faces, which
-   * tells its left; a labelling pays this weight times how far (world
-   * units, across) a pair's left part lies on the right of it. */
+   * tells its left; a labelling pays this weight times how far (body sizes,
+   * across) a pair's left part lies on the right of it. */
   double facing_weight = 0.25;
   /** \brief Share of a part's last velocity (on the path being scored)
    * carried into where it should be in the next frame; the motion cost is
    * the distance from there. 0: from its last place. */
   double velocity = 0.5;
+  /** \brief Cost of a labelling other than the frame's own, per unit of
+   * normalised alignment distance above the frame's (against motion in body
+   * sizes); 0: every frame keeps its own labelling (only swaps). */
+  double alignment_weight = 4.0;
+  /** \brief An ambiguous frame is lifted when its best labelling, placed on
+   * the path between its neighbours, is nearer it by at least this (body
+   * sizes, summed over the parts) than any other; 0: never lifted. */
+  double lift_margin = 0.05;
+  /** \brief An extremity farther than this (body sizes) from the straight
+   * path between its place in the frames before and after is a jump. */
+  double jump = 0.25;
 };
 
 /** \brief Of a symmetric pair, the part on the subject's left: the one
@@ -57,24 +78,26 @@ struct TrackOptions {
  * foot_fl/foot_fr), else the first. */
 const std::string& leftOf(const std::string& a, const std::string& b);
 
-/** \brief What the pass did to one frame. */
-struct FrameTrack {
+/** \brief What the pass did to one frame (also stored in its result). */
+struct FrameTrack : TrackInfo {
   int frame = 0;
-  bool changed = false;              ///< some pair was swapped
-  std::vector<std::string> swapped;  ///< "hand_l/hand_r" for each swapped pair
-  /** \brief "motion", "segment start", "front" (a segment start named by
-   * the subject's front), "no parts". */
-  std::string why;
 };
 
+/** \brief What the pass made of the take. A frame's `track` and these
+ * counts compare it with the matching's own output: a pass over results an
+ * earlier pass made composes with it (run again, it changes nothing). */
 struct TrackReport {
   std::vector<FrameTrack> frames;  ///< one per result, in frame order
-  int changed = 0;                 ///< frames whose labelling was swapped
+  int changed = 0;                 ///< frames swapped, relabelled or lifted
+  int relabelled = 0;              ///< frames that report another of their labellings
+  int lifted = 0;                  ///< ambiguous frames labelled from their neighbours
+  int jumps = 0;                   ///< labelled frames with a jump
   int segments = 0;                ///< runs of labelled frames bridged together
 };
 
-/** \brief Swaps the symmetric pairs of `results` (sorted by frame first) so
- * that identities hold through the take; returns what changed. */
+/** \brief Chooses each frame's labelling and swaps the symmetric pairs of
+ * `results` (sorted by frame first) so that identities hold through the
+ * take; sets every result's `track` and returns what the pass did. */
 TrackReport trackIdentities(std::vector<FrameResult>& results, const ModelTree& model,
                             const TrackOptions& options = {});
 
