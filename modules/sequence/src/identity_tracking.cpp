@@ -255,6 +255,334 @@ double offBy(const Pose& here, const Pose& path) {
   return d;
 }
 
+// One pass over a take: its phases, in the order run() calls them.
+class Pass {
+ public:
+  Pass(std::vector<FrameResult>& results, const ModelTree& model, const TrackOptions& options)
+      : results_(results), model_(model), options_(options), deg_(model.degrees()),
+        up_(options.up.normalized()) {
+    for (const auto& g : model.symmetric)
+      if (g.size() == 2) pairs_.push_back({g[0], g[1]});
+    pairs_.resize(std::min<std::size_t>(pairs_.size(), 8));  // 256 patterns at most
+    patterns_ = 1u << pairs_.size();
+    // The subject's left, across up, when the front is known.
+    if (options.front) {
+      const Eigen::Vector3d l = up_.cross(*options.front - options.front->dot(up_) * up_);
+      if (l.norm() > 1e-9) left_ = l.normalized();
+    }
+  }
+
+  TrackReport run() {
+    std::stable_sort(results_.begin(), results_.end(),
+                     [](const FrameResult& a, const FrameResult& b) { return a.frame < b.frame; });
+    forgetLifts();
+    report_.frames.resize(results_.size());
+    for (std::size_t i = 0; i < results_.size(); ++i) {
+      report_.frames[i].frame = results_[i].frame;
+      report_.frames[i].why = "no parts";
+      if (results_[i].track) report_.frames[i].labelling = results_[i].track->labelling;
+    }
+    applied_.assign(results_.size(), 0);
+    findSegments();
+    for (std::size_t g = 0; g < segments_.size(); ++g) chooseLabellings(g);
+    if (options_.jump > 0) flagJumps();
+    liftAmbiguous();
+    settle();
+    return report_;
+  }
+
+ private:
+  // A frame an earlier pass lifted is ambiguous again: lifted or not, anew.
+  void forgetLifts() {
+    for (FrameResult& r : results_)
+      if (r.track && r.track->lifted && !r.labellings.empty()) {
+        r.parts.clear();
+        r.matched = r.partial = false;
+        r.reason = AbortReason::Ambiguous;
+        r.message =
+            "ambiguous: labellings of nearly the same cost, and the sequence pass did not lift it";
+        r.distance = r.labellings.front().distance;
+        r.track->labelling = 0;
+      }
+  }
+
+  // Segments of labelled frames whose gaps are at most max_gap.
+  void findSegments() {
+    segment_of_.assign(results_.size(), -1);
+    int last = std::numeric_limits<int>::min();
+    for (std::size_t i = 0; i < results_.size(); ++i) {
+      if (results_[i].parts.empty()) continue;
+      if (segments_.empty() || results_[i].frame - last > options_.max_gap) segments_.emplace_back();
+      segments_.back().push_back(i);
+      segment_of_[i] = static_cast<int>(segments_.size()) - 1;
+      last = results_[i].frame;
+    }
+    report_.segments = static_cast<int>(segments_.size());
+    body_of_.assign(segments_.size(), 1.0);
+  }
+
+  // The Viterbi programme over one segment, whose states are (candidate,
+  // swap pattern); applies the best path.
+  void chooseLabellings(std::size_t g) {
+    const auto& seg = segments_[g];
+    const bool others = options_.alignment_weight > 0;
+    // Candidates of each frame, and their poses under every swap pattern;
+    // the frame's own labelling (the matching's), which a pass over its
+    // own output sees as the first pass did.
+    std::vector<std::vector<Candidate>> cand(seg.size());
+    std::vector<std::vector<Pose>> pose(seg.size());
+    std::vector<const Candidate*> own(seg.size());
+    std::vector<double> extents;
+    for (std::size_t t = 0; t < seg.size(); ++t) {
+      cand[t] = candidates(results_[seg[t]], model_, others);
+      own[t] = &cand[t].front();
+      for (const Candidate& c : cand[t]) {
+        if (c.labelling == 0) own[t] = &c;
+        for (unsigned s = 0; s < patterns_; ++s) pose[t].push_back(c.pose.swapped(pairs_, s));
+      }
+      extents.push_back(own[t]->pose.extent());
+    }
+    std::nth_element(extents.begin(), extents.begin() + extents.size() / 2, extents.end());
+    const double body = extents[extents.size() / 2] > 1e-9 ? extents[extents.size() / 2] : 1.0;
+    body_of_[g] = body;
+    // At the first frame where a pair is labelled whole, the front names it
+    // (heavy: the front is given for it); in every frame, the facing cue
+    // from the frame's own labelling's feet.
+    std::vector<unsigned> front_pairs(seg.size(), 0);
+    if (left_)
+      for (std::size_t k = 0; k < pairs_.size(); ++k)
+        for (std::size_t t = 0; t < seg.size(); ++t) {
+          const Pose& p = own[t]->pose;
+          if (p.has[static_cast<std::size_t>(pairs_[k].a)] &&
+              p.has[static_cast<std::size_t>(pairs_[k].b)]) {
+            front_pairs[t] |= 1u << k;
+            break;
+          }
+        }
+    std::vector<std::optional<Eigen::Vector3d>> cue(seg.size());
+    if (options_.facing_weight > 0 && !model_.facing.empty())
+      for (std::size_t t = 0; t < seg.size(); ++t) cue[t] = facingLeft(own[t]->parts, model_, up_);
+    std::vector<int> frames;
+    for (std::size_t i : seg) frames.push_back(results_[i].frame);
+    const auto path = bestPath(pose, frames, body, [&](std::size_t t, std::size_t state) {
+      const Pose& here = pose[t][state];
+      double u = options_.alignment_weight * cand[t][state / patterns_].align;
+      if (front_pairs[t])
+        u += kFrontWeight * wrongSide(here, model_, pairs_, front_pairs[t], *left_) / body;
+      if (cue[t])
+        u += options_.facing_weight * wrongSide(here, model_, pairs_, patterns_ - 1, *cue[t]) / body;
+      return u;
+    });
+    for (std::size_t t = 0; t < seg.size(); ++t) {
+      const std::size_t i = seg[t];
+      const std::size_t c = path[t] / patterns_;
+      const unsigned pattern = static_cast<unsigned>(path[t] % patterns_);
+      FrameTrack& ft = report_.frames[i];
+      ft.why = t > 0 ? "motion" : left_ ? "front" : cue[0] ? "facing" : "segment start";
+      ft.labelling = cand[t][c].labelling;
+      if (c != 0) reportCandidate(results_[i], cand[t][c], model_);
+      if (pattern != 0) rename(results_[i], model_, pairs_, pattern);
+      applied_[i] = pattern;
+    }
+  }
+
+  // The states of least total cost, one per frame: cost[s] is that of the
+  // best path so far ending in state s (unary + motion in body sizes).
+  // Without a cue or a front the first frame keeps its own labelling (a
+  // swap there costs a hair more). Ties: the lower state, fewer swaps.
+  template <class Unary>
+  std::vector<std::size_t> bestPath(const std::vector<std::vector<Pose>>& pose,
+                                    const std::vector<int>& frames, double body,
+                                    const Unary& unary) const {
+    const std::size_t parts = model_.parts.size();
+    std::vector<std::vector<std::size_t>> back(pose.size());
+    std::vector<double> cost(pose[0].size());
+    std::vector<Trail> prev(pose[0].size(), Trail(parts));
+    for (std::size_t s = 0; s < pose[0].size(); ++s) {
+      prev[s].extend(Trail(parts), pose[0][s], frames[0]);
+      cost[s] = unary(0, s) + kStartSwapCost * swaps(static_cast<unsigned>(s % patterns_));
+    }
+    for (std::size_t t = 1; t < pose.size(); ++t) {
+      const std::size_t n = pose[t].size();
+      back[t].assign(n, 0);
+      std::vector<Trail> cur(n, Trail(parts));
+      std::vector<double> next(n, kInf);
+      for (std::size_t s = 0; s < n; ++s) {
+        const double u = unary(t, s);
+        for (std::size_t q = 0; q < cost.size(); ++q) {
+          if (cost[q] == kInf) continue;
+          const double c =
+              cost[q] + prev[q].motion(pose[t][s], frames[t], options_.velocity) / body + u;
+          if (c < next[s] - 1e-12) {
+            next[s] = c;
+            back[t][s] = q;
+          }
+        }
+        if (next[s] < kInf) cur[s].extend(prev[back[t][s]], pose[t][s], frames[t]);
+      }
+      cost.swap(next);
+      prev.swap(cur);
+    }
+    std::size_t best = 0;
+    for (std::size_t s = 1; s < cost.size(); ++s) {
+      const unsigned ps = static_cast<unsigned>(s % patterns_);
+      const unsigned pb = static_cast<unsigned>(best % patterns_);
+      if (cost[s] < cost[best] - 1e-12 ||
+          (std::abs(cost[s] - cost[best]) <= 1e-12 && s / patterns_ == best / patterns_ &&
+           swaps(ps) < swaps(pb)))
+        best = s;
+    }
+    std::vector<std::size_t> path(pose.size());
+    for (std::size_t t = pose.size(); t-- > 0;) {
+      path[t] = best;
+      best = back[t].empty() ? 0 : back[t][best];
+    }
+    return path;
+  }
+
+  // The labelled frames before and after frame i in its segment (or the
+  // segment either side of an unlabelled frame, when it is the same one).
+  std::optional<std::pair<std::size_t, std::size_t>> neighbours(std::size_t i) const {
+    std::optional<std::size_t> a, b;
+    for (std::size_t j = i; j-- > 0;)
+      if (!results_[j].parts.empty()) {
+        a = j;
+        break;
+      }
+    for (std::size_t j = i + 1; j < results_.size(); ++j)
+      if (!results_[j].parts.empty()) {
+        b = j;
+        break;
+      }
+    if (!a || !b || segment_of_[*a] < 0 || segment_of_[*a] != segment_of_[*b]) return std::nullopt;
+    if (segment_of_[i] >= 0 && segment_of_[i] != segment_of_[*a]) return std::nullopt;
+    return std::make_pair(*a, *b);
+  }
+
+  // Where the parts lie at frame i on the straight path between the
+  // labelled frames either side.
+  Pose pathAt(std::size_t i, const std::pair<std::size_t, std::size_t>& nb) const {
+    return between(poseOf(results_[nb.first].parts, model_), results_[nb.first].frame,
+                   poseOf(results_[nb.second].parts, model_), results_[nb.second].frame,
+                   results_[i].frame);
+  }
+
+  // The extremities of `p` farther than `reach` from `path`.
+  std::vector<std::string> offPath(const Pose& p, const Pose& path, double reach) const {
+    std::vector<std::string> off;
+    for (std::size_t m = 0; m < p.has.size(); ++m)
+      if (deg_[m] == 1 && p.has[m] && path.has[m] && (p.at[m] - path.at[m]).norm() > reach)
+        off.push_back(model_.parts[m]);
+    return off;
+  }
+
+  // Jumps: an extremity far from the straight path between the frames
+  // either side of it.
+  void flagJumps() {
+    for (std::size_t i = 0; i < results_.size(); ++i) {
+      if (results_[i].parts.empty()) continue;
+      if (const auto nb = neighbours(i))
+        report_.frames[i].jumps =
+            offPath(poseOf(results_[i].parts, model_), pathAt(i, *nb),
+                    options_.jump * body_of_[static_cast<std::size_t>(segment_of_[i])]);
+    }
+  }
+
+  // Ambiguous frames: lifted when one labelling lies clearly nearest the
+  // path between the labelled frames either side, every extremity near it.
+  void liftAmbiguous() {
+    for (std::size_t i = 0; i < results_.size(); ++i) {
+      FrameResult& r = results_[i];
+      if (!r.parts.empty() || r.reason != AbortReason::Ambiguous || r.labellings.empty()) continue;
+      FrameTrack& ft = report_.frames[i];
+      ft.why = "ambiguous";
+      const auto nb = neighbours(i);
+      if (!nb || !(options_.lift_margin > 0)) continue;
+      const Pose path = pathAt(i, *nb);
+      const double body = body_of_[static_cast<std::size_t>(segment_of_[nb->first])];
+      const std::vector<Candidate> cand = candidates(r, model_, true);
+      std::size_t best_c = 0;
+      unsigned best_s = 0;
+      double best = kInf, second = kInf;
+      std::vector<double> of(cand.size(), kInf);  // each candidate's best
+      for (std::size_t c = 0; c < cand.size(); ++c)
+        for (unsigned s = 0; s < patterns_; ++s) {
+          const double v = options_.alignment_weight * cand[c].align +
+                           offBy(cand[c].pose.swapped(pairs_, s), path) / body;
+          of[c] = std::min(of[c], v);
+          if (v < best - 1e-12) {
+            best = v;
+            best_c = c;
+            best_s = s;
+          }
+        }
+      for (std::size_t c = 0; c < cand.size(); ++c)
+        if (c != best_c) second = std::min(second, of[c]);
+      if (!offPath(cand[best_c].pose.swapped(pairs_, best_s), path, kLiftNear * body).empty() ||
+          !(second - best >= options_.lift_margin))
+        continue;
+      reportCandidate(r, cand[best_c], model_);
+      r.reason = AbortReason::None;
+      r.matched = r.missing.empty();
+      r.partial = !r.matched;
+      std::string names;
+      for (const std::string& m : r.missing) names += (names.empty() ? "" : ", ") + m;
+      r.message = std::string(r.matched ? "matched" : "partial: " + names + " not found") +
+                  ": labelled by the sequence pass (ambiguous alone; labelling " +
+                  std::to_string(cand[best_c].labelling) + " lies nearest the path from frame " +
+                  std::to_string(results_[nb->first].frame) + " to frame " +
+                  std::to_string(results_[nb->second].frame) + ")";
+      if (best_s != 0) rename(r, model_, pairs_, best_s);
+      applied_[i] = best_s;
+      ft.labelling = cand[best_c].labelling;
+      ft.lifted = true;
+    }
+  }
+
+  std::string pairName(std::size_t k) const {
+    return model_.parts[static_cast<std::size_t>(pairs_[k].a)] + "/" +
+           model_.parts[static_cast<std::size_t>(pairs_[k].b)];
+  }
+
+  // What each frame now is against the matching's own output: an earlier
+  // pass's swaps composed with this one's (so that a pass over its own
+  // output changes nothing); the counts; every result's `track`.
+  void settle() {
+    for (std::size_t i = 0; i < results_.size(); ++i) {
+      FrameTrack& ft = report_.frames[i];
+      unsigned was = 0;
+      if (const auto& old = results_[i].track)
+        for (std::size_t k = 0; k < pairs_.size(); ++k)
+          if (std::find(old->swapped.begin(), old->swapped.end(), pairName(k)) != old->swapped.end())
+            was |= 1u << k;
+      const unsigned now = was ^ applied_[i];
+      for (std::size_t k = 0; k < pairs_.size(); ++k)
+        if (now >> k & 1u) ft.swapped.push_back(pairName(k));
+      if (ft.lifted) ft.why = "lifted";
+      ft.changed = now != 0 || ft.labelling != 0 || ft.lifted;
+      report_.changed += ft.changed;
+      report_.relabelled += ft.labelling != 0;
+      report_.lifted += ft.lifted;
+      report_.jumps += !ft.jumps.empty();
+      results_[i].track = ft;
+    }
+  }
+
+  std::vector<FrameResult>& results_;
+  const ModelTree& model_;
+  const TrackOptions& options_;
+  std::vector<int> deg_;
+  Eigen::Vector3d up_;
+  std::vector<Pair> pairs_;
+  unsigned patterns_ = 1;
+  std::optional<Eigen::Vector3d> left_;
+  TrackReport report_;
+  std::vector<std::vector<std::size_t>> segments_;
+  std::vector<int> segment_of_;   // per result: its segment, -1 without parts
+  std::vector<double> body_of_;   // per segment: the body size
+  std::vector<unsigned> applied_;  // per result: the swaps this pass made
+};
+
 }  // namespace
 
 const std::string& leftOf(const std::string& a, const std::string& b) {
@@ -264,280 +592,7 @@ const std::string& leftOf(const std::string& a, const std::string& b) {
 
 TrackReport trackIdentities(std::vector<FrameResult>& results, const ModelTree& model,
                             const TrackOptions& options) {
-  std::stable_sort(results.begin(), results.end(),
-                   [](const FrameResult& a, const FrameResult& b) { return a.frame < b.frame; });
-  // A frame an earlier pass lifted is ambiguous again: lifted or not, anew.
-  for (FrameResult& r : results)
-    if (r.track && r.track->lifted && !r.labellings.empty()) {
-      r.parts.clear();
-      r.matched = r.partial = false;
-      r.reason = AbortReason::Ambiguous;
-      r.message = "ambiguous: labellings of nearly the same cost, and the sequence pass did not "
-                  "lift it";
-      r.distance = r.labellings.front().distance;
-      r.track->labelling = 0;
-    }
-  std::vector<Pair> pairs;
-  for (const auto& g : model.symmetric)
-    if (g.size() == 2) pairs.push_back({g[0], g[1]});
-  pairs.resize(std::min<std::size_t>(pairs.size(), 8));  // 256 patterns at most
-  const unsigned patterns = 1u << pairs.size();
-  const unsigned all_pairs = patterns - 1;
-  const auto deg = model.degrees();
-  const bool others = options.alignment_weight > 0;
-
-  TrackReport report;
-  report.frames.resize(results.size());
-  for (std::size_t i = 0; i < results.size(); ++i) {
-    report.frames[i].frame = results[i].frame;
-    report.frames[i].why = "no parts";
-    if (results[i].track) report.frames[i].labelling = results[i].track->labelling;
-  }
-  // Segments of labelled frames whose gaps are at most max_gap.
-  std::vector<std::vector<std::size_t>> segments;
-  std::vector<int> segment_of(results.size(), -1);
-  int last = std::numeric_limits<int>::min();
-  for (std::size_t i = 0; i < results.size(); ++i) {
-    if (results[i].parts.empty()) continue;
-    if (segments.empty() || results[i].frame - last > options.max_gap) segments.emplace_back();
-    segments.back().push_back(i);
-    segment_of[i] = static_cast<int>(segments.size()) - 1;
-    last = results[i].frame;
-  }
-  report.segments = static_cast<int>(segments.size());
-  const Eigen::Vector3d up = options.up.normalized();
-  // The subject's left, across up, when the front is known.
-  std::optional<Eigen::Vector3d> left;
-  if (options.front) {
-    const Eigen::Vector3d l = up.cross(*options.front - options.front->dot(up) * up);
-    if (l.norm() > 1e-9) left = l.normalized();
-  }
-  const bool facing = options.facing_weight > 0 && !model.facing.empty();
-  std::vector<double> body_of(segments.size(), 1.0);
-  std::vector<unsigned> applied(results.size(), 0);  // the swaps this pass made
-  for (std::size_t g = 0; g < segments.size(); ++g) {
-    const auto& seg = segments[g];
-    // Candidates of each frame, and their poses under every swap pattern.
-    std::vector<std::vector<Candidate>> cand(seg.size());
-    std::vector<std::vector<Pose>> pose(seg.size());
-    // The frame's own labelling (the matching's), which a pass over its own
-    // output sees as the first pass did.
-    std::vector<const Candidate*> own(seg.size());
-    std::vector<double> extents;
-    for (std::size_t t = 0; t < seg.size(); ++t) {
-      cand[t] = candidates(results[seg[t]], model, others);
-      own[t] = &cand[t].front();
-      for (const Candidate& c : cand[t]) {
-        if (c.labelling == 0) own[t] = &c;
-        for (unsigned s = 0; s < patterns; ++s) pose[t].push_back(c.pose.swapped(pairs, s));
-      }
-      extents.push_back(own[t]->pose.extent());
-    }
-    std::nth_element(extents.begin(), extents.begin() + extents.size() / 2, extents.end());
-    const double body = extents[extents.size() / 2] > 1e-9 ? extents[extents.size() / 2] : 1.0;
-    body_of[g] = body;
-    // Per frame, the cost of each pattern apart from motion: the facing
-    // cue's wrong-side overlap, and at the first frame where a pair is
-    // labelled whole, the front's (heavy: the front is given for it).
-    std::vector<unsigned> front_pairs(seg.size(), 0);
-    if (left)
-      for (std::size_t k = 0; k < pairs.size(); ++k)
-        for (std::size_t t = 0; t < seg.size(); ++t) {
-          const Pose& p = own[t]->pose;
-          if (p.has[static_cast<std::size_t>(pairs[k].a)] &&
-              p.has[static_cast<std::size_t>(pairs[k].b)]) {
-            front_pairs[t] |= 1u << k;
-            break;
-          }
-        }
-    // The facing cue of each frame, from its own labelling's feet.
-    std::vector<std::optional<Eigen::Vector3d>> cue(seg.size());
-    if (facing)
-      for (std::size_t t = 0; t < seg.size(); ++t) cue[t] = facingLeft(own[t]->parts, model, up);
-    auto unary = [&](std::size_t t, std::size_t state) {
-      const Pose& here = pose[t][state];
-      double u = options.alignment_weight * cand[t][state / patterns].align;
-      if (front_pairs[t])
-        u += kFrontWeight * wrongSide(here, model, pairs, front_pairs[t], *left) / body;
-      if (cue[t]) u += options.facing_weight * wrongSide(here, model, pairs, all_pairs, *cue[t]) / body;
-      return u;
-    };
-    // Viterbi over the states (candidate, pattern): cost[s] of the best
-    // labelling of the segment so far that ends in state s. Without a cue or
-    // a front the segment's first frame keeps its own labelling (a swap
-    // there costs a hair more).
-    std::vector<std::vector<std::size_t>> back(seg.size());
-    std::vector<double> cost(pose[0].size());
-    std::vector<Trail> prev(pose[0].size(), Trail(model.parts.size()));
-    for (std::size_t s = 0; s < pose[0].size(); ++s) {
-      prev[s].extend(Trail(model.parts.size()), pose[0][s], results[seg[0]].frame);
-      cost[s] = unary(0, s) + kStartSwapCost * swaps(static_cast<unsigned>(s % patterns));
-    }
-    for (std::size_t t = 1; t < seg.size(); ++t) {
-      const int frame = results[seg[t]].frame;
-      const std::size_t n = pose[t].size();
-      back[t].assign(n, 0);
-      std::vector<Trail> cur(n, Trail(model.parts.size()));
-      std::vector<double> next(n, kInf);
-      for (std::size_t s = 0; s < n; ++s) {
-        const double u = unary(t, s);
-        for (std::size_t q = 0; q < cost.size(); ++q) {
-          if (cost[q] == kInf) continue;
-          const double c = cost[q] + prev[q].motion(pose[t][s], frame, options.velocity) / body + u;
-          if (c < next[s] - 1e-12) {
-            next[s] = c;
-            back[t][s] = q;
-          }
-        }
-        if (next[s] < kInf) cur[s].extend(prev[back[t][s]], pose[t][s], frame);
-      }
-      cost.swap(next);
-      prev.swap(cur);
-    }
-    std::size_t best = 0;
-    for (std::size_t s = 1; s < cost.size(); ++s) {
-      const unsigned ps = static_cast<unsigned>(s % patterns);
-      const unsigned pb = static_cast<unsigned>(best % patterns);
-      if (cost[s] < cost[best] - 1e-12 ||
-          (std::abs(cost[s] - cost[best]) <= 1e-12 && s / patterns == best / patterns &&
-           swaps(ps) < swaps(pb)))
-        best = s;
-    }
-    std::vector<std::size_t> path(seg.size());
-    for (std::size_t t = seg.size(); t-- > 0;) {
-      path[t] = best;
-      best = back[t].empty() ? 0 : back[t][best];
-    }
-    for (std::size_t t = 0; t < seg.size(); ++t) {
-      const std::size_t i = seg[t];
-      const std::size_t c = path[t] / patterns;
-      const unsigned pattern = static_cast<unsigned>(path[t] % patterns);
-      FrameTrack& ft = report.frames[i];
-      ft.why = t > 0 ? "motion" : left ? "front" : cue[0] ? "facing" : "segment start";
-      ft.labelling = cand[t][c].labelling;
-      if (c != 0) reportCandidate(results[i], cand[t][c], model);
-      if (pattern != 0) rename(results[i], model, pairs, pattern);
-      applied[i] = pattern;
-    }
-  }
-  // The labelled frames before and after frame i in its segment (or the
-  // segment either side of an unlabelled frame, when it is the same one).
-  auto neighbours = [&](std::size_t i) -> std::optional<std::pair<std::size_t, std::size_t>> {
-    std::optional<std::size_t> a, b;
-    for (std::size_t j = i; j-- > 0;)
-      if (!results[j].parts.empty()) {
-        a = j;
-        break;
-      }
-    for (std::size_t j = i + 1; j < results.size(); ++j)
-      if (!results[j].parts.empty()) {
-        b = j;
-        break;
-      }
-    if (!a || !b || segment_of[*a] < 0 || segment_of[*a] != segment_of[*b]) return std::nullopt;
-    if (segment_of[i] >= 0 && segment_of[i] != segment_of[*a]) return std::nullopt;
-    return std::make_pair(*a, *b);
-  };
-  auto extremities = [&](Pose p) {
-    for (std::size_t m = 0; m < p.has.size(); ++m) p.has[m] = p.has[m] && deg[m] == 1;
-    return p;
-  };
-  // Jumps: an extremity far from the straight path between the frames
-  // either side of it.
-  for (std::size_t i = 0; i < results.size(); ++i) {
-    if (results[i].parts.empty() || !(options.jump > 0)) continue;
-    const auto nb = neighbours(i);
-    if (!nb) continue;
-    const Pose path = between(poseOf(results[nb->first].parts, model), results[nb->first].frame,
-                              poseOf(results[nb->second].parts, model),
-                              results[nb->second].frame, results[i].frame);
-    const Pose here = extremities(poseOf(results[i].parts, model));
-    const double body = body_of[static_cast<std::size_t>(segment_of[i])];
-    for (std::size_t m = 0; m < here.has.size(); ++m)
-      if (here.has[m] && path.has[m] && (here.at[m] - path.at[m]).norm() > options.jump * body)
-        report.frames[i].jumps.push_back(model.parts[m]);
-  }
-  // Ambiguous frames: lifted when one labelling lies clearly nearest the
-  // path between the labelled frames either side.
-  for (std::size_t i = 0; i < results.size(); ++i) {
-    FrameResult& r = results[i];
-    if (!r.parts.empty() || r.reason != AbortReason::Ambiguous || r.labellings.empty()) continue;
-    FrameTrack& ft = report.frames[i];
-    ft.why = "ambiguous";
-    const auto nb = neighbours(i);
-    if (!nb || !(options.lift_margin > 0)) continue;
-    const Pose path = between(poseOf(results[nb->first].parts, model), results[nb->first].frame,
-                              poseOf(results[nb->second].parts, model),
-                              results[nb->second].frame, r.frame);
-    const double body = body_of[static_cast<std::size_t>(segment_of[nb->first])];
-    const std::vector<Candidate> cand = candidates(r, model, true);
-    std::size_t best_c = 0;
-    unsigned best_s = 0;
-    double best = kInf, second = kInf;
-    std::vector<double> of(cand.size(), kInf);  // each candidate's best
-    for (std::size_t c = 0; c < cand.size(); ++c)
-      for (unsigned s = 0; s < patterns; ++s) {
-        const double v = options.alignment_weight * cand[c].align +
-                         offBy(cand[c].pose.swapped(pairs, s), path) / body;
-        if (v < of[c] - 1e-12) of[c] = v;
-        if (v < best - 1e-12) {
-          best = v;
-          best_c = c;
-          best_s = s;
-        }
-      }
-    for (std::size_t c = 0; c < cand.size(); ++c)
-      if (c != best_c) second = std::min(second, of[c]);
-    // Not lifted unless the best puts every extremity near the path.
-    const Pose here = extremities(cand[best_c].pose.swapped(pairs, best_s));
-    bool off = false;
-    for (std::size_t m = 0; m < here.has.size(); ++m)
-      off = off || (here.has[m] && path.has[m] &&
-                    (here.at[m] - path.at[m]).norm() > kLiftNear * body);
-    if (off || !(second - best >= options.lift_margin)) continue;
-    reportCandidate(r, cand[best_c], model);
-    r.reason = AbortReason::None;
-    r.matched = r.missing.empty();
-    r.partial = !r.matched;
-    std::string names;
-    for (const std::string& m : r.missing) names += (names.empty() ? "" : ", ") + m;
-    r.message = std::string(r.matched ? "matched" : "partial: " + names + " not found") +
-                ": labelled by the sequence pass (ambiguous alone; labelling " +
-                std::to_string(cand[best_c].labelling) + " lies nearest the path from frame " +
-                std::to_string(results[nb->first].frame) + " to frame " +
-                std::to_string(results[nb->second].frame) + ")";
-    if (best_s != 0) rename(r, model, pairs, best_s);
-    applied[i] = best_s;
-    ft.labelling = cand[best_c].labelling;
-    ft.lifted = true;
-  }
-  // What the frame now is against the matching's own output: an earlier
-  // pass's swaps composed with this one's (so that a pass over its own
-  // output changes nothing).
-  auto pairName = [&](std::size_t k) {
-    return model.parts[static_cast<std::size_t>(pairs[k].a)] + "/" +
-           model.parts[static_cast<std::size_t>(pairs[k].b)];
-  };
-  for (std::size_t i = 0; i < results.size(); ++i) {
-    FrameTrack& ft = report.frames[i];
-    unsigned was = 0;
-    if (const auto& old = results[i].track) {
-      for (std::size_t k = 0; k < pairs.size(); ++k)
-        if (std::find(old->swapped.begin(), old->swapped.end(), pairName(k)) != old->swapped.end())
-          was |= 1u << k;
-    }
-    const unsigned now = was ^ applied[i];
-    for (std::size_t k = 0; k < pairs.size(); ++k)
-      if (now >> k & 1u) ft.swapped.push_back(pairName(k));
-    if (ft.lifted) ft.why = "lifted";
-    ft.changed = now != 0 || ft.labelling != 0 || ft.lifted;
-    report.changed += ft.changed;
-    report.relabelled += ft.labelling != 0;
-    report.lifted += ft.lifted;
-    report.jumps += !ft.jumps.empty();
-    results[i].track = ft;
-  }
-  return report;
+  return Pass(results, model, options).run();
 }
 
 }  // namespace topopose::sequence
