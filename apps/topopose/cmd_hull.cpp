@@ -3,6 +3,7 @@
 #include "cli_util.h"
 #include "command.h"
 #include "model_spec.h"
+#include "stage_options.h"
 
 #include "topopose/common/error.h"
 #include "topopose/common/voxel_grid.h"
@@ -71,23 +72,12 @@ std::function<int()> setupHull(CLI::App& sub) {
   sub.add_option("--cloud", o->clouds, "point cloud file(s) of the frame (.pcd, .ply)");
   sub.add_option("--frame", o->frame,
                  "frame number (default: the first frame the rig has files for)");
-  sub.add_option("--grid", o->grid, "voxels along the longest side of the volume (default 100)")
-      ->check(CLI::Range(VoxelGrid::kMinGridSize, VoxelGrid::kMaxGridSize));
-  sub.add_option("--box", o->box,
-                 "minx,miny,minz,maxx,maxy,maxz: clouds only, keep the points inside and use "
-                 "this box as the volume (default: the points' bounding box)");
-  sub.add_option("--thickness", o->thickness,
-                 "depth input: how far behind the measured surface a voxel still counts as "
-                 "inside, world units (default: the rig's per-camera value, else the model's "
-                 "as in run: 0.04 with --model hand, 0.3 for a body)");
+  addGridOption(sub, o->grid);
+  addBoxOption(sub, o->box);
+  addThicknessOption(sub, o->thickness);
   sub.add_option("--model", o->model,
                  "the model the hull is for, for the defaults run takes from it (--thickness)");
-  sub.add_option("--closing,--close", o->close,
-                 "tunnel closing radius in voxels before the other steps, as run --closing "
-                 "(default: 1 for silhouettes and depth images, run's default hypothesis, where "
-                 "limbs touching the body make handles; 0 for clouds, which the cloud voxelizer "
-                 "closes itself)")
-      ->check(CLI::Range(0, 16));
+  addClosingOption(sub, o->close);
   sub.add_flag("--incomplete", o->incomplete,
                "the subject leaves the volume (a hand and its forearm): report the border "
                "anchors instead of flagging the border contact");

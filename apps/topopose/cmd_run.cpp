@@ -4,6 +4,7 @@
 #include "command.h"
 #include "pipeline.h"
 #include "run_job.h"
+#include "stage_options.h"
 
 #include <filesystem>
 #include <iostream>
@@ -63,9 +64,7 @@ TOPOPOSE_COMMAND("run", "the whole pipeline over every frame of a capture", [](C
                  "model tree: human, hand, quadruped or a model .json file")
       ->required();
   sub.add_option("--out", o->batch.out_dir, "output folder")->required();
-  sub.add_option("--grid", o->pipe.grid, "voxels along the longest side of the volume")
-      ->check(CLI::Range(VoxelGrid::kMinGridSize, VoxelGrid::kMaxGridSize))
-      ->capture_default_str();
+  addGridOption(sub, o->pipe.grid);
   sub.add_option("--threshold", o->pipe.threshold,
                  "T_d: frames whose alignment distance exceeds it are aborted (the paper uses "
                  "0.4 and 2.0)")
@@ -81,9 +80,7 @@ TOPOPOSE_COMMAND("run", "the whole pipeline over every frame of a capture", [](C
                  "hand_l is then the subject's left, kept through the take by the sequence pass; "
                  "without it _l and _r are the two sides consistently, not which is the "
                  "subject's left");
-  sub.add_option("--box", o->box,
-                 "minx,miny,minz,maxx,maxy,maxz: clouds only, keep the points inside and use "
-                 "this box as the volume (default: the points' bounding box)");
+  addBoxOption(sub, o->box);
   sub.add_option("--threads", o->batch.threads, "frames in parallel (default: all cores)");
   sub.add_flag("--force", o->batch.force, "recompute frames that already have a result");
   sub.add_option("--shard", o->shard, "K/N: only every N-th frame, starting at the K-th (1-based)");
@@ -91,10 +88,7 @@ TOPOPOSE_COMMAND("run", "the whole pipeline over every frame of a capture", [](C
   sub.add_flag("--snapshots", o->pipe.snapshots, "draw OUT/snapshots/<frame>.png");
   sub.add_flag("--save-stages", o->pipe.save_stages,
                "write OUT/stages/<frame>/{hull,skeleton}.pcd");
-  sub.add_option("--closing", o->pipe.closing,
-                 "tunnel closing radius in voxels before thinning; default: silhouette and depth "
-                 "hulls try 0, 1 and 2 (hypotheses; the model picks), clouds use 0")
-      ->check(CLI::Range(0, 8));
+  addClosingOption(sub, o->pipe.closing);
   sub.add_option("--pick", o->pipe.pick,
                  "how the hypotheses' winner is chosen: closing (matched first, then the "
                  "smallest closing, then the lowest distance) or distance (matched first, then "
@@ -105,19 +99,11 @@ TOPOPOSE_COMMAND("run", "the whole pipeline over every frame of a capture", [](C
   sub.add_flag("--no-track", [o](std::int64_t) { o->pipe.track = false; },
                "keep each frame's own left/right labelling (no sequence pass at the end; "
                "see topopose track --help)");
-  sub.add_option("--persistence", o->pipe.persistence,
-                 "ACK3p persistence: fewer spurious branches on noisy hulls (0 = ACK3a)")
-      ->capture_default_str();
-  sub.add_option("--on-cycle", o->on_cycle,
-                 "break: cut skeleton cycles in their thinnest stretch, where the model "
-                 "matches best; abort: the paper's behaviour (skeleton_has_cycle)")
-      ->check(CLI::IsMember({"break", "abort"}))
-      ->capture_default_str();
+  addPersistenceOption(sub, o->pipe.persistence);
+  addOnCycleOption(sub, o->on_cycle);
   sub.add_option("--chirality", o->pipe.chirality, "left|right: which hand the capture shows")
       ->check(CLI::IsMember({"left", "right"}));
-  sub.add_option("--thickness", o->pipe.thickness,
-                 "depth input: how far behind the surface a voxel is inside (world units; "
-                 "default 0.04 for the hand, 0.3 otherwise)");
+  addThicknessOption(sub, o->pipe.thickness);
   return [o]() {
     o->input.clouds = splitCloudFrames(o->clouds);
     if (!o->up.empty()) o->pipe.up = parseVec3(o->up, "--up");

@@ -1,6 +1,7 @@
 // topopose skeletonize: the curvilinear skeleton of a hull (FORMATS.md 6).
 #include "cli_util.h"
 #include "command.h"
+#include "stage_options.h"
 
 #include "topopose/common/error.h"
 #include "topopose/hull/postprocess.h"
@@ -76,11 +77,7 @@ std::function<int()> setupSkeletonize(CLI::App& sub) {
                  "of its points for a PCD without a lattice; an incomplete model: the limb that "
                  "leaves the acquisition space)")
       ->check(CLI::IsMember({"none", "border"}));
-  sub.add_option("--persistence", o->persistence,
-                 "ACK3p: a curve voxel becomes permanent only after being an isthmus for P "
-                 "iterations; prunes short spurious branches of noisy hulls and shortens every "
-                 "branch by about P voxels (default 0: ACK3a)")
-      ->check(CLI::Range(0, 1000));
+  addPersistenceOption(sub, o->persistence);
   sub.add_option("--selection", o->selection,
                  "which voxel a critical clique keeps: distance (default; the largest distance "
                  "to the background, better centred) or raster (the first in raster order)")

@@ -3,6 +3,7 @@
 #include "command.h"
 
 #include "cli_util.h"
+#include "stage_options.h"
 #include "topopose/common/error.h"
 #include "topopose/graph/skeleton_graph.h"
 #include "topopose/io/tree_io.h"
@@ -75,8 +76,7 @@ TOPOPOSE_COMMAND(
                      "border: skeleton ends on a flat cut of the hull's box (needs --hull;\n"
                      "incomplete models, e.g. a forearm leaving the volume), or explicit\n"
                      "X,Y,Z[;X,Y,Z...] points; their edges become infinite");
-      sub.add_option("--on-cycle", o->on_cycle, "break (default) or abort")
-          ->check(CLI::IsMember({"break", "abort"}));
+      topopose::app::addOnCycleOption(sub, o->on_cycle);
       sub.add_flag("--keep-stumps", o->keep_stumps,
                    "keep the short branch a cut leaves on a thick junction (default: remove)");
       sub.add_option("--out", o->out, "tree JSON to write")->required();

@@ -166,3 +166,33 @@ TEST(HelpExamples, EveryExampleRunsAsPrinted) {
   }
   EXPECT_GE(ran, 30);
 }
+
+// The options run shares with a stage command read the same in both --help
+// texts: one name, one help, one range (they are registered once).
+TEST(HelpTexts, StageOptionsOfRunAreTheStageCommands) {
+  const std::string dir = topopose::test::scratchDir("stage_options");
+  auto block = [&](const std::string& command, const std::string& option) {
+    EXPECT_EQ(runTopopose(command + " --help", dir), 0) << command;
+    std::istringstream help(slurp(dir + "/stdout.txt"));
+    std::string line, out;
+    bool in = false;
+    while (std::getline(help, line)) {
+      const std::string t = trim(line);
+      if (t.rfind("--", 0) == 0) in = t.rfind(option + " ", 0) == 0;
+      else if (t.empty() || t[0] == '[' || line[0] != ' ') in = false;  // a group's title
+      if (in) out += t + "\n";
+    }
+    return out;
+  };
+  const std::vector<std::pair<std::string, std::string>> shared = {
+      {"hull", "--grid"},      {"hull", "--closing"},       {"hull", "--thickness"},
+      {"hull", "--box"},       {"skeletonize", "--persistence"}, {"tree", "--on-cycle"}};
+  for (const auto& [command, option] : shared) {
+    const std::string in_run = block("run", option);
+    ASSERT_FALSE(in_run.empty()) << option;
+    EXPECT_EQ(block(command, option), in_run) << command << " " << option;
+  }
+  // One range: 9 is too wide a closing for both.
+  EXPECT_EQ(runTopopose("hull --rig x.yaml --closing 9 --out h.pcd", dir), 1);
+  EXPECT_NE(slurp(dir + "/stderr.txt").find("--closing"), std::string::npos) << slurp(dir + "/stderr.txt");
+}

@@ -1,0 +1,54 @@
+#include "stage_options.h"
+
+#include "topopose/common/voxel_grid.h"
+
+#include <CLI/CLI.hpp>
+
+namespace topopose::app {
+
+void addGridOption(CLI::App& app, int& grid) {
+  app.add_option("--grid", grid, "voxels along the longest side of the volume")
+      ->check(CLI::Range(VoxelGrid::kMinGridSize, VoxelGrid::kMaxGridSize))
+      ->capture_default_str();
+}
+
+void addClosingOption(CLI::App& app, int& closing) {
+  app.add_option("--closing", closing,
+                 "tunnel closing radius in voxels before thinning (default: silhouette and depth "
+                 "hulls try 0, 1 and 2 in run, whose hypotheses the model picks among, and 1 in "
+                 "hull; clouds 0, the cloud voxelizer closes them itself)")
+      ->check(CLI::Range(0, 8));
+}
+
+void addThicknessOption(CLI::App& app, double& thickness) {
+  app.add_option("--thickness", thickness,
+                 "depth and cloud input: how far behind the measured surface a voxel still "
+                 "counts as inside, world units (default: the depth rig's per-camera value, else "
+                 "the model's: 0.04 for the hand, 0.3 for a body)")
+      ->check(CLI::PositiveNumber);
+}
+
+void addBoxOption(CLI::App& app, std::string& box) {
+  app.add_option("--box", box,
+                 "minx,miny,minz,maxx,maxy,maxz: clouds only, keep the points inside and use "
+                 "this box as the volume (default: the points' bounding box)");
+}
+
+void addPersistenceOption(CLI::App& app, int& persistence) {
+  app.add_option("--persistence", persistence,
+                 "ACK3p: a curve voxel becomes permanent only after being an isthmus for P "
+                 "iterations; prunes short spurious branches of noisy hulls and shortens every "
+                 "branch by about P voxels (0: ACK3a)")
+      ->check(CLI::Range(0, 1000))
+      ->capture_default_str();
+}
+
+void addOnCycleOption(CLI::App& app, std::string& on_cycle) {
+  app.add_option("--on-cycle", on_cycle,
+                 "break: cut skeleton cycles in their thinnest stretch, where the model matches "
+                 "best; abort: the paper's behaviour (skeleton_has_cycle)")
+      ->check(CLI::IsMember({"break", "abort"}))
+      ->capture_default_str();
+}
+
+}  // namespace topopose::app

@@ -1,0 +1,29 @@
+// The stage options `topopose run` shares with the stage commands (hull,
+// skeletonize, tree): one registration each, so that a flag has one name,
+// one help text, one range and one default wherever it appears.
+#pragma once
+
+#include <string>
+
+namespace CLI {
+class App;
+}
+
+namespace topopose::app {
+
+/** \brief --grid: voxels along the longest side of the volume. */
+void addGridOption(CLI::App& app, int& grid);
+/** \brief --closing: the tunnel closing radius in voxels (-1: the default
+ * of the input kind, which the help says). */
+void addClosingOption(CLI::App& app, int& closing);
+/** \brief --thickness: depth and cloud input, how far behind the measured
+ * surface a voxel still counts as inside (<= 0: the rig's or the model's). */
+void addThicknessOption(CLI::App& app, double& thickness);
+/** \brief --box: clouds only, the points kept and the volume. */
+void addBoxOption(CLI::App& app, std::string& box);
+/** \brief --persistence: ACK3p persistence (0: ACK3a). */
+void addPersistenceOption(CLI::App& app, int& persistence);
+/** \brief --on-cycle: break (cut the cycles of the skeleton) or abort. */
+void addOnCycleOption(CLI::App& app, std::string& on_cycle);
+
+}  // namespace topopose::app
