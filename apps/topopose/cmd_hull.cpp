@@ -41,7 +41,7 @@ std::function<int()> setupHull(CLI::App& sub) {
   struct Opts {
     std::string rig, depth_rig, box, out, model;
     std::vector<std::string> clouds;
-    int frame = -1, grid = 100, threads = 1, close = -1;
+    int frame = -1, grid = kDefaultGrid, threads = 1, close = -1;
     double thickness = 0.0;
     bool incomplete = false, raw = false, ascii = false;
   };

@@ -9,6 +9,7 @@
 #pragma once
 
 #include "matching_options.h"
+#include "stage_options.h"
 
 #include "topopose/common/model.h"
 #include "topopose/common/result.h"
@@ -26,7 +27,7 @@ namespace topopose::app {
 
 struct PipelineOptions {
   std::string model = "human";  ///< built-in name or model file
-  int grid = 100;               ///< voxels along the longest side of the volume
+  int grid = kDefaultGrid;      ///< voxels along the longest side of the volume
   double threshold = 2.0;       ///< T_d: a larger alignment distance aborts the frame
   /** \brief World up (default: the rig's; for clouds, the sensor's up, -y
    * turned by its VIEWPOINT, when the first frame is one organized cloud,

@@ -11,6 +11,9 @@ class App;
 
 namespace topopose::app {
 
+/** \brief The grid of run and of the stage commands when none is given. */
+constexpr int kDefaultGrid = 100;
+
 /** \brief --grid: voxels along the longest side of the volume. */
 void addGridOption(CLI::App& app, int& grid);
 /** \brief --closing: the tunnel closing radius in voxels (-1: the default
