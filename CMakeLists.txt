@@ -27,7 +27,7 @@ find_package(CLI11 REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(LIBYAML REQUIRED IMPORTED_TARGET yaml-0.1)
 # PCL: only the components the core needs; io for PCD/PLY files.
-find_package(PCL REQUIRED COMPONENTS common io filters features registration)
+find_package(PCL REQUIRED COMPONENTS common io filters features registration sample_consensus)
 
 # Where the shipped model files live, for the tool and the tests.
 set(TOPOPOSE_DATA_DIR ${CMAKE_CURRENT_SOURCE_DIR}/data)

@@ -43,6 +43,7 @@ std::function<int()> setupHull(CLI::App& sub) {
     std::vector<std::string> clouds;
     int frame = -1, grid = kDefaultGrid, threads = 1, close = -1;
     double thickness = 0.0;
+    bool drop_planes = false;
     bool incomplete = false, raw = false, ascii = false;
   };
   auto o = std::make_shared<Opts>();
@@ -74,6 +75,7 @@ std::function<int()> setupHull(CLI::App& sub) {
                  "frame number (default: the first frame the rig has files for)");
   addGridOption(sub, o->grid);
   addBoxOption(sub, o->box);
+  addDropPlanesOption(sub, o->drop_planes);
   addThicknessOption(sub, o->thickness);
   sub.add_option("--model", o->model,
                  "the model the hull is for, for the defaults run takes from it (--thickness)");
@@ -97,6 +99,8 @@ std::function<int()> setupHull(CLI::App& sub) {
     if (sources != 1) throw InputError("give exactly one input: --rig, --depth-rig or --cloud");
     if (!o->box.empty() && o->clouds.empty())
       throw InputError("--box: only with --cloud (rigs give their own volume)");
+    if (o->drop_planes && o->clouds.empty())
+      throw InputError("--drop-planes: only with --cloud (a rig's volume holds only the subject)");
     const auto t0 = std::chrono::steady_clock::now();
     VoxelGrid grid;
     int closing = 0;
@@ -148,12 +152,16 @@ std::function<int()> setupHull(CLI::App& sub) {
       vox.setInputCloud(cloud);
       vox.setGridSize(o->grid);
       vox.setThickness(thickness());
+      vox.setDropPlanes(o->drop_planes);
       vox.compute(grid);
       closing = o->close >= 0 ? o->close : 0;
       what =
           "cloud of " + std::to_string(cloud->size()) + " points" +
           (vox.usedDepthCarving() ? " (organized: carved as a depth image)"
-                                  : " (closing radius " + std::to_string(vox.usedClosing()) + ")");
+                                  : " (closing radius " + std::to_string(vox.usedClosing()) + ")") +
+          (o->drop_planes ? "; " + std::to_string(vox.droppedPlanes()) + " large plane(s) of " +
+                                std::to_string(vox.droppedPlanePoints()) + " points dropped"
+                          : std::string());
     }
     std::ostringstream msg;
     msg << what << ": grid " << grid.nx() << "x" << grid.ny() << "x" << grid.nz() << ", voxel size "

@@ -81,6 +81,7 @@ TOPOPOSE_COMMAND("run", "the whole pipeline over every frame of a capture", [](C
                  "without it _l and _r are the two sides consistently, not which is the "
                  "subject's left");
   addBoxOption(sub, o->box);
+  addDropPlanesOption(sub, o->pipe.drop_planes);
   sub.add_option("--threads", o->batch.threads, "frames in parallel (default: all cores)");
   sub.add_flag("--force", o->batch.force, "recompute frames that already have a result");
   sub.add_option("--shard", o->shard, "K/N: only every N-th frame, starting at the K-th (1-based)");

@@ -168,6 +168,7 @@ struct Pipeline::Impl {
     vox.setGridSize(options.grid);
     vox.setThickness(thickness);
     if (options.box) vox.setCropBox(options.box->first, options.box->second);
+    vox.setDropPlanes(options.drop_planes);
     VoxelGrid g;
     vox.compute(g);
     return g;
@@ -193,6 +194,8 @@ Pipeline::Pipeline(const PipelineInput& input, const PipelineOptions& options)
   if (sources != 1) throw InputError("give exactly one input: --rig, --depth-rig or --cloud");
   if (options.box && input.clouds.empty())
     throw InputError("--box: only with --cloud (a rig gives its own volume)");
+  if (options.drop_planes && input.clouds.empty())
+    throw InputError("--drop-planes: only with --cloud (a rig's volume holds only the subject)");
   if (options.box && !((options.box->second - options.box->first).minCoeff() > 0))
     throw InputError("--box: expected minx,miny,minz,maxx,maxy,maxz with each max above its min");
   if (!input.rig.empty()) {
@@ -318,6 +321,7 @@ ResultSettings Pipeline::settings(int frame) const {
     const auto& [lo, hi] = *m.options.box;
     add("box", {lo.x(), lo.y(), lo.z(), hi.x(), hi.y(), hi.z()});
   }
+  if (m.options.drop_planes) add("drop_planes", true);
   return s;
 }
 

@@ -38,6 +38,8 @@ struct PipelineOptions {
   std::optional<Eigen::Vector3d> front;
   /** \brief Clouds only: the points inside [min, max], which is then the volume. */
   std::optional<std::pair<Eigen::Vector3d, Eigen::Vector3d>> box;
+  /** \brief Clouds only: drop the room's large planes (floor, walls) first. */
+  bool drop_planes = false;
   /** \brief Tunnel closing radius in voxels (-1: the input's hypotheses,
    * closings 0, 1 and 2 for silhouette and depth hulls, 0 for clouds). */
   int closing = -1;

@@ -34,6 +34,13 @@ void addBoxOption(CLI::App& app, std::string& box) {
                  "this box as the volume (default: the points' bounding box)");
 }
 
+void addDropPlanesOption(CLI::App& app, bool& drop_planes) {
+  app.add_flag("--drop-planes", drop_planes,
+               "clouds only: drop the room's large planes (floor, walls, ceiling: each at least "
+               "a tenth of the points, within a voxel) before voxelising, so that they do not "
+               "join the subjects; the largest subject left is labelled");
+}
+
 void addPersistenceOption(CLI::App& app, int& persistence) {
   app.add_option("--persistence", persistence,
                  "ACK3p: a curve voxel becomes permanent only after being an isthmus for P "

@@ -24,6 +24,8 @@ void addClosingOption(CLI::App& app, int& closing);
 void addThicknessOption(CLI::App& app, double& thickness);
 /** \brief --box: clouds only, the points kept and the volume. */
 void addBoxOption(CLI::App& app, std::string& box);
+/** \brief --drop-planes: clouds only, drop the room's large planes first. */
+void addDropPlanesOption(CLI::App& app, bool& drop_planes);
 /** \brief --persistence: ACK3p persistence (0: ACK3a). */
 void addPersistenceOption(CLI::App& app, int& persistence);
 /** \brief --on-cycle: break (cut the cycles of the skeleton) or abort. */

@@ -6,4 +6,4 @@ topopose_add_module(hull
   SOURCES ${HULL_SOURCES}
   DEPS topopose::common topopose::io opencv_core opencv_imgproc opencv_video Threads::Threads
        ${PCL_COMMON_LIBRARIES}
-  PRIVATE_DEPS ${PCL_KDTREE_LIBRARIES} ${PCL_SEARCH_LIBRARIES})
+  PRIVATE_DEPS ${PCL_KDTREE_LIBRARIES} ${PCL_SEARCH_LIBRARIES} ${PCL_SAMPLE_CONSENSUS_LIBRARIES})

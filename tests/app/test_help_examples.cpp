@@ -186,11 +186,18 @@ TEST(HelpTexts, StageOptionsOfRunAreTheStageCommands) {
   };
   const std::vector<std::pair<std::string, std::string>> shared = {
       {"hull", "--grid"},      {"hull", "--closing"},       {"hull", "--thickness"},
-      {"hull", "--box"},       {"skeletonize", "--persistence"}, {"tree", "--on-cycle"}};
+      {"hull", "--box"},       {"hull", "--drop-planes"},        {"skeletonize", "--persistence"},
+      {"tree", "--on-cycle"}};
   for (const auto& [command, option] : shared) {
     const std::string in_run = block("run", option);
     ASSERT_FALSE(in_run.empty()) << option;
     EXPECT_EQ(block(command, option), in_run) << command << " " << option;
+  }
+  // Clouds only, in both.
+  for (const std::string command : {"run --model human --out o", "hull --out h.pcd"}) {
+    EXPECT_EQ(runTopopose(command + " --rig x.yaml --drop-planes", dir), 1) << command;
+    EXPECT_NE(slurp(dir + "/stderr.txt").find("--drop-planes: only with --cloud"), std::string::npos)
+        << slurp(dir + "/stderr.txt");
   }
   // One range: 9 is too wide a closing for both.
   EXPECT_EQ(runTopopose("hull --rig x.yaml --closing 9 --out h.pcd", dir), 1);

@@ -342,6 +342,86 @@ TEST(CloudVoxelizer, CropBoxKeepsOnlyItsPoints) {
   EXPECT_THROW(vox.compute(g), InputError);
 }
 
+namespace {
+
+// Fibonacci samples on a sphere of radius r about c.
+void addSphere(pcl::PointCloud<pcl::PointXYZ>& cloud, const Eigen::Vector3d& c, double r, int n) {
+  for (int i = 0; i < n; ++i) {
+    const double z = 1 - 2 * (i + 0.5) / n, s = std::sqrt(1 - z * z);
+    const double phi = i * M_PI * (3 - std::sqrt(5.0));
+    const Eigen::Vector3d p = c + r * Eigen::Vector3d(s * std::cos(phi), s * std::sin(phi), z);
+    cloud.push_back(pcl::PointXYZ(static_cast<float>(p.x()), static_cast<float>(p.y()),
+                                  static_cast<float>(p.z())));
+  }
+}
+
+// A room: a floor (z = 0) and a wall (y = 2), 4 m wide, sampled every 2 cm,
+// and a ball of radius 0.5 at height `lift` above the floor.
+pcl::PointCloud<pcl::PointXYZ>::Ptr ballInARoom(std::size_t* plane_points = nullptr,
+                                                double lift = 0.0) {
+  auto cloud = std::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
+  for (int i = 0; i < 200; ++i)
+    for (int j = 0; j < 200; ++j) {
+      const float x = -2.0f + 0.02f * i, t = 0.02f * j;
+      cloud->push_back(pcl::PointXYZ(x, -2.0f + t, 0.0f));  // floor
+      cloud->push_back(pcl::PointXYZ(x, 2.0f, t));          // wall
+    }
+  if (plane_points) *plane_points = cloud->size();
+  addSphere(*cloud, Eigen::Vector3d(0, 0, 0.5 + lift), 0.5, 4000);
+  return cloud;
+}
+
+}  // namespace
+
+// The planes of a room are found (deterministically) and only their points.
+TEST(CloudVoxelizer, LargePlanesAreFoundAndOnlyTheirPoints) {
+  std::size_t plane_points = 0;
+  const auto cloud = ballInARoom(&plane_points);
+  std::vector<char> on;
+  EXPECT_EQ(hull::markLargePlanes(*cloud, 0.01, on), 2);
+  ASSERT_EQ(on.size(), cloud->size());
+  for (std::size_t i = 0; i < plane_points; ++i) ASSERT_TRUE(on[i]) << i;
+  // The ball's points on a plane: those within 1 cm of the floor (its
+  // bottom cap), none else.
+  std::size_t ball_on = 0, cap = 0;
+  for (std::size_t i = plane_points; i < cloud->size(); ++i) {
+    ball_on += on[i] != 0;
+    cap += (*cloud)[i].z <= 0.01f;
+  }
+  EXPECT_EQ(ball_on, cap);
+  std::vector<char> again;
+  hull::markLargePlanes(*cloud, 0.01, again);
+  EXPECT_EQ(again, on);
+  // A plane under a tenth of the points is not "large".
+  EXPECT_EQ(hull::markLargePlanes(*cloud, 0.01, on, 0.6), 0);
+  EXPECT_TRUE(std::none_of(on.begin(), on.end(), [](char c) { return c != 0; }));
+}
+
+// The floor and the wall join a ball 0.1 m above the floor into the hull
+// (closed with the radius that bridges the samples); without them the ball
+// is the hull, solid. (Points within the distance of a plane go with it: a
+// subject standing on the floor loses its soles, and an unorganized cloud's
+// shell is then open there.)
+TEST(CloudVoxelizer, DroppingTheRoomsPlanesLeavesTheSubject) {
+  hull::CloudVoxelizer vox;
+  vox.setInputCloud(ballInARoom(nullptr, 0.1));
+  vox.setGridSize(50);  // voxels of 4 m / 50 = 0.08 m, the planes' distance
+  VoxelGrid room, ball;
+  vox.compute(room);
+  EXPECT_EQ(vox.droppedPlanes(), 0);
+  EXPECT_GT((room.maxCorner() - room.minCorner()).minCoeff(), 2.0);
+  vox.setDropPlanes(true);
+  EXPECT_TRUE(vox.getDropPlanes());
+  vox.compute(ball);
+  EXPECT_EQ(vox.droppedPlanes(), 2);
+  EXPECT_EQ(vox.droppedPlanePoints(), 80000u);
+  const Eigen::Vector3d extent = ball.maxCorner() - ball.minCorner();
+  EXPECT_LT(extent.maxCoeff(), 1.3);  // the ball (1 m across) and a margin
+  EXPECT_TRUE(ball.at(ball.toVoxel(Eigen::Vector3d(0, 0, 0.6))));
+  const double vol = static_cast<double>(ball.count()) * std::pow(ball.voxelSize(), 3);
+  EXPECT_NEAR(vol / (4.0 / 3.0 * M_PI * 0.125), 1.0, 0.25);
+}
+
 TEST(CloudIo, EveryEncodingReadsTheSamePoints) {
   const std::string dir = test::scratchDir("clouds");
   pcl::PointCloud<pcl::PointXYZ> c(4, 3);

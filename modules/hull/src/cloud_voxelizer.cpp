@@ -6,10 +6,14 @@
 #include "topopose/hull/postprocess.h"
 
 #include <pcl/kdtree/kdtree_flann.h>
+#include <pcl/sample_consensus/ransac.h>
+#include <pcl/sample_consensus/sac_model_plane.h>
 
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <numeric>
+#include <tuple>
 #include <sstream>
 
 namespace topopose::hull {
@@ -33,6 +37,41 @@ void CloudVoxelizer::setCropBox(const Eigen::Vector3d& min, const Eigen::Vector3
     throw InputError(m.str());
   }
   crop_ = std::make_pair(min, max);
+}
+
+int markLargePlanes(const pcl::PointCloud<pcl::PointXYZ>& cloud, double distance,
+                    std::vector<char>& on_plane, double min_share, int max_planes) {
+  on_plane.assign(cloud.size(), 0);
+  auto shared = std::make_shared<pcl::PointCloud<pcl::PointXYZ>>(cloud);
+  pcl::Indices left(cloud.size());
+  std::iota(left.begin(), left.end(), 0);
+  const double need = min_share * static_cast<double>(cloud.size());
+  int planes = 0;
+  while (planes < max_planes && left.size() >= 3 && static_cast<double>(left.size()) >= need) {
+    // The plane is found on at most 20000 of the points left (evenly
+    // chosen), its inliers among all of them. random = false: PCL seeds its
+    // sampler with a constant.
+    pcl::Indices sample;
+    const std::size_t step = std::max<std::size_t>(1, left.size() / 20000);
+    for (std::size_t i = 0; i < left.size(); i += step) sample.push_back(left[i]);
+    auto model = std::make_shared<pcl::SampleConsensusModelPlane<pcl::PointXYZ>>(shared, sample, false);
+    pcl::RandomSampleConsensus<pcl::PointXYZ> ransac(model, distance);
+    ransac.setMaxIterations(500);
+    if (!ransac.computeModel()) break;
+    Eigen::VectorXf coefficients;
+    ransac.getModelCoefficients(coefficients);
+    model->setIndices(left);
+    pcl::Indices inliers;
+    model->selectWithinDistance(coefficients, distance, inliers);
+    if (static_cast<double>(inliers.size()) < need) break;
+    for (int i : inliers) on_plane[static_cast<std::size_t>(i)] = 1;
+    pcl::Indices rest;
+    for (int i : left)
+      if (!on_plane[static_cast<std::size_t>(i)]) rest.push_back(i);
+    left.swap(rest);
+    ++planes;
+  }
+  return planes;
 }
 
 double medianSpacing(const pcl::PointCloud<pcl::PointXYZ>& cloud, std::size_t samples) {
@@ -65,10 +104,53 @@ double medianSpacing(const pcl::PointCloud<pcl::PointXYZ>& cloud, std::size_t sa
   return d[d.size() / 2];
 }
 
+namespace {
+
+// How far from a plane a point is on it: a voxel of the grid the points
+// span (the sensor's noise on a wall is of that order, and a subject's foot
+// loses no more).
+double planeDistance(const Eigen::Vector3d& span, int grid_size) {
+  return std::max(span.maxCoeff() / grid_size, 1e-9);
+}
+
+// Marks the pixels of an organized cloud's depth image that lie on a large
+// plane as unmeasured; returns the planes and the pixels.
+template <class InCrop>
+std::pair<int, std::size_t> dropPlanePixels(const pcl::PointCloud<pcl::PointXYZ>& input,
+                                            cv::Mat& depth, const InCrop& inCrop,
+                                            int grid_size) {
+  pcl::PointCloud<pcl::PointXYZ> pts;
+  std::vector<std::pair<int, int>> pixel;
+  Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e300), hi = -lo;
+  for (int v = 0; v < depth.rows; ++v)
+    for (int u = 0; u < depth.cols; ++u) {
+      const auto& p = input.at(static_cast<std::size_t>(u), static_cast<std::size_t>(v));
+      if (!(depth.at<float>(v, u) > 0) || !inCrop(p)) continue;
+      pts.push_back(p);
+      pixel.emplace_back(u, v);
+      lo = lo.cwiseMin(Eigen::Vector3d(p.x, p.y, p.z));
+      hi = hi.cwiseMax(Eigen::Vector3d(p.x, p.y, p.z));
+    }
+  if (pts.empty()) return {0, 0};
+  std::vector<char> on;
+  const int planes = markLargePlanes(pts, planeDistance(hi - lo, grid_size), on);
+  std::size_t dropped = 0;
+  for (std::size_t i = 0; i < pts.size(); ++i)
+    if (on[i]) {
+      depth.at<float>(pixel[i].second, pixel[i].first) = 0;
+      ++dropped;
+    }
+  return {planes, dropped};
+}
+
+}  // namespace
+
 void CloudVoxelizer::compute(VoxelGrid& output) {
   if (!input_) throw std::logic_error("CloudVoxelizer: setInputCloud before compute");
   used_depth_ = false;
   used_closing_ = 0;
+  dropped_planes_ = 0;
+  dropped_plane_points_ = 0;
   auto inCrop = [&](const pcl::PointXYZ& p) {
     if (!crop_) return true;
     const Eigen::Vector3d q(p.x, p.y, p.z);
@@ -79,6 +161,9 @@ void CloudVoxelizer::compute(VoxelGrid& output) {
     DepthCamera cam;
     cv::Mat depth;
     if (depthFromOrganizedCloud(*input_, cam, depth)) {
+      if (drop_planes_)
+        std::tie(dropped_planes_, dropped_plane_points_) =
+            dropPlanePixels(*input_, depth, inCrop, grid_size_);
       Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e300), hi = -lo;
       const Eigen::Vector3d o = cam.camera.center();
       std::size_t n = 0;
@@ -131,6 +216,24 @@ void CloudVoxelizer::compute(VoxelGrid& output) {
   if (pts.empty())
     throw InputError("point cloud: no finite point" +
                      std::string(crop_ ? " inside the crop box" : ""));
+  if (drop_planes_) {
+    std::vector<char> on;
+    dropped_planes_ = markLargePlanes(
+        pts, planeDistance(crop_ ? Eigen::Vector3d(crop_->second - crop_->first) : Eigen::Vector3d(hi - lo), grid_size_),
+        on);
+    pcl::PointCloud<pcl::PointXYZ> kept;
+    for (std::size_t i = 0; i < pts.size(); ++i)
+      if (!on[i]) kept.push_back(pts[i]);
+    dropped_plane_points_ = pts.size() - kept.size();
+    if (kept.empty()) throw InputError("point cloud: every point lies on a large plane");
+    pts.swap(kept);
+    lo = Eigen::Vector3d::Constant(1e300);
+    hi = -lo;
+    for (const auto& p : pts) {
+      lo = lo.cwiseMin(Eigen::Vector3d(p.x, p.y, p.z));
+      hi = hi.cwiseMax(Eigen::Vector3d(p.x, p.y, p.z));
+    }
+  }
   if (crop_) {
     lo = crop_->first;
     hi = crop_->second;

@@ -5,7 +5,10 @@
  * radius that bridges the gaps between samples, and its inside filled; an
  * organized cloud (one sensor, width x height, NaNs) is carved like a depth
  * image from its VIEWPOINT (DepthHullSource). NaNs are dropped; an optional
- * crop box limits the points and is then the volume.
+ * crop box limits the points and is then the volume. Optionally the large
+ * planes of a room (floor, walls, ceiling: each at least a tenth of the
+ * points, found by RANSAC within a voxel) are dropped first, so that they
+ * do not join the subjects standing in it.
  */
 #pragma once
 
@@ -18,6 +21,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 namespace topopose::hull {
 
@@ -41,11 +45,17 @@ class CloudVoxelizer {
   void setOrganizedAsDepth(bool on) { organized_as_depth_ = on; }
   /** \brief Thickness behind the surface for organized clouds (default 0.3). */
   void setThickness(double t) { thickness_ = t; }
+  /** \brief Drop the room's large planes before voxelising (default false). */
+  void setDropPlanes(bool on) { drop_planes_ = on; }
+  bool getDropPlanes() const { return drop_planes_; }
 
   /** \brief The closing radius used by the last compute (voxels). */
   int usedClosing() const { return used_closing_; }
   /** \brief True when the last compute carved the cloud as a depth image. */
   bool usedDepthCarving() const { return used_depth_; }
+  /** \brief The planes and their points the last compute dropped. */
+  int droppedPlanes() const { return dropped_planes_; }
+  std::size_t droppedPlanePoints() const { return dropped_plane_points_; }
 
   /** \brief The solid volume. InputError when no finite point (in the box). */
   void compute(VoxelGrid& output);
@@ -61,10 +71,20 @@ class CloudVoxelizer {
   bool fill_ = true;
   bool organized_as_depth_ = true;
   double thickness_ = 0.3;
+  bool drop_planes_ = false;
   int used_closing_ = 0;
   bool used_depth_ = false;
+  int dropped_planes_ = 0;
+  std::size_t dropped_plane_points_ = 0;
   std::string class_name_ = "CloudVoxelizer";
 };
+
+/** \brief Which points lie on a large plane: RANSAC plane fits (PCL's,
+ * deterministic), each kept while it holds at least `min_share` of the
+ * points within `distance`, at most `max_planes` of them; returns the
+ * number of planes found. */
+int markLargePlanes(const pcl::PointCloud<pcl::PointXYZ>& cloud, double distance,
+                    std::vector<char>& on_plane, double min_share = 0.05, int max_planes = 6);
 
 /** \brief Median distance from a point to its nearest neighbour (over at
  * most `samples` points, evenly chosen); 0 with fewer than 2 points. */
