@@ -475,3 +475,36 @@ TEST(IdentityTracking, AJumpIsFlagged) {
       EXPECT_TRUE(r.track->jumps.empty()) << "frame " << r.frame;
     }
 }
+
+// Frames that do not move like a take (here the walk sampled 37 frames
+// apart: 1.85 m between frames, over a body size per frame): the motion
+// says nothing, so no frame takes another labelling, none is lifted and
+// none is flagged; without a cue or a front each keeps its sides.
+TEST(IdentityTracking, IndependentPosesKeepTheirOwnLabellings) {
+  std::vector<FrameResult> take;
+  for (int f = 0; f < 10; ++f) {
+    FrameResult r = frame(37 * f, f % 3 == 0, f % 2 == 0);
+    r.frame = f;
+    r.labellings = {{0.30, r.parts}};
+    FrameResult moved = r;
+    for (LabelledPart& p : moved.parts)
+      if (p.name == "hand_r") p.position += Eigen::Vector3d(0, 0, 0.5);
+    r.labellings.push_back({0.30, moved.parts});
+    take.push_back(r);
+  }
+  take[4].labellings = {take[4].labellings[1], take[4].labellings[0]};
+  take[4].abort(topopose::AbortReason::Ambiguous, "ambiguous");
+  const std::vector<FrameResult> before = take;
+  const auto report = sequence::trackIdentities(take, human());
+  EXPECT_EQ(report.changed, 0);
+  EXPECT_EQ(report.relabelled, 0);
+  EXPECT_EQ(report.lifted, 0);
+  EXPECT_EQ(report.jumps, 0);
+  for (std::size_t i = 0; i < take.size(); ++i) {
+    ASSERT_TRUE(take[i].track);
+    EXPECT_EQ(take[i].track->why, i == 4 ? "ambiguous" : "independent") << i;
+    ASSERT_EQ(take[i].parts.size(), before[i].parts.size());
+    for (std::size_t k = 0; k < take[i].parts.size(); ++k)
+      EXPECT_TRUE(take[i].parts[k].position.isApprox(before[i].parts[k].position)) << i;
+  }
+}

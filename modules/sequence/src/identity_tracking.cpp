@@ -20,6 +20,15 @@ constexpr double kStartSwapCost = 1e-9;
 // between its neighbours: the scoring tolerance of FORMATS.md section 4.
 constexpr double kLiftNear = 0.1;
 constexpr double kInf = std::numeric_limits<double>::infinity();
+// A take moves its parts less than this (body sizes per frame, median):
+// real motion at 10 to 30 frames/s 0.03-0.09, independent poses 0.19-0.31
+// (docs/ALGORITHMS.md section 7).
+constexpr double kTakeMotion = 0.15;
+
+double median(std::vector<double> v) {
+  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
+  return v[v.size() / 2];
+}
 
 struct Pair {
   int a, b;  // model part indices
@@ -319,6 +328,7 @@ class Pass {
     }
     report_.segments = static_cast<int>(segments_.size());
     body_of_.assign(segments_.size(), 1.0);
+    take_of_.assign(segments_.size(), 1);
   }
 
   // The Viterbi programme over one segment, whose states are (candidate,
@@ -336,15 +346,28 @@ class Pass {
     for (std::size_t t = 0; t < seg.size(); ++t) {
       cand[t] = candidates(results_[seg[t]], model_, others);
       own[t] = &cand[t].front();
-      for (const Candidate& c : cand[t]) {
+      for (const Candidate& c : cand[t])
         if (c.labelling == 0) own[t] = &c;
-        for (unsigned s = 0; s < patterns_; ++s) pose[t].push_back(c.pose.swapped(pairs_, s));
-      }
       extents.push_back(own[t]->pose.extent());
     }
-    std::nth_element(extents.begin(), extents.begin() + extents.size() / 2, extents.end());
-    const double body = extents[extents.size() / 2] > 1e-9 ? extents[extents.size() / 2] : 1.0;
+    std::vector<int> frames;
+    for (std::size_t i : seg) frames.push_back(results_[i].frame);
+    const double body = median(extents) > 1e-9 ? median(extents) : 1.0;
     body_of_[g] = body;
+    // Frames that do not move like a take (independent poses, frames far
+    // apart in time): the motion says nothing, each frame keeps its own
+    // labelling and only the facing cue and the front name its sides.
+    const bool take = motionPerFrame(own, frames, body) < kTakeMotion;
+    take_of_[g] = take;
+    for (std::size_t t = 0; t < seg.size(); ++t) {
+      if (!take) {
+        const Candidate keep = *own[t];
+        cand[t] = {keep};
+        own[t] = &cand[t].front();
+      }
+      for (const Candidate& c : cand[t])
+        for (unsigned s = 0; s < patterns_; ++s) pose[t].push_back(c.pose.swapped(pairs_, s));
+    }
     // At the first frame where a pair is labelled whole, the front names it
     // (heavy: the front is given for it); in every frame, the facing cue
     // from the frame's own labelling's feet.
@@ -362,9 +385,7 @@ class Pass {
     std::vector<std::optional<Eigen::Vector3d>> cue(seg.size());
     if (options_.facing_weight > 0 && !model_.facing.empty())
       for (std::size_t t = 0; t < seg.size(); ++t) cue[t] = facingLeft(own[t]->parts, model_, up_);
-    std::vector<int> frames;
-    for (std::size_t i : seg) frames.push_back(results_[i].frame);
-    const auto path = bestPath(pose, frames, body, [&](std::size_t t, std::size_t state) {
+    const auto path = bestPath(pose, frames, take ? body : kInf, [&](std::size_t t, std::size_t state) {
       const Pose& here = pose[t][state];
       double u = options_.alignment_weight * cand[t][state / patterns_].align;
       if (front_pairs[t])
@@ -378,7 +399,11 @@ class Pass {
       const std::size_t c = path[t] / patterns_;
       const unsigned pattern = static_cast<unsigned>(path[t] % patterns_);
       FrameTrack& ft = report_.frames[i];
-      ft.why = t > 0 ? "motion" : left_ ? "front" : cue[0] ? "facing" : "segment start";
+      ft.why = !take ? (front_pairs[t] ? "front" : cue[t] ? "facing" : "independent")
+               : t > 0 ? "motion"
+               : left_ ? "front"
+               : cue[0] ? "facing"
+                        : "segment start";
       ft.labelling = cand[t][c].labelling;
       if (c != 0) reportCandidate(results_[i], cand[t][c], model_);
       if (pattern != 0) rename(results_[i], model_, pairs_, pattern);
@@ -440,8 +465,40 @@ class Pass {
     return path;
   }
 
+  // How far the parts of consecutive frames move, in body sizes per frame
+  // number: the median over the pairs of the mean over the parts of each
+  // one's distance to the nearer of itself and its pair's other part in
+  // the frame before (0 for a single frame).
+  double motionPerFrame(const std::vector<const Candidate*>& own, const std::vector<int>& frames,
+                        double body) const {
+    std::vector<int> partner(model_.parts.size(), -1);
+    for (const Pair& p : pairs_) {
+      partner[static_cast<std::size_t>(p.a)] = p.b;
+      partner[static_cast<std::size_t>(p.b)] = p.a;
+    }
+    std::vector<double> per_pair;
+    for (std::size_t t = 1; t < own.size(); ++t) {
+      const Pose &a = own[t - 1]->pose, &b = own[t]->pose;
+      double sum = 0.0;
+      int n = 0;
+      for (std::size_t m = 0; m < b.has.size(); ++m) {
+        if (!b.has[m]) continue;
+        double d = a.has[m] ? (b.at[m] - a.at[m]).norm() : kInf;
+        const int q = partner[m];
+        if (q >= 0 && a.has[static_cast<std::size_t>(q)])
+          d = std::min(d, (b.at[m] - a.at[static_cast<std::size_t>(q)]).norm());
+        if (d == kInf) continue;
+        sum += d;
+        ++n;
+      }
+      if (n > 0) per_pair.push_back(sum / n / body / (frames[t] - frames[t - 1]));
+    }
+    return per_pair.empty() ? 0.0 : median(per_pair);
+  }
+
   // The labelled frames before and after frame i in its segment (or the
-  // segment either side of an unlabelled frame, when it is the same one).
+  // segment either side of an unlabelled frame, when it is the same one),
+  // when the segment is a take.
   std::optional<std::pair<std::size_t, std::size_t>> neighbours(std::size_t i) const {
     std::optional<std::size_t> a, b;
     for (std::size_t j = i; j-- > 0;)
@@ -456,6 +513,8 @@ class Pass {
       }
     if (!a || !b || segment_of_[*a] < 0 || segment_of_[*a] != segment_of_[*b]) return std::nullopt;
     if (segment_of_[i] >= 0 && segment_of_[i] != segment_of_[*a]) return std::nullopt;
+    // Between independent poses there is no path to be near.
+    if (!take_of_[static_cast<std::size_t>(segment_of_[*a])]) return std::nullopt;
     return std::make_pair(*a, *b);
   }
 
@@ -580,6 +639,7 @@ class Pass {
   std::vector<std::vector<std::size_t>> segments_;
   std::vector<int> segment_of_;   // per result: its segment, -1 without parts
   std::vector<double> body_of_;   // per segment: the body size
+  std::vector<char> take_of_;     // per segment: it moves like a take
   std::vector<unsigned> applied_;  // per result: the swaps this pass made
 };
 

@@ -69,8 +69,9 @@ struct TrackInfo {
   bool lifted = false;   ///< an ambiguous frame the pass labelled from its neighbours
   std::vector<std::string> swapped;  ///< "hand_l/hand_r" for each swapped pair
   std::vector<std::string> jumps;    ///< extremities far from where both neighbours put them
-  /** \brief "motion", "segment start", "front", "facing", "lifted",
-   * "ambiguous" (not lifted), "no parts". */
+  /** \brief "motion", "segment start", "front", "facing", "independent"
+   * (a frame of a segment that is not a take, without a cue or a front),
+   * "lifted", "ambiguous" (not lifted), "no parts". */
   std::string why;
 
   bool operator==(const TrackInfo& o) const {

@@ -27,7 +27,11 @@
  * ambiguous frame (aborted so, with labellings) between two labelled frames
  * of one segment is lifted when one of its labellings lies clearly nearer
  * the path between them; a labelled frame whose extremity lies far from
- * where both neighbours put it is flagged (a jump), not changed. Symmetric
+ * where both neighbours put it is flagged (a jump), not changed. A segment
+ * whose parts move a body size in less than ~7 frames (independent poses,
+ * frames far apart in time; docs/ALGORITHMS.md section 7) is not a take:
+ * each frame keeps its own labelling, named by its own facing cue and the
+ * front alone, and none is lifted or flagged. Symmetric
  * groups of more than two parts are left as they are. Deterministic (ties:
  * the frame's own labelling, fewer swaps, then the lower pattern); linear in
  * the frames.
