@@ -37,7 +37,11 @@ std::function<int()> setup(CLI::App& sub) {
       "between two labelled ones is lifted when one labelling lies nearer the path\n"
       "between them by --lift-margin body sizes than any other; a frame whose hand or\n"
       "foot lies more than --jump body sizes off that path is flagged (`jumps`).\n"
-      "Every frame's result records what the pass did (`track`).\n"
+      "Frames that do not move like a take (their parts move 0.15 body sizes a frame or\n"
+      "more: independent poses, frames far apart in time) keep their own labellings,\n"
+      "each named by its own feet and the front. Every frame's result records what the\n"
+      "pass made of it against the matching's output (`track`): running it again with\n"
+      "the same options changes nothing.\n"
       "The sides are named by the model's `facing` parts, a person's feet: the toes\n"
       "point where the subject faces, so in every frame they tell its left (up x\n"
       "forward), and a labelling pays --facing-weight times how far a pair's left part\n"
@@ -50,7 +54,8 @@ std::function<int()> setup(CLI::App& sub) {
       "starts again. An unsharded `topopose run` does this at its end; after shards, run\n"
       "it once all are done.\n\n"
       "Examples:\n  topopose track out\n  topopose track out --front 0,-1,0\n"
-      "  topopose track out --front none --velocity 0");
+      "  topopose track out --front none --velocity 0\n"
+      "  topopose track out --alignment-weight 0 --lift-margin 0   (swaps only)");
   sub.add_option("OUT", o->out, "the --out folder of topopose run")->required();
   sub.add_option("--model", o->model, "model of the results (default: the one they name)");
   sub.add_option("--max-gap", o->max_gap, "frame numbers between labelled frames still bridged")
@@ -78,7 +83,8 @@ std::function<int()> setup(CLI::App& sub) {
       ->capture_default_str();
   sub.add_option("--lift-margin", o->lift_margin,
                  "an ambiguous frame is labelled when one labelling lies nearer the path "
-                 "between its neighbours than any other by this (body sizes); 0: never")
+                 "between its neighbours than any other by this (body sizes) and puts every "
+                 "extremity within 0.1 body sizes of it; 0: never")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   sub.add_option("--jump", o->jump,
