@@ -143,11 +143,21 @@ TEST(CloudReaders, HeadersThatCrashedPclAreInputErrors) {
        "# .PhD v0.7ERSION 0.7\n" + fields + "COUNT 2 2 14\nDATA ascii\n0 0 0\n-.1 0. 05 21\n",
        "COUNT 2 for field x"},
       {"noz.pcd", "VERSION 0.7\nFIELDS x y\nSIZE 4 4\nTYPE F F\nCOUNT 1 1\n" + rest, "no field z"},
-      // fuzz_pcd again: no WIDTH, nor COUNT, HEIGHT or POINTS (the same fault).
+      // fuzz_pcd again: no WIDTH, nor COUNT, HEIGHT or POINTS (the same
+      // fault); its x, a double, is refused first now.
       {"nowidth.pcd",
        "# .PCD v0.7 - Point Cloud Data file format\nVERSION 0.7\nFIELDS x y z\nSIZE 8 4 4\nTYPE F F F\n\n"
        "DATA ascii\n0 uuu 1 0 0 0\n0.1 0.2 0.3\n1 1 1\n-0.5 0.25 2\n",
-       "no WIDTH line"},
+       "field x is TYPE F SIZE 8"},
+      {"nowidth4.pcd",
+       "VERSION 0.7\n" + fields + "\nDATA ascii\n0.1 0.2 0.3\n1 1 1\n-0.5 0.25 2\n", "no WIDTH line"},
+      // x, y, z other than 32-bit floats are not read by PCL's PointXYZ (the
+      // coordinate was 0), and the conversion without them corrupted the
+      // heap (fuzz_pcd, the allocator's check failing later).
+      {"double.pcd", "VERSION 0.7\nFIELDS x y z\nSIZE 4 8 4\nTYPE F F F\nCOUNT 1 1 1\n" + rest,
+       "field y is TYPE F SIZE 8"},
+      {"int.pcd", "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F I\nCOUNT 1 1 1\n" + rest,
+       "field z is TYPE I SIZE 4"},
       {"height0.pcd", "VERSION 0.7\n" + fields + "COUNT 1 1 1\nWIDTH 2\nHEIGHT 0\nDATA ascii\n0 0 0\n1 1 1\n",
        "WIDTH x HEIGHT is 0"},
       {"points.pcd", "VERSION 0.7\n" + fields + "COUNT 1 1 1\nWIDTH 2\nHEIGHT 1\nPOINTS 3\nDATA ascii\n0 0 0\n1 1 1\n",

@@ -200,6 +200,16 @@ void checkPcdSizes(const std::string& path) {
     values = add(values, c);
     point_step = add(point_step, mul(sizes[i], c));
   }
+  // PCL's PointXYZ reads 32-bit floats only: another type is not mapped
+  // (the coordinate would silently be 0), and the conversion that goes on
+  // without it corrupted the heap (found by fuzz_pcd, PCL 1.13).
+  for (const char* axis : {"x", "y", "z"}) {
+    const auto i = static_cast<std::size_t>(std::find(names.begin(), names.end(), axis) - names.begin());
+    if (types[i] != "F" || sizes[i] != 4)
+      throw InputError(path + ": corrupt PCD header: field " + axis + " is TYPE " + types[i] +
+                       " SIZE " + std::to_string(sizes[i]) +
+                       " (expected F 4: x, y and z as 32-bit floats, as PCL's PointXYZ reads them)");
+  }
   // WIDTH is required: without it PCL's conversion indexes an empty cloud
   // (found twice by fuzz_pcd, UBSan: reference binding to null pointer).
   // POINTS, when given, must be WIDTH x HEIGHT (HEIGHT 1 when absent).
