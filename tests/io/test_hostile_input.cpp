@@ -187,3 +187,24 @@ TEST(CloudReaders, APlyWithoutVerticesIsAnInputError) {
   const std::string err = inputErrorOf([&] { io::readCloud(path); });
   EXPECT_NE(err.find(path + ": corrupt PLY header: no vertex"), std::string::npos) << err;
 }
+
+// fuzz_volume: an ASCII body whose lines are not the header's points; PCL's
+// templated PCD read converted it past the end of its data (ASan:
+// heap-buffer-overflow). A volume's points are now read as every cloud is,
+// checked against the header first: the file is refused or read, never
+// read out of bounds.
+TEST(CloudReaders, AVolumeWithAMangledAsciiBodyIsReadSafely) {
+  const std::string dir = topopose::test::scratchDir("volume_ascii");
+  const std::string path = dir + "/v.pcd";
+  {
+    std::ofstream out(path, std::ios::binary);
+    out << "# .PCD v0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 3\nHEIGHT 1\n"
+           "VIEWPOINT 0 0 0 1 0 0 0\nPOINTS 3\nDATA ascii v0.7 -0.7\n"
+           "FIELDS x PData file(format\xff\xff\xff\xff\xff\xff\xffX y z\n1 1\nWIDTH 3\nHEIGHT 1\nVIE\n";
+  }
+  try {
+    (void)io::readVolume(path, 0.05);
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
+  }
+}

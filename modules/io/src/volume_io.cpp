@@ -1,5 +1,7 @@
 #include "topopose/io/volume_io.h"
 
+#include "topopose/io/cloud_io.h"
+
 #include "topopose/common/error.h"
 #include "topopose/common/voxel_grid_pcl.h"
 #include "topopose/io/files.h"
@@ -137,21 +139,11 @@ VoxelGrid readVolume(const std::string& path, std::optional<double> voxel_size,
     throw InputError(path + ": the file does not declare its lattice (no \"" + kLatticeTag +
                      "\" header line, so not written by topopose): give its voxel size");
   }
-  pcl::PointCloud<pcl::PointXYZ> cloud;
-  const std::string ext = std::filesystem::path(path).extension().string();
-  int rc = -1;
-  try {
-    if (ext == ".ply" || ext == ".PLY") {
-      pcl::PLYReader reader;
-      rc = reader.read(path, cloud);
-    } else {
-      pcl::PCDReader reader;
-      rc = reader.read(path, cloud);
-    }
-  } catch (const std::exception& e) {
-    throw InputError(path + ": cannot read the point cloud (" + e.what() + ")");
-  }
-  if (rc < 0) throw InputError(path + ": cannot read the point cloud (corrupt or not PCD/PLY)");
+  // The points as every cloud is read: PCL's reader into its blob, whose
+  // data is checked against the header before the conversion (PCL's
+  // templated read converts an ASCII body shorter than its header past the
+  // end of its data: fuzz_volume, heap-buffer-overflow).
+  const pcl::PointCloud<pcl::PointXYZ> cloud = readCloud(path);
 
   VoxelGrid grid;
   try {
