@@ -386,6 +386,19 @@ TEST(IdentityTracking, TheMotionChoosesAmongAFramesLabellings) {
   EXPECT_EQ(again.changed, 1);
   EXPECT_EQ(a[6].track->labelling, 1);
   EXPECT_TRUE(straight(a[6], "hand_r"));
+  // The same frames moved 2 m apart from one another are not a take: frame 6
+  // goes back to its own labelling, parts and distance with it.
+  for (FrameResult& r : a) {
+    const Eigen::Vector3d shift(2.0 * r.frame, 0, 0);
+    for (LabelledPart& p : r.parts) p.position += shift;
+    for (auto& l : r.labellings)
+      for (LabelledPart& p : l.parts) p.position += shift;
+  }
+  EXPECT_EQ(sequence::trackIdentities(a, human()).relabelled, 0);
+  EXPECT_EQ(a[6].track->labelling, 0);
+  EXPECT_EQ(a[6].track->why, "independent");
+  EXPECT_DOUBLE_EQ(*a[6].distance, 0.30);
+  EXPECT_NEAR(part(a[6], "hand_r").position.z(), 1.4, 1e-9);  // its own: 0.5 m up
 
   sequence::TrackOptions own;
   own.alignment_weight = 0;

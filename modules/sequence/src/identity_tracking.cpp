@@ -85,6 +85,7 @@ struct Candidate {
   double align = 0.0;
   std::vector<LabelledPart> parts;
   Pose pose;
+  bool current = false;  // the parts the frame reports now
 };
 
 // The frame's candidates, the labelling it reports now first.
@@ -94,12 +95,12 @@ std::vector<Candidate> candidates(const FrameResult& r, const ModelTree& model, 
   // Whether the reported parts' labelling is known (from an earlier pass,
   // or as the first labelling they are).
   bool named = r.track.has_value();
-  if (!r.parts.empty()) out.push_back({r.track ? r.track->labelling : 0, 0.0, r.parts, now});
+  if (!r.parts.empty()) out.push_back({r.track ? r.track->labelling : 0, 0.0, r.parts, now, true});
   if (r.labellings.empty()) return out;
   const double own = r.labellings.front().distance;
   const std::size_t n = others || r.parts.empty() ? r.labellings.size() : 1;
   for (std::size_t k = 0; k < n; ++k) {
-    Candidate c{static_cast<int>(k), r.labellings[k].distance - own, {}, Pose()};
+    Candidate c{static_cast<int>(k), r.labellings[k].distance - own, {}, Pose(), false};
     for (const LabelledPart& p : r.labellings[k].parts)
       if (std::find(r.missing.begin(), r.missing.end(), p.name) == r.missing.end())
         c.parts.push_back(p);
@@ -113,7 +114,7 @@ std::vector<Candidate> candidates(const FrameResult& r, const ModelTree& model, 
           o.labelling = c.labelling;
           named = true;
         }
-        o.align = std::min(o.align, c.align);
+        if (!o.current) o.align = std::min(o.align, c.align);
         seen = true;
       }
     if (!seen) out.push_back(std::move(c));
@@ -405,7 +406,7 @@ class Pass {
                : cue[0] ? "facing"
                         : "segment start";
       ft.labelling = cand[t][c].labelling;
-      if (c != 0) reportCandidate(results_[i], cand[t][c], model_);
+      if (!cand[t][c].current) reportCandidate(results_[i], cand[t][c], model_);
       if (pattern != 0) rename(results_[i], model_, pairs_, pattern);
       applied_[i] = pattern;
     }
