@@ -37,7 +37,7 @@ void addBoxOption(CLI::App& app, std::string& box) {
 void addDropPlanesOption(CLI::App& app, bool& drop_planes) {
   app.add_flag("--drop-planes", drop_planes,
                "clouds only: drop the room's large planes (floor, walls, ceiling: each at least "
-               "a tenth of the points, within a voxel) before voxelising, so that they do not "
+               "5% of the points, within a voxel; at most 6) before voxelising, so that they do not "
                "join the subjects; the largest subject left is labelled");
 }
 

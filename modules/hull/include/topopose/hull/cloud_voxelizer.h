@@ -6,7 +6,7 @@
  * organized cloud (one sensor, width x height, NaNs) is carved like a depth
  * image from its VIEWPOINT (DepthHullSource). NaNs are dropped; an optional
  * crop box limits the points and is then the volume. Optionally the large
- * planes of a room (floor, walls, ceiling: each at least a tenth of the
+ * planes of a room (floor, walls, ceiling: each at least 5% of the
  * points, found by RANSAC within a voxel) are dropped first, so that they
  * do not join the subjects standing in it.
  */
