@@ -188,23 +188,38 @@ TEST(CloudReaders, APlyWithoutVerticesIsAnInputError) {
   EXPECT_NE(err.find(path + ": corrupt PLY header: no vertex"), std::string::npos) << err;
 }
 
-// fuzz_volume: an ASCII body whose lines are not the header's points; PCL's
-// templated PCD read converted it past the end of its data (ASan:
-// heap-buffer-overflow). A volume's points are now read as every cloud is,
-// checked against the header first: the file is refused or read, never
-// read out of bounds.
-TEST(CloudReaders, AVolumeWithAMangledAsciiBodyIsReadSafely) {
-  const std::string dir = topopose::test::scratchDir("volume_ascii");
-  const std::string path = dir + "/v.pcd";
-  {
-    std::ofstream out(path, std::ios::binary);
-    out << "# .PCD v0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 3\nHEIGHT 1\n"
-           "VIEWPOINT 0 0 0 1 0 0 0\nPOINTS 3\nDATA ascii v0.7 -0.7\n"
-           "FIELDS x PData file(format\xff\xff\xff\xff\xff\xff\xffX y z\n1 1\nWIDTH 3\nHEIGHT 1\nVIE\n";
+// fuzz_volume, twice: a FIELDS line after DATA. PCL's reader reads header
+// lines on past DATA, so it undid the fields checked before it; PCL then read
+// past its data (ASan: heap-buffer-overflow) or crashed (SEGV, a wild string
+// size). Refused as a header line after DATA, for clouds and volumes alike;
+// blank lines and comments there are skipped as PCL skips them.
+TEST(CloudReaders, AHeaderLineAfterDataIsAnInputError) {
+  const std::string dir = topopose::test::scratchDir("pcd_after_data");
+  const std::string header = "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 3\nPOINTS 3\nDATA ascii\n";
+  struct Case {
+    std::string name, text, needle;
+  };
+  const std::vector<Case> cases = {
+      {"overflow.pcd",
+       "# .PCD v0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 3\nHEIGHT 1\n"
+       "VIEWPOINT 0 0 0 1 0 0 0\nPOINTS 3\nDATA ascii v0.7 -0.7\n"
+       "FIELDS x PData file(format\xff\xff\xff\xff\xff\xff\xffX y z\n1 1\nWIDTH 3\nHEIGHT 1\nVIE\n",
+       "a FIELDS line after DATA"},
+      {"segv.pcd", header + std::string("FIELDS\n\0\n F F 0 0", 17), "a FIELDS line after DATA"},
+      {"comment.pcd", header + "\n# a comment\n  WIDTHS 3\n1 2 3\n4 5 6\n7 8 9\n",
+       "a WIDTH line after DATA"},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.name);
+    const std::string path = dir + "/" + c.name;
+    write(path, c.text);
+    for (const std::string& err : {inputErrorOf([&] { io::readCloud(path); }),
+                                   inputErrorOf([&] { io::readVolume(path, 0.05); })}) {
+      EXPECT_EQ(err.rfind(path + ": corrupt PCD file: ", 0), 0u) << err;
+      EXPECT_NE(err.find(c.needle), std::string::npos) << err;
+    }
   }
-  try {
-    (void)io::readVolume(path, 0.05);
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
-  }
+  // Points after DATA, however they begin, are data.
+  write(dir + "/ok.pcd", header + "1 2 3\nnan 5 6\n7 8 9\n");
+  EXPECT_EQ(io::readCloud(dir + "/ok.pcd").size(), 3u);
 }

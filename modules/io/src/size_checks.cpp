@@ -112,6 +112,32 @@ std::uint32_t le16(const std::string& s, std::size_t at) {
   return (std::uint32_t(std::uint8_t(s[at + 1])) << 8) | std::uint32_t(std::uint8_t(s[at]));
 }
 
+// PCL's PCD reader does not stop at DATA: it reads on while a line begins
+// like a header line (a comment or a prefix of the keys), and takes it as
+// one. A FIELDS line there undoes the fields checked above and crashes the
+// reader (found by fuzz_volume), so a header line after DATA is refused.
+// Blank and comment lines are skipped as PCL skips them; the scan ends, as
+// PCL's does, at the first other line (the data), or at the end of the
+// header-sized prefix.
+void checkNoPcdHeaderAfterData(const std::string& path, std::uintmax_t data_offset,
+                               const std::vector<std::string>& keys) {
+  const std::string head = readPrefix(path, kMaxHeaderBytes);
+  std::size_t pos = static_cast<std::size_t>(std::min<std::uintmax_t>(data_offset, head.size()));
+  while (pos < head.size()) {
+    const std::size_t eol = std::min(head.find('\n', pos), head.size());
+    std::istringstream ls(head.substr(pos, eol - pos));
+    pos = eol + 1;
+    std::string first;
+    if (!(ls >> first)) continue;
+    if (first[0] == '#') continue;
+    for (const auto& key : keys)
+      if (first.compare(0, key.size(), key) == 0)
+        throw InputError(path + ": corrupt PCD file: a " + key +
+                         " line after DATA (the header ends at its DATA line)");
+    return;
+  }
+}
+
 }  // namespace
 
 void checkPcdSizes(const std::string& path) {
@@ -161,6 +187,7 @@ void checkPcdSizes(const std::string& path) {
       data = l.size() >= 2 ? l[1] : "";
     }
   }
+  checkNoPcdHeaderAfterData(path, data_offset, kKeys);
   if (fields == 0) throw InputError(path + ": not a PCD file (no FIELDS line)");
   if (sizes.size() != fields)
     throw InputError(path + ": corrupt PCD header: SIZE has " + std::to_string(sizes.size()) +
