@@ -30,6 +30,13 @@ void MatchingChoices::addTo(CLI::App& app) {
                      byDefault(d.min_part_confidence, ": off") +
                      "; docs/ALGORITHMS.md section 7 has what 0.05 does on the bench)")
       ->check(CLI::Range(0.0, 1.0));
+  app.add_option("--min-cut-confidence", min_cut_confidence,
+                 "an extremity on an end made by cutting a loop of the skeleton (where a limb "
+                 "touched the body) whose labelling is less confident than this (0..1) is "
+                 "reported missing, the frame partial (" +
+                     byDefault(d.min_cut_end_confidence, ": off") +
+                     "; docs/ALGORITHMS.md section 7 has the measurement)")
+      ->check(CLI::Range(0.0, 1.0));
   app.add_option("--min-limb-ratio", min_limb_ratio,
                  "an extremity whose limb (junction to tip) has less than this share of the data "
                  "tree's length, relative to its model limb's share of the model's, is a stub: "
@@ -57,6 +64,8 @@ matching::MatchingParameters MatchingChoices::resolve(matching::MatchingParamete
   if (min_confidence >= 0) p.min_confidence = unit(min_confidence, "--min-confidence");
   if (min_part_confidence >= 0)
     p.min_part_confidence = unit(min_part_confidence, "--min-part-confidence");
+  if (min_cut_confidence >= 0)
+    p.min_cut_end_confidence = unit(min_cut_confidence, "--min-cut-confidence");
   if (min_limb_ratio >= 0) p.min_limb_ratio = unit(min_limb_ratio, "--min-limb-ratio");
   if (thickness_weight >= 0) p.thickness_weight = thickness_weight;
   if (!resting_ends.empty()) {

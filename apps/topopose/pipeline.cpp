@@ -135,11 +135,7 @@ struct Pipeline::Impl {
   std::vector<int> frames;
   std::vector<int> closings{1};  ///< the hypotheses' closing radii
   int default_closing = 1;       ///< whose abort is reported when every hypothesis aborts
-  double min_confidence = 0.0;
-  double min_part_confidence = 0.0;
-  double min_limb_ratio = 0.0;
-  bool drop_resting_ends = false;
-  double thickness_weight = 0.0;
+  matching::MatchingParameters matching;  ///< the user's matching choices, resolved
   double thickness = 0.3;
   std::unique_ptr<Pool<hull::VisualHullSource>> visual;
   std::unique_ptr<Pool<hull::DepthHullSource>> depth;
@@ -254,12 +250,7 @@ Pipeline::Pipeline(const PipelineInput& input, const PipelineOptions& options)
   m.default_closing = m.closings.size() > 1 ? 1 : m.closings.front();
   if (options.pick != "closing" && options.pick != "distance")
     throw InputError("--pick: expected closing or distance, got \"" + options.pick + "\"");
-  const matching::MatchingParameters chosen = options.matching.resolve();
-  m.min_confidence = chosen.min_confidence;
-  m.min_part_confidence = chosen.min_part_confidence;
-  m.min_limb_ratio = chosen.min_limb_ratio;
-  m.drop_resting_ends = chosen.drop_resting_ends;
-  m.thickness_weight = chosen.thickness_weight;
+  m.matching = options.matching.resolve();
   if (options.up) {
     if (!(options.up->norm() > 0)) throw InputError("--up: expected a non-zero direction");
     m.up = options.up->normalized();
@@ -305,11 +296,12 @@ ResultSettings Pipeline::settings(int frame) const {
   add("threshold", m.options.threshold);
   add("closings", m.closings);
   add("pick", m.options.pick);
-  add("min_confidence", m.min_confidence);
-  add("min_part_confidence", m.min_part_confidence);
-  add("min_limb_ratio", m.min_limb_ratio);
-  add("resting_ends", m.drop_resting_ends ? "drop" : "keep");
-  add("thickness_weight", m.thickness_weight);
+  add("min_confidence", m.matching.min_confidence);
+  add("min_part_confidence", m.matching.min_part_confidence);
+  add("min_cut_confidence", m.matching.min_cut_end_confidence);
+  add("min_limb_ratio", m.matching.min_limb_ratio);
+  add("resting_ends", m.matching.drop_resting_ends ? "drop" : "keep");
+  add("thickness_weight", m.matching.thickness_weight);
   add("persistence", m.options.persistence);
   add("on_cycle", m.options.abort_on_cycle ? "abort" : "break");
   add("chirality", m.model.chirality == Chirality::None ? json(nullptr) : json(toString(m.model.chirality)));
@@ -362,15 +354,16 @@ FrameResult Pipeline::process(int frame, FrameStages* stages) const {
   matching::MatchingParameters params = reg.getParameters();
   params.threshold = m.options.threshold;
   params.up = m.up;
-  params.min_confidence = m.min_confidence;
-  params.min_part_confidence = m.min_part_confidence;
+  params.min_confidence = m.matching.min_confidence;
+  params.min_part_confidence = m.matching.min_part_confidence;
+  params.min_cut_end_confidence = m.matching.min_cut_end_confidence;
   // Stubs and resting ends do not rank the hypotheses (a hypothesis whose
   // only fault is a short limb would lose to a matched one of a larger
   // closing, which is more often wrong: docs/ALGORITHMS.md section 7); the
   // winner is checked below.
   params.min_limb_ratio = 0;
   params.drop_resting_ends = false;
-  params.thickness_weight = m.thickness_weight;
+  params.thickness_weight = m.matching.thickness_weight;
   params.confidence = false;  // for the winner only, below
   reg.setParameters(params);
 
@@ -500,8 +493,8 @@ FrameResult Pipeline::process(int frame, FrameStages* stages) const {
     t0 = Clock::now();
     const Aligned& win = aligned[best];
     params.confidence = true;
-    params.min_limb_ratio = m.min_limb_ratio;
-    params.drop_resting_ends = m.drop_resting_ends;
+    params.min_limb_ratio = m.matching.min_limb_ratio;
+    params.drop_resting_ends = m.matching.drop_resting_ends;
     reg.setParameters(params);
     reg.setInputTree(*win.result.tree);
     out = r;

@@ -528,6 +528,49 @@ TEST(TreeMatchingRegistration, ConfidenceOnFrameAndParts) {
   EXPECT_GE(*pp.confidence, 0.2);
 }
 
+// An extremity on a cut end (where a limb touched the body) must be more
+// confident than one on a free ending: the raised hand that trades places
+// with the head at no cost is missing when its ending is a cut end, and
+// labelled when it is free; a confident cut end is labelled.
+TEST(TreeMatchingRegistration, AnAmbiguousExtremityOnACutEndIsMissing) {
+  Person q;
+  q.b.tree.vertices[static_cast<std::size_t>(q.hand_l)].position = V(0.27, 0, 1.45 + 0.27);
+  q.b.tree.edges[1].weight = 0.27;
+  q.b.tree.edges[0].weight = 0.27;
+  // (its short branches are no stubs here: the rule under test alone)
+  topopose::matching::MatchingParameters base;
+  ASSERT_DOUBLE_EQ(base.min_cut_end_confidence, 0.1);
+  base.min_limb_ratio = 0;
+  const FrameResult free_end = match(builtin("human"), q.b.tree, base);
+  ASSERT_TRUE(free_end.matched) << free_end.message;
+  ASSERT_LT(*free_end.confidence, 0.1);
+  std::string on_raised;  // the part the frame puts on the raised hand's vertex
+  for (const auto& part : free_end.parts)
+    if (part.vertex == q.hand_l) on_raised = part.name;
+  ASSERT_FALSE(on_raised.empty());
+  q.b.tree.vertices[static_cast<std::size_t>(q.hand_l)].cut = true;
+  const FrameResult cut = match(builtin("human"), q.b.tree, base);
+  ASSERT_TRUE(cut.partial) << cut.message;
+  EXPECT_EQ(cut.missing, std::vector<std::string>{on_raised}) << cut.message;
+  EXPECT_NE(cut.message.find(on_raised + " on a cut end (a loop of the skeleton was cut there"), std::string::npos)
+      << cut.message;
+  EXPECT_NE(cut.message.find("confidence below 0.1"), std::string::npos) << cut.message;
+  for (const auto& part : cut.parts) EXPECT_NE(part.vertex, q.hand_l) << part.name;
+  // The other parts keep their labels and confidences (the head's, on a
+  // free ending, is as low and is kept).
+  EXPECT_EQ(cut.parts.size(), free_end.parts.size() - 1);
+  // The rule off: matched again.
+  topopose::matching::MatchingParameters off = base;
+  off.min_cut_end_confidence = 0;
+  EXPECT_TRUE(match(builtin("human"), q.b.tree, off).matched);
+  // A confident hand on a cut end is labelled.
+  Person p;
+  p.b.tree.vertices[static_cast<std::size_t>(p.hand_l)].cut = true;
+  const FrameResult clear = match(builtin("human"), p.b.tree, base);
+  ASSERT_TRUE(clear.matched) << clear.message;
+  EXPECT_GE(*clear.confidence, 0.1);
+}
+
 // Thickness tells a quadruped's head (thick) from its tail (thin) when they
 // are the same length: whichever of the two limbs is thick is the head.
 // Without the thickness term the labelling cannot depend on the radii, so it

@@ -584,22 +584,39 @@ bool TreeMatchingRegistration::align(FrameResult& result) {
 }
 
 void TreeMatchingRegistration::dropAmbiguousParts(FrameResult& result) const {
-  if (!(params_.min_part_confidence > 0)) return;
+  if (!(params_.min_part_confidence > 0) && !(params_.min_cut_end_confidence > 0)) return;
   const auto deg = model_.degrees();
-  std::vector<std::string> dropped;
+  // Extremities below the confidence every extremity needs, and those on
+  // cut ends below the one a cut end needs.
+  std::vector<std::string> dropped, loose, on_cut;
   for (const LabelledPart& p : result.parts) {
     const int m = model_.partIndex(p.name);
-    if (m >= 0 && deg[static_cast<std::size_t>(m)] == 1 && p.confidence &&
-        *p.confidence < params_.min_part_confidence)
-      dropped.push_back(p.name);
+    if (m < 0 || deg[static_cast<std::size_t>(m)] != 1 || !p.confidence) continue;
+    const bool cut = p.vertex >= 0 && static_cast<std::size_t>(p.vertex) < tree_.vertices.size() &&
+                     tree_.vertices[static_cast<std::size_t>(p.vertex)].cut;
+    if (*p.confidence < params_.min_part_confidence)
+      loose.push_back(p.name);
+    else if (cut && *p.confidence < params_.min_cut_end_confidence)
+      on_cut.push_back(p.name);
+    else
+      continue;
+    dropped.push_back(p.name);
   }
   if (dropped.empty()) return;
-  std::string names;
-  for (const std::string& n : dropped) names += (names.empty() ? "" : ", ") + n;
-  const std::string why = names + " ambiguous: another labelling puts " +
-                          (dropped.size() == 1 ? "it" : "them") +
-                          " elsewhere at nearly the same cost (confidence below " +
-                          fmt(params_.min_part_confidence) + ")";
+  auto ambiguous = [](const std::vector<std::string>& parts, const std::string& where,
+                      double below) {
+    if (parts.empty()) return std::string();
+    std::string names;
+    for (const std::string& n : parts) names += (names.empty() ? "" : ", ") + n;
+    return names + where + " ambiguous: another labelling puts " +
+           (parts.size() == 1 ? "it" : "them") +
+           " elsewhere at nearly the same cost (confidence below " + fmt(below) + ")";
+  };
+  std::string why = ambiguous(loose, "", params_.min_part_confidence);
+  const std::string cut_why = ambiguous(
+      on_cut, " on a cut end (a loop of the skeleton was cut there, where a limb touched the body),",
+      params_.min_cut_end_confidence);
+  if (!cut_why.empty()) why += (why.empty() ? "" : "; ") + cut_why;
   result.parts.erase(std::remove_if(result.parts.begin(), result.parts.end(),
                                     [&](const LabelledPart& p) {
                                       return std::find(dropped.begin(), dropped.end(), p.name) !=

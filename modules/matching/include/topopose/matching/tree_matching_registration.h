@@ -118,6 +118,14 @@ struct MatchingParameters {
    * by default: on the bench it trades right labels of real scans for
    * fewer wrong ones on real motion (docs/ALGORITHMS.md section 7). */
   double min_part_confidence = 0.0;
+  /** \brief An extremity on a cut end (an ending made by cutting a loop of
+   * the skeleton where a limb touched the body, TreeVertex::cut) less
+   * confident than this is not reported: it is missing and the frame partial
+   * (0: off). Past a cut the hull is the body the limb touches, so a cut end
+   * can be a hand, an elbow or a hip; a free ending needs no such margin.
+   * The default is measured in docs/ALGORITHMS.md section 7 (needs
+   * `confidence`). */
+  double min_cut_end_confidence = 0.1;
   AlignmentLimits limits;
 };
 
@@ -178,7 +186,8 @@ class TreeMatchingRegistration {
    * current alignment wherever they hold the same data vertex (a swap within
    * a group is not a different labelling). */
   void keepSymmetricNames(Alignment& alt) const;
-  /** \brief Moves the extremities below min_part_confidence to `missing`. */
+  /** \brief Moves the extremities below min_part_confidence, and those on
+   * cut ends below min_cut_end_confidence, to `missing`. */
   void dropAmbiguousParts(FrameResult& result) const;
   /** \brief The coordinate constraints as a filter on (model path, data path) pairs. */
   HomeomorphicAlignment::PairFilter constraintFilter() const;
