@@ -19,6 +19,7 @@
 #include <fstream>
 #include <functional>
 #include <string>
+#include <vector>
 
 namespace fs = std::filesystem;
 using topopose::InputError;
@@ -43,6 +44,27 @@ std::string inputErrorOf(const std::function<void()>& read) {
 
 void write(const std::string& path, const std::string& text) {
   std::ofstream(path, std::ios::binary) << text;
+}
+
+// A hostile PCD, written to `dir`, and what its refusal must say.
+struct PcdCase {
+  std::string name, text, needle;
+};
+
+// Each case is refused, as a cloud and as a volume, by a message that starts
+// with the file and `prefix` and holds the case's needle.
+void expectPcdsRefused(const std::string& dir, const std::vector<PcdCase>& cases,
+                       const std::string& prefix) {
+  for (const PcdCase& c : cases) {
+    SCOPED_TRACE(c.name);
+    const std::string path = dir + "/" + c.name;
+    write(path, c.text);
+    for (const std::string& err : {inputErrorOf([&] { io::readCloud(path); }),
+                                   inputErrorOf([&] { io::readVolume(path, 0.1); })}) {
+      EXPECT_EQ(err.rfind(path + ": " + prefix, 0), 0u) << err;
+      EXPECT_NE(err.find(c.needle), std::string::npos) << err;
+    }
+  }
 }
 
 }  // namespace
@@ -124,10 +146,7 @@ TEST(CloudReaders, HeadersThatCrashedPclAreInputErrors) {
   const std::string fields = "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\n";
   const std::string rest = "WIDTH 2\nHEIGHT 1\nPOINTS 2\nDATA ascii\n0 0 0\n1 1 1\n";
   static const char kNulLine[] = "\0\0\0\0\0\0\0\xc7" "0.7 - Point Cloud Data\nVERSION 0.7\n";
-  struct Case {
-    std::string name, text, needle;
-  };
-  const std::vector<Case> cases = {
+  const std::vector<PcdCase> cases = {
       {"count0.pcd", "VERSION 0.7\n" + fields + "COUNT 0 1 1\n" + rest, "COUNT 0 for field x"},
       {"nul.pcd", std::string(kNulLine, sizeof kNulLine - 1) + fields + "COUNT 1 1 1\n" + rest,
        "unknown line"},
@@ -163,16 +182,7 @@ TEST(CloudReaders, HeadersThatCrashedPclAreInputErrors) {
       {"points.pcd", "VERSION 0.7\n" + fields + "COUNT 1 1 1\nWIDTH 2\nHEIGHT 1\nPOINTS 3\nDATA ascii\n0 0 0\n1 1 1\n",
        "POINTS 3 but WIDTH x HEIGHT is 2"},
   };
-  for (const Case& c : cases) {
-    SCOPED_TRACE(c.name);
-    const std::string path = dir + "/" + c.name;
-    write(path, c.text);
-    for (const std::string& err : {inputErrorOf([&] { io::readCloud(path); }),
-                                   inputErrorOf([&] { io::readVolume(path, 0.1); })}) {
-      EXPECT_EQ(err.rfind(path + ": corrupt PCD header: ", 0), 0u) << err;
-      EXPECT_NE(err.find(c.needle), std::string::npos) << err;
-    }
-  }
+  expectPcdsRefused(dir, cases, "corrupt PCD header: ");
   // The same header, well formed, is read.
   write(dir + "/ok.pcd", "VERSION 0.7\n" + fields + "COUNT 1 1 1\n" + rest);
   EXPECT_EQ(io::readCloud(dir + "/ok.pcd").size(), 2u);
@@ -196,10 +206,7 @@ TEST(CloudReaders, APlyWithoutVerticesIsAnInputError) {
 TEST(CloudReaders, AHeaderLineAfterDataIsAnInputError) {
   const std::string dir = topopose::test::scratchDir("pcd_after_data");
   const std::string header = "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 3\nPOINTS 3\nDATA ascii\n";
-  struct Case {
-    std::string name, text, needle;
-  };
-  const std::vector<Case> cases = {
+  const std::vector<PcdCase> cases = {
       {"overflow.pcd",
        "# .PCD v0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 3\nHEIGHT 1\n"
        "VIEWPOINT 0 0 0 1 0 0 0\nPOINTS 3\nDATA ascii v0.7 -0.7\n"
@@ -209,16 +216,7 @@ TEST(CloudReaders, AHeaderLineAfterDataIsAnInputError) {
       {"comment.pcd", header + "\n# a comment\n  WIDTHS 3\n1 2 3\n4 5 6\n7 8 9\n",
        "a WIDTH line after DATA"},
   };
-  for (const Case& c : cases) {
-    SCOPED_TRACE(c.name);
-    const std::string path = dir + "/" + c.name;
-    write(path, c.text);
-    for (const std::string& err : {inputErrorOf([&] { io::readCloud(path); }),
-                                   inputErrorOf([&] { io::readVolume(path, 0.05); })}) {
-      EXPECT_EQ(err.rfind(path + ": corrupt PCD file: ", 0), 0u) << err;
-      EXPECT_NE(err.find(c.needle), std::string::npos) << err;
-    }
-  }
+  expectPcdsRefused(dir, cases, "corrupt PCD file: ");
   // Points after DATA, however they begin, are data.
   write(dir + "/ok.pcd", header + "1 2 3\nnan 5 6\n7 8 9\n");
   EXPECT_EQ(io::readCloud(dir + "/ok.pcd").size(), 3u);
