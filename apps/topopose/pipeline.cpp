@@ -3,18 +3,15 @@
 #include "model_spec.h"
 
 #include "topopose/common/error.h"
-#include "topopose/graph/skeleton_graph.h"
 #include "topopose/hull/cloud_voxelizer.h"
 #include "topopose/hull/depth_hull.h"
-#include "topopose/hull/postprocess.h"
 #include "topopose/hull/visual_hull.h"
 #include "topopose/io/cloud_io.h"
 #include "topopose/io/depth_rig_io.h"
 #include "topopose/io/rig_io.h"
 #include "topopose/io/volume_io.h"
-#include "topopose/matching/tree_matching_registration.h"
+#include "topopose/pipeline/frame_pipeline.h"
 #include "topopose/render/snapshot.h"
-#include "topopose/thinning/thinning.h"
 
 #include <algorithm>
 #include <chrono>
@@ -133,9 +130,7 @@ struct Pipeline::Impl {
   Eigen::Vector3d up = Eigen::Vector3d::UnitZ();
   std::optional<Eigen::Vector3d> front;  ///< where the subject faces first (rig or option)
   std::vector<int> frames;
-  std::vector<int> closings{1};  ///< the hypotheses' closing radii
-  int default_closing = 1;       ///< whose abort is reported when every hypothesis aborts
-  matching::MatchingParameters matching;  ///< the user's matching choices, resolved
+  pipeline::FramePipeline labeller;  ///< the method on each frame's hull
   double thickness = 0.3;
   std::unique_ptr<Pool<hull::VisualHullSource>> visual;
   std::unique_ptr<Pool<hull::DepthHullSource>> depth;
@@ -186,6 +181,7 @@ Pipeline::Pipeline(const PipelineInput& input, const PipelineOptions& options)
     m.model.chirality = *c;
   }
   m.thickness = options.thickness > 0 ? options.thickness : defaultThickness(m.model);
+  std::vector<int> closings;  // the hypotheses' hull closing radii
   const int sources = !input.rig.empty() + !input.depth_rig.empty() + !input.clouds.empty();
   if (sources != 1) throw InputError("give exactly one input: --rig, --depth-rig or --cloud");
   if (options.box && input.clouds.empty())
@@ -202,7 +198,7 @@ Pipeline::Pipeline(const PipelineInput& input, const PipelineOptions& options)
     requireSomeFrame(input.rig, m.frames, [&rig](int f) { return missingRigFile(rig, f); });
     // Silhouette hulls get small handles where limbs touch: close them, at
     // several radii (hypotheses, tried in increasing order).
-    m.closings = options.closing >= 0 ? std::vector<int>{options.closing} : kSilhouetteClosings;
+    closings = options.closing >= 0 ? std::vector<int>{options.closing} : kSilhouetteClosings;
     const int grid = options.grid;
     m.visual = std::make_unique<Pool<hull::VisualHullSource>>([rig, grid] {
       auto s = std::make_unique<hull::VisualHullSource>();
@@ -216,7 +212,7 @@ Pipeline::Pipeline(const PipelineInput& input, const PipelineOptions& options)
     m.front = rig.front;
     m.frames = io::depthRigFrames(rig);
     requireSomeFrame(input.depth_rig, m.frames, [&rig](int f) { return missingDepthRigFile(rig, f); });
-    m.closings = options.closing >= 0 ? std::vector<int>{options.closing} : kSilhouetteClosings;
+    closings = options.closing >= 0 ? std::vector<int>{options.closing} : kSilhouetteClosings;
     const int grid = options.grid;
     const double thickness = m.thickness;
     m.depth = std::make_unique<Pool<hull::DepthHullSource>>([rig, grid, thickness] {
@@ -245,12 +241,17 @@ Pipeline::Pipeline(const PipelineInput& input, const PipelineOptions& options)
       } catch (const InputError&) {
       }
     }
-    m.closings = {options.closing >= 0 ? options.closing : 0};  // the voxelizer closes its own gaps
+    closings = {options.closing >= 0 ? options.closing : 0};  // the voxelizer closes its own gaps
   }
-  m.default_closing = m.closings.size() > 1 ? 1 : m.closings.front();
   if (options.pick != "closing" && options.pick != "distance")
     throw InputError("--pick: expected closing or distance, got \"" + options.pick + "\"");
-  m.matching = options.matching.resolve();
+  pipeline::FrameParameters frame_params;
+  frame_params.closings = closings;
+  frame_params.pick = options.pick == "closing" ? pipeline::Pick::Closing : pipeline::Pick::Distance;
+  frame_params.persistence = options.persistence;
+  frame_params.abort_on_cycle = options.abort_on_cycle;
+  frame_params.matching = options.matching.resolve();
+  frame_params.matching.threshold = options.threshold;
   if (options.up) {
     if (!(options.up->norm() > 0)) throw InputError("--up: expected a non-zero direction");
     m.up = options.up->normalized();
@@ -264,6 +265,10 @@ Pipeline::Pipeline(const PipelineInput& input, const PipelineOptions& options)
                        std::to_string(m.front->z()));
     m.front = m.front->normalized();
   }
+  frame_params.matching.up = m.up;
+  frame_params.matching.confidence = true;
+  m.labeller.setModel(m.model);
+  m.labeller.setParameters(frame_params);
 }
 
 Pipeline::~Pipeline() = default;
@@ -294,14 +299,15 @@ ResultSettings Pipeline::settings(int frame) const {
   add("model", model_file ? absolutePath(m.options.model) : m.options.model);
   add("grid", m.options.grid);
   add("threshold", m.options.threshold);
-  add("closings", m.closings);
+  const pipeline::FrameParameters& fp = m.labeller.getParameters();
+  add("closings", fp.closings);
   add("pick", m.options.pick);
-  add("min_confidence", m.matching.min_confidence);
-  add("min_part_confidence", m.matching.min_part_confidence);
-  add("min_cut_confidence", m.matching.min_cut_end_confidence);
-  add("min_limb_ratio", m.matching.min_limb_ratio);
-  add("resting_ends", m.matching.drop_resting_ends ? "drop" : "keep");
-  add("thickness_weight", m.matching.thickness_weight);
+  add("min_confidence", fp.matching.min_confidence);
+  add("min_part_confidence", fp.matching.min_part_confidence);
+  add("min_cut_confidence", fp.matching.min_cut_end_confidence);
+  add("min_limb_ratio", fp.matching.min_limb_ratio);
+  add("resting_ends", fp.matching.drop_resting_ends ? "drop" : "keep");
+  add("thickness_weight", fp.matching.thickness_weight);
   add("persistence", m.options.persistence);
   add("on_cycle", m.options.abort_on_cycle ? "abort" : "break");
   add("chirality", m.model.chirality == Chirality::None ? json(nullptr) : json(toString(m.model.chirality)));
@@ -316,13 +322,6 @@ ResultSettings Pipeline::settings(int frame) const {
   if (m.options.drop_planes) add("drop_planes", true);
   return s;
 }
-
-namespace {
-
-// Matched beats partial beats aborted.
-int statusRank(const FrameResult& r) { return r.matched ? 0 : r.partial ? 1 : 2; }
-
-}  // namespace
 
 FrameResult Pipeline::process(int frame, FrameStages* stages) const {
   Impl& m = *impl_;
@@ -349,173 +348,11 @@ FrameResult Pipeline::process(int frame, FrameStages* stages) const {
   r.grid = GridInfo{raw.dims(), raw.voxelSize(), raw.origin()};
   r.timings_ms["hull"] = msSince(t0);
 
-  matching::TreeMatchingRegistration reg;
-  reg.setModel(m.model);
-  matching::MatchingParameters params = reg.getParameters();
-  params.threshold = m.options.threshold;
-  params.up = m.up;
-  params.min_confidence = m.matching.min_confidence;
-  params.min_part_confidence = m.matching.min_part_confidence;
-  params.min_cut_end_confidence = m.matching.min_cut_end_confidence;
-  // Stubs and resting ends do not rank the hypotheses (a hypothesis whose
-  // only fault is a short limb would lose to a matched one of a larger
-  // closing, which is more often wrong: docs/ALGORITHMS.md section 7); the
-  // winner is checked below.
-  params.min_limb_ratio = 0;
-  params.drop_resting_ends = false;
-  params.thickness_weight = m.matching.thickness_weight;
-  params.confidence = false;  // for the winner only, below
-  reg.setParameters(params);
-
-  // 2. Hypotheses: every closing, every way of cutting the loops that remain.
-  // `tried` lists them all (aborted before alignment or not); the aligned
-  // ones are kept with the index of their entry.
-  struct Aligned {
-    FrameResult result;
-    int closing = 0;
-    std::size_t entry = 0;  // into tried
-    std::size_t stage = 0;  // into kept (when stages are asked for)
-    std::size_t hull_voxels = 0;
-  };
-  std::vector<HypothesisInfo> tried;
-  std::vector<Aligned> aligned;
-  std::vector<FrameStages> kept;
-  std::optional<FrameResult> abort_of_default;  // reported when nothing could be aligned
-  double t_hull = 0, t_thin = 0, t_graph = 0, t_match = 0;
-  for (std::size_t ci = 0; ci < m.closings.size(); ++ci) {
-    const int closing = m.closings[ci];
-    const std::string name = "closing " + std::to_string(closing);
-    t0 = Clock::now();
-    // The last closing may take the raw hull itself.
-    VoxelGrid hull = ci + 1 < m.closings.size() ? raw : std::move(raw);
-    hull::PostprocessOptions post;
-    post.closing = closing;
-    post.incomplete = !m.model.complete;
-    const hull::HullReport report = hull::postprocessHull(hull, post);
-    t_hull += msSince(t0);
-    r.dropped_components = report.dropped_components;
-    r.dropped_voxels = report.dropped_voxels;
-    const std::size_t hull_voxels = hull.count();
-    auto abortHypothesis = [&](AbortReason why, const std::string& text,
-                               std::optional<SkeletonTree> tree) {
-      tried.push_back({name, "aborted", std::nullopt});
-      if (abort_of_default && closing != m.default_closing) return;
-      FrameResult a = r;
-      a.tree = std::move(tree);
-      a.abort(why, text);
-      abort_of_default = std::move(a);
-    };
-    if (report.empty) {
-      abortHypothesis(AbortReason::EmptyHull, "the hull is empty: no voxel is inside every silhouette",
-                      std::nullopt);
-      continue;
-    }
-    if (m.model.complete && report.touches_border) {
-      // Its hull is what there is to look at (--save-stages, snapshots).
-      if (stages && kept.empty()) kept.push_back({hull, VoxelGrid()});
-      abortHypothesis(AbortReason::HullTouchesBorder,
-                      "the hull touches the border of the acquisition volume, but the model '" +
-                          m.model.name + "' is complete (no limb may leave the volume)",
-                      std::nullopt);
-      continue;
-    }
-    t0 = Clock::now();
-    thinning::ThinningOptions thin;
-    thin.anchors = report.anchors;
-    thin.persistence = m.options.persistence;
-    thin.selection = thinning::SelectionRule::MaxDistance;
-    VoxelGrid skeleton = thinning::skeletonize(hull, thin);
-    t_thin += msSince(t0);
-    t0 = Clock::now();
-    graph::TreeOptions tree_options;
-    tree_options.hull = &hull;
-    tree_options.anchors = report.anchors;
-    tree_options.on_cycle =
-        m.options.abort_on_cycle ? graph::CyclePolicy::Abort : graph::CyclePolicy::Break;
-    std::vector<SkeletonTree> trees = graph::buildTreeAlternatives(skeleton, tree_options);
-    t_graph += msSince(t0);
-    if (stages) kept.push_back({std::move(hull), std::move(skeleton)});
-    if (trees.front().has_cycle) {
-      abortHypothesis(AbortReason::SkeletonHasCycle,
-                      "the skeleton has a cycle (the hull has a tunnel); run without --on-cycle "
-                      "abort to break cycles at their thinnest point",
-                      std::move(trees.front()));
-      continue;
-    }
-    t0 = Clock::now();
-    for (std::size_t i = 0; i < trees.size(); ++i) {
-      reg.setInputTree(trees[i]);
-      Aligned h;
-      h.result = r;
-      reg.align(h.result);
-      h.result.cycles_broken = trees[i].cycles_broken;
-      h.closing = closing;
-      h.hull_voxels = hull_voxels;
-      h.entry = tried.size();
-      h.stage = kept.empty() ? 0 : kept.size() - 1;
-      tried.push_back({trees.size() > 1 ? name + ", cut " + std::to_string(i) : name,
-                       h.result.status(), h.result.distance});
-      aligned.push_back(std::move(h));
-    }
-    t_match += msSince(t0);
-    // With --pick closing, a matched hypothesis of this closing beats every
-    // one of a larger closing: those need not be computed.
-    if (m.options.pick == "closing" &&
-        std::any_of(aligned.begin(), aligned.end(), [&](const Aligned& a) {
-          return a.closing == closing && a.result.matched;
-        }))
-      break;
-  }
-  r.timings_ms["hull"] += t_hull;
-  r.timings_ms["thinning"] = t_thin;
-  r.timings_ms["graph"] = t_graph;
-
-  FrameResult out;
-  if (aligned.empty()) {
-    out = abort_of_default ? std::move(*abort_of_default) : r;
-    if (stages && !kept.empty()) *stages = std::move(kept.front());
-  } else {
-    // 3. The winner: matched before partial before aborted; then (--pick
-    // closing, the default) the smaller closing; then the lower distance.
-    // Ties: the earlier hypothesis (the default cut).
-    auto better = [&](const Aligned& a, const Aligned& b) {
-      const int ra = statusRank(a.result), rb = statusRank(b.result);
-      if (ra != rb) return ra < rb;
-      if (m.options.pick == "closing" && a.closing != b.closing) return a.closing < b.closing;
-      return a.result.distance.value_or(std::numeric_limits<double>::infinity()) <
-             b.result.distance.value_or(std::numeric_limits<double>::infinity());
-    };
-    std::size_t best = 0;
-    for (std::size_t i = 1; i < aligned.size(); ++i)
-      if (better(aligned[i], aligned[best])) best = i;
-    // 4. The winner again, now with its stubs and its confidence (one
-    // alignment per part: only for the one reported).
-    t0 = Clock::now();
-    const Aligned& win = aligned[best];
-    params.confidence = true;
-    params.min_limb_ratio = m.matching.min_limb_ratio;
-    params.drop_resting_ends = m.matching.drop_resting_ends;
-    reg.setParameters(params);
-    reg.setInputTree(*win.result.tree);
-    out = r;
-    reg.align(out);
-    out.cycles_broken = win.result.cycles_broken;
-    out.dropped_components = win.result.dropped_components;
-    out.dropped_voxels = win.result.dropped_voxels;
-    // Several subjects (or a subject and clutter of its size): the largest is
-    // labelled, and the result says so.
-    if (win.result.dropped_voxels * 10 >= win.hull_voxels)
-      out.message += std::string(out.message.empty() ? "" : "; ") +
-                     "the largest of several shapes is labelled, " +
-                    std::to_string(win.result.dropped_components) + " other(s) (" +
-                    std::to_string(win.result.dropped_voxels) + " voxels) were dropped";
-    t_match += msSince(t0);
-    out.hypothesis = static_cast<int>(win.entry);
-    if (stages) *stages = std::move(kept[win.stage]);
-  }
-  if (tried.size() > 1) out.hypotheses = std::move(tried);
-  out.timings_ms = r.timings_ms;
-  out.timings_ms["matching"] = t_match;
+  // 2. Everything after the hull: the hypotheses, the winner, its confidence.
+  FrameResult out = m.labeller.process(std::move(raw), stages);
+  out.frame = r.frame;
+  out.settings = std::move(r.settings);
+  out.timings_ms["hull"] += r.timings_ms["hull"];
   r = std::move(out);
   return finish();
 }

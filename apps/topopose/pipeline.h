@@ -1,8 +1,8 @@
 /** \file pipeline.h
- * \brief The whole method on one frame: hull -> post-processing (tunnel
- * closing, largest component, cavities, anchors) -> ACK3a thinning -> data
- * tree (cycles broken, limb tips) -> alignment with the model -> labelled
- * parts. One Pipeline serves every frame of a capture and may be called
+ * \brief The whole method on one frame of a capture: the frame's hull from
+ * its input (silhouettes, depth images, clouds), then the library's
+ * pipeline::FramePipeline (post-processing, thinning, data trees,
+ * alignment with the model, labelled parts). One Pipeline serves every frame of a capture and may be called
  * from several threads at once; each frame's result does not depend on the
  * thread that computed it.
  */
@@ -14,6 +14,7 @@
 #include "topopose/common/model.h"
 #include "topopose/common/result.h"
 #include "topopose/common/voxel_grid.h"
+#include "topopose/pipeline/frame_pipeline.h"
 
 #include <Eigen/Core>
 
@@ -70,10 +71,7 @@ struct PipelineInput {
 };
 
 /** \brief What one frame's stages produced (kept only when asked for). */
-struct FrameStages {
-  VoxelGrid hull;
-  VoxelGrid skeleton;
-};
+using FrameStages = pipeline::FrameStages;
 
 class Pipeline {
  public:
