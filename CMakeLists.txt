@@ -43,6 +43,40 @@ foreach(m common io synth hull thinning graph matching pipeline sequence render)
 endforeach()
 add_subdirectory(apps/topopose)
 
+# The installed package: libraries, public headers, the tool and its models,
+# a CMake package (find_package(topopose COMPONENTS ...)) and a pkg-config
+# file. `cmake --install build --prefix DIR` stages it anywhere: every path in
+# it is relative to DIR.
+include(CMakePackageConfigHelpers)
+get_property(TOPOPOSE_MODULE_LIST GLOBAL PROPERTY TOPOPOSE_MODULES)
+set(TOPOPOSE_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/topopose)
+set(TOPOPOSE_INSTALL_MODELS_DIR ${CMAKE_INSTALL_DATADIR}/topopose/models)
+install(EXPORT topoposeTargets NAMESPACE topopose:: DESTINATION ${TOPOPOSE_INSTALL_CMAKEDIR})
+configure_package_config_file(cmake/topoposeConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/topoposeConfig.cmake
+  INSTALL_DESTINATION ${TOPOPOSE_INSTALL_CMAKEDIR}
+  PATH_VARS TOPOPOSE_INSTALL_MODELS_DIR)
+# 0.x: a minor version may change the API.
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/topoposeConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/topoposeConfig.cmake
+              ${CMAKE_CURRENT_BINARY_DIR}/topoposeConfigVersion.cmake
+        DESTINATION ${TOPOPOSE_INSTALL_CMAKEDIR})
+# pkg-config: every module but render (VTK), dependents first, as a static
+# link wants them; the prefix is found from the file's own place.
+set(TOPOPOSE_PC_LIBS)
+list(REVERSE TOPOPOSE_MODULE_LIST)
+foreach(m IN LISTS TOPOPOSE_MODULE_LIST)
+  if(NOT m STREQUAL "render")
+    string(APPEND TOPOPOSE_PC_LIBS " -ltopopose_${m}")
+  endif()
+endforeach()
+string(STRIP "${TOPOPOSE_PC_LIBS}" TOPOPOSE_PC_LIBS)
+file(RELATIVE_PATH TOPOPOSE_PC_PREFIX /${CMAKE_INSTALL_LIBDIR}/pkgconfig /)
+string(REGEX REPLACE "/$" "" TOPOPOSE_PC_PREFIX "${TOPOPOSE_PC_PREFIX}")
+configure_file(cmake/topopose.pc.in ${CMAKE_CURRENT_BINARY_DIR}/topopose.pc @ONLY)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/topopose.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+
 if(TOPOPOSE_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

@@ -1,4 +1,5 @@
 # Helper functions shared by every module, test and app of topopose.
+include(GNUInstallDirs)
 
 # Warnings as errors for our own targets only (never for PCL/VTK headers,
 # which are included as SYSTEM by their imported targets).
@@ -28,10 +29,17 @@ function(topopose_add_module name)
   add_library(${target} STATIC ${ARG_SOURCES})
   add_library(topopose::${name} ALIAS ${target})
   target_include_directories(${target} PUBLIC
-    $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+    $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
   target_link_libraries(${target} PUBLIC ${ARG_DEPS} PRIVATE ${ARG_PRIVATE_DEPS})
-  set_target_properties(${target} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  # Installed as topopose::<name> (cmake/topoposeConfig.cmake.in).
+  set_target_properties(${target} PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME ${name})
   topopose_set_warnings(${target})
+  install(TARGETS ${target} EXPORT topoposeTargets
+    ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+    LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+  install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+  set_property(GLOBAL APPEND PROPERTY TOPOPOSE_MODULES ${name})
 endfunction()
 
 # topopose_add_test(<name> SOURCES <src...> DEPS <targets...> [LABELS <labels...>])

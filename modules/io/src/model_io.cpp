@@ -49,9 +49,11 @@ std::vector<int> partList(const ModelTree& m, const json& v, const std::string& 
 std::vector<std::string> modelSearchDirs(const std::string& data_dir) {
   std::vector<std::string> dirs;
   if (const char* env = std::getenv("TOPOPOSE_MODELS_DIR"); env && *env) dirs.emplace_back(env);
-  if (!data_dir.empty()) dirs.push_back((fs::path(data_dir) / "models").string());
   const std::string exe = executableDir();
-  if (!exe.empty()) dirs.push_back((fs::path(exe) / ".." / "share" / "topopose" / "models").string());
+  const fs::path installed = fs::path(exe) / ".." / "share" / "topopose" / "models";
+  std::error_code ec;
+  if (!exe.empty() && fs::is_directory(installed, ec)) dirs.push_back(installed.lexically_normal().string());
+  if (!data_dir.empty()) dirs.push_back((fs::path(data_dir) / "models").string());
   return dirs;
 }
 

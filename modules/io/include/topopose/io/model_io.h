@@ -19,8 +19,10 @@ namespace topopose::io {
 const std::vector<std::string>& builtinModelNames();
 
 /** \brief Folders searched for built-in models, in order: $TOPOPOSE_MODELS_DIR
- * (when set), `data_dir`/models (when not empty), and ../share/topopose/models
- * next to the running executable (an installed tool). */
+ * (when set), ../share/topopose/models next to the running executable when it
+ * exists (an installed tool uses its own models, wherever its source tree
+ * is), then `data_dir`/models (when not empty: the source tree's, for a tool
+ * run from its build tree). */
 std::vector<std::string> modelSearchDirs(const std::string& data_dir);
 
 /** \brief The file of a model given by a built-in name ("human") or a path
