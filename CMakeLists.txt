@@ -87,3 +87,20 @@ endif()
 if(TOPOPOSE_FUZZ AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/CMakeLists.txt)
   add_subdirectory(fuzz)
 endif()
+
+# A Debian package of the whole install (`cpack -G DEB` in the build folder):
+# topopose_<version>_<arch>.deb, installed by `apt-get install ./topopose_*.deb`.
+# Depends: the shared libraries the tool links (dpkg-shlibdeps), and what it
+# needs to draw without a display (a private Xvfb and Mesa's software GL).
+set(CPACK_GENERATOR DEB)
+set(CPACK_PACKAGE_NAME topopose)
+set(CPACK_PACKAGE_VERSION ${PROJECT_VERSION})
+set(CPACK_PACKAGE_DESCRIPTION_SUMMARY
+    "markerless motion-capture initialisation from 3D shape (tool, libraries, models)")
+set(CPACK_PACKAGING_INSTALL_PREFIX /usr)
+set(CPACK_DEBIAN_PACKAGE_MAINTAINER "topopose developers")
+set(CPACK_DEBIAN_PACKAGE_SECTION science)
+set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
+set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
+set(CPACK_DEBIAN_PACKAGE_DEPENDS "xvfb, xauth, libgl1-mesa-dri")
+include(CPack)
