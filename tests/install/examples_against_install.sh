@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
-# Stages the install of BUILD in WORK/stage, builds examples/label_cloud and
-# examples/label_frame against it, as a PCL user would, and runs them on a
-# cloud the staged tool makes (a synthetic person's hull, written as a PCD of
-# points). Then: the
+# Stages the install of BUILD in WORK/stage, builds each project of
+# examples/ against it, as a PCL user would, and runs it: label_cloud and
+# label_frame on a cloud the staged tool makes (a synthetic person's hull,
+# written as a PCD of points), stages_multiview on that person's capture. Then: the
 # package found from another prefix (relocated), pkg-config's flags, and the
 # staged tool using its own models.
 # Usage: examples_against_install.sh BUILD SOURCE WORK
@@ -40,6 +40,18 @@ grep -q '^matched: ' "$work/frame.txt" || fail "label_frame did not match the pe
 # A file that is not there: an error naming it, exit 1.
 rc=0; "$work/label_frame/label_frame" "$work/nothere.pcd" 2>"$work/frame.err" || rc=$?
 [ "$rc" = 1 ] && grep -qF "$work/nothere.pcd" "$work/frame.err" || fail "label_frame on a missing file (exit $rc)"
+
+echo "-- examples/stages_multiview (each stage, a skeleton PCD and a picture)"
+cmake -S "$source/examples/stages_multiview" -B "$work/stages_multiview" -DCMAKE_PREFIX_PATH="$work/stage" \
+  -DCMAKE_BUILD_TYPE=Release >"$work/configure_stages.log" 2>&1 || { cat "$work/configure_stages.log"; fail "configure"; }
+cmake --build "$work/stages_multiview" -j2 >"$work/build_stages.log" 2>&1 || { cat "$work/build_stages.log"; fail "build"; }
+"$work/stages_multiview/stages_multiview" "$work/capture/rig.yaml" 0 "$work/stages" | tee "$work/stages.txt"
+grep -q '^matched: ' "$work/stages.txt" || fail "stages_multiview did not match the person"
+for f in hull.pcd skeleton.pcd frame.png; do [ -s "$work/stages/$f" ] || fail "stages_multiview wrote no $f"; done
+[ "$(head -c 8 "$work/stages/frame.png" | od -An -tx1 | tr -d ' \n')" = 89504e470d0a1a0a ] || fail "frame.png is not a PNG"
+# The skeleton PCD reads back with the staged tool (its lattice travels with it).
+"$tool" tree --in "$work/stages/skeleton.pcd" --hull "$work/stages/hull.pcd" --out "$work/stages/tree.json" >/dev/null ||
+  fail "the staged tool cannot read the example's skeleton"
 
 echo "-- the package moved to another prefix is found there"
 mv "$work/stage" "$work/moved"
