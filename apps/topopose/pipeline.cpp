@@ -345,7 +345,6 @@ FrameResult Pipeline::process(int frame, FrameStages* stages) const {
     r.abort(AbortReason::InputError, e.what());
     return finish();
   }
-  r.grid = GridInfo{raw.dims(), raw.voxelSize(), raw.origin()};
   r.timings_ms["hull"] = msSince(t0);
 
   // 2. Everything after the hull: the hypotheses, the winner, its confidence.

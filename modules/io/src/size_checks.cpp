@@ -44,13 +44,12 @@ std::string readPrefix(const std::string& path, std::size_t n) {
   return s;
 }
 
-// The header lines of a PCD or PLY file up to and including the line whose
-// first word is `last` ("DATA", "end_header"); `data_offset` is where the
-// data starts.
-std::vector<std::vector<std::string>> headerLines(const std::string& path, const std::string& kind,
-                                                  const std::string& last,
+// The header lines of a PCD or PLY file, whose first bytes are `head`, up to
+// and including the line whose first word is `last` ("DATA", "end_header");
+// `data_offset` is where the data starts.
+std::vector<std::vector<std::string>> headerLines(const std::string& path, const std::string& head,
+                                                  const std::string& kind, const std::string& last,
                                                   std::uintmax_t& data_offset) {
-  const std::string head = readPrefix(path, kMaxHeaderBytes);
   std::vector<std::vector<std::string>> lines;
   std::size_t pos = 0;
   while (pos < head.size()) {
@@ -119,9 +118,8 @@ std::uint32_t le16(const std::string& s, std::size_t at) {
 // Blank and comment lines are skipped as PCL skips them; the scan ends, as
 // PCL's does, at the first other line (the data), or at the end of the
 // header-sized prefix.
-void checkNoPcdHeaderAfterData(const std::string& path, std::uintmax_t data_offset,
-                               const std::vector<std::string>& keys) {
-  const std::string head = readPrefix(path, kMaxHeaderBytes);
+void checkNoPcdHeaderAfterData(const std::string& path, const std::string& head,
+                               std::uintmax_t data_offset, const std::vector<std::string>& keys) {
   std::size_t pos = static_cast<std::size_t>(std::min<std::uintmax_t>(data_offset, head.size()));
   while (pos < head.size()) {
     const std::size_t eol = std::min(head.find('\n', pos), head.size());
@@ -143,7 +141,8 @@ void checkNoPcdHeaderAfterData(const std::string& path, std::uintmax_t data_offs
 void checkPcdSizes(const std::string& path) {
   const std::uintmax_t file_size = fileSize(path);
   std::uintmax_t data_offset = 0;
-  const auto lines = headerLines(path, "PCD", "DATA", data_offset);
+  const std::string head = readPrefix(path, kMaxHeaderBytes);
+  const auto lines = headerLines(path, head, "PCD", "DATA", data_offset);
   const std::string kind = "PCD";
   std::vector<std::uintmax_t> sizes, counts;
   std::vector<std::string> types, names;
@@ -187,7 +186,7 @@ void checkPcdSizes(const std::string& path) {
       data = l.size() >= 2 ? l[1] : "";
     }
   }
-  checkNoPcdHeaderAfterData(path, data_offset, kKeys);
+  checkNoPcdHeaderAfterData(path, head, data_offset, kKeys);
   if (fields == 0) throw InputError(path + ": not a PCD file (no FIELDS line)");
   if (sizes.size() != fields)
     throw InputError(path + ": corrupt PCD header: SIZE has " + std::to_string(sizes.size()) +
@@ -284,7 +283,8 @@ void checkPcdSizes(const std::string& path) {
 void checkPlySizes(const std::string& path) {
   const std::uintmax_t file_size = fileSize(path);
   std::uintmax_t data_offset = 0;
-  const auto lines = headerLines(path, "PLY", "end_header", data_offset);
+  const auto lines =
+      headerLines(path, readPrefix(path, kMaxHeaderBytes), "PLY", "end_header", data_offset);
   const std::string kind = "PLY";
   if (lines.front()[0] != "ply") throw InputError(path + ": not a PLY file (no \"ply\" first line)");
   auto typeSize = [&](const std::string& t) -> std::uintmax_t {

@@ -27,7 +27,8 @@ int statusRank(const FrameResult& r) { return r.matched ? 0 : r.partial ? 1 : 2;
 }  // namespace
 
 FrameResult FramePipeline::process(VoxelGrid raw, FrameStages* stages) const {
-  const std::vector<int>& closings = params_.closings.empty() ? std::vector<int>{0} : params_.closings;
+  static const std::vector<int> kUnclosed{0};
+  const std::vector<int>& closings = params_.closings.empty() ? kUnclosed : params_.closings;
   const int default_closing = params_.default_closing >= 0 ? params_.default_closing
                               : closings.size() > 1        ? 1
                                                            : closings.front();
