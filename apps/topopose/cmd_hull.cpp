@@ -1,13 +1,13 @@
 // topopose hull: the voxel hull of one frame (FORMATS.md section 6), from
 // silhouettes (or raw footage), depth images or point clouds.
 #include "cli_util.h"
+#include "cloud_stage.h"
 #include "command.h"
 #include "model_spec.h"
 #include "stage_options.h"
 
 #include "topopose/common/error.h"
 #include "topopose/common/voxel_grid.h"
-#include "topopose/hull/cloud_voxelizer.h"
 #include "topopose/hull/depth_hull.h"
 #include "topopose/hull/postprocess.h"
 #include "topopose/hull/visual_hull.h"
@@ -142,26 +142,21 @@ std::function<int()> setupHull(CLI::App& sub) {
       closing = o->close >= 0 ? o->close : 1;
       what = "depth hull of frame " + std::to_string(frame);
     } else {
-      hull::CloudVoxelizer vox;
+      CloudChoices c;
+      c.grid = o->grid;
+      c.thickness = thickness();
       if (!o->box.empty()) {
         const auto b = parseNumbers(o->box, 6, "--box");
-        vox.setCropBox(Eigen::Vector3d(b[0], b[1], b[2]), Eigen::Vector3d(b[3], b[4], b[5]));
+        c.box = std::make_pair(Eigen::Vector3d(b[0], b[1], b[2]), Eigen::Vector3d(b[3], b[4], b[5]));
       }
-      const auto files = splitCommas(o->clouds);
-      auto cloud = std::make_shared<pcl::PointCloud<pcl::PointXYZ>>(io::readClouds(files));
-      vox.setInputCloud(cloud);
-      vox.setGridSize(o->grid);
-      vox.setThickness(thickness());
-      vox.setDropPlanes(o->drop_planes);
-      vox.compute(grid);
+      c.drop_planes = o->drop_planes;
+      const CloudHull h = cloudHull(splitCommas(o->clouds), c);
+      grid = h.grid;
       closing = o->close >= 0 ? o->close : 0;
-      what =
-          "cloud of " + std::to_string(cloud->size()) + " points" +
-          (vox.usedDepthCarving() ? " (organized: carved as a depth image)"
-                                  : " (closing radius " + std::to_string(vox.usedClosing()) + ")") +
-          (o->drop_planes ? "; " + std::to_string(vox.droppedPlanes()) + " large plane(s) of " +
-                                std::to_string(vox.droppedPlanePoints()) + " points dropped"
-                          : std::string());
+      what = "cloud of " + std::to_string(h.points) + " points" +
+             (h.depth ? " (organized: carved as a depth image)"
+                      : " (closing radius " + std::to_string(h.closing) + ")") +
+             (h.note.empty() ? std::string() : "; " + h.note);
     }
     std::ostringstream msg;
     msg << what << ": grid " << grid.nx() << "x" << grid.ny() << "x" << grid.nz() << ", voxel size "

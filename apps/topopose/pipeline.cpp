@@ -1,9 +1,9 @@
 #include "pipeline.h"
 
+#include "cloud_stage.h"
 #include "model_spec.h"
 
 #include "topopose/common/error.h"
-#include "topopose/hull/cloud_voxelizer.h"
 #include "topopose/hull/depth_hull.h"
 #include "topopose/hull/visual_hull.h"
 #include "topopose/io/cloud_io.h"
@@ -135,8 +135,9 @@ struct Pipeline::Impl {
   std::unique_ptr<Pool<hull::VisualHullSource>> visual;
   std::unique_ptr<Pool<hull::DepthHullSource>> depth;
 
-  // The hull of a frame on the source's grid (before post-processing).
-  VoxelGrid computeHull(int frame) {
+  // The hull of a frame on the source's grid (before post-processing);
+  // `note` receives what a person should know of how it was made.
+  VoxelGrid computeHull(int frame, std::string& note) {
     if (visual) {
       Lease<hull::VisualHullSource> src(*visual);
       src->setFrame(frame);
@@ -153,16 +154,14 @@ struct Pipeline::Impl {
     }
     if (frame < 0 || static_cast<std::size_t>(frame) >= input.clouds.size())
       throw InputError("frame " + std::to_string(frame) + ": no such cloud frame");
-    hull::CloudVoxelizer vox;
-    vox.setInputCloud(pcl::make_shared<pcl::PointCloud<pcl::PointXYZ>>(
-        io::readClouds(input.clouds[static_cast<std::size_t>(frame)])));
-    vox.setGridSize(options.grid);
-    vox.setThickness(thickness);
-    if (options.box) vox.setCropBox(options.box->first, options.box->second);
-    vox.setDropPlanes(options.drop_planes);
-    VoxelGrid g;
-    vox.compute(g);
-    return g;
+    CloudChoices c;
+    c.grid = options.grid;
+    c.thickness = thickness;
+    c.box = options.box;
+    c.drop_planes = options.drop_planes;
+    CloudHull h = cloudHull(input.clouds[static_cast<std::size_t>(frame)], c);
+    note = std::move(h.note);
+    return std::move(h.grid);
   }
 };
 
@@ -339,8 +338,9 @@ FrameResult Pipeline::process(int frame, FrameStages* stages) const {
   // 1. Hull.
   auto t0 = Clock::now();
   VoxelGrid raw;
+  std::string note;
   try {
-    raw = m.computeHull(frame);
+    raw = m.computeHull(frame, note);
   } catch (const InputError& e) {
     r.abort(AbortReason::InputError, e.what());
     return finish();
@@ -352,6 +352,7 @@ FrameResult Pipeline::process(int frame, FrameStages* stages) const {
   out.frame = r.frame;
   out.settings = std::move(r.settings);
   out.timings_ms["hull"] += r.timings_ms["hull"];
+  if (!note.empty()) out.message += (out.message.empty() ? "" : "; ") + note;
   r = std::move(out);
   return finish();
 }

@@ -37,8 +37,10 @@ void addBoxOption(CLI::App& app, std::string& box) {
 void addDropPlanesOption(CLI::App& app, bool& drop_planes) {
   app.add_flag("--drop-planes", drop_planes,
                "clouds only: drop the room's large planes (floor, walls, ceiling: each at least "
-               "5% of the points, within a voxel; at most 6) before voxelising, so that they do not "
-               "join the subjects; the largest subject left is labelled");
+               "5% of the points, within a voxel, with the rest of the scene on one side; at most "
+               "6) so that they do not join the subjects, set aside what the edge of a sensor's "
+               "view cuts, and voxelise the largest subject left again in a box of its own, at "
+               "the full grid; the frame's message says what was dropped and kept");
 }
 
 void addPersistenceOption(CLI::App& app, int& persistence) {

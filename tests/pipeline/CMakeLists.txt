@@ -1,2 +1,12 @@
 topopose_add_test(test_pipeline SOURCES test_frame_pipeline.cpp DEPS topopose::pipeline)
 target_include_directories(test_pipeline PRIVATE ${PROJECT_SOURCE_DIR}/tests/thinning)
+if(TARGET topopose_synth)
+  # A synthetic room seen by one depth sensor: the cloud voxelizer's subject
+  # and the pipeline on it.
+  topopose_add_test(test_scene SOURCES test_scene.cpp DEPS topopose::pipeline topopose::synth)
+endif()
+if(TARGET topopose_synth)
+  topopose_add_test(test_scene_cli SOURCES test_scene_cli.cpp
+    DEPS topopose::synth topopose::io nlohmann_json::nlohmann_json LABELS e2e)
+  add_dependencies(test_scene_cli topopose)
+endif()

@@ -9,8 +9,11 @@
 #include <pcl/sample_consensus/ransac.h>
 #include <pcl/sample_consensus/sac_model_plane.h>
 
+#include <opencv2/imgproc.hpp>
+
 #include <algorithm>
 #include <array>
+#include <climits>
 #include <cmath>
 #include <numeric>
 #include <tuple>
@@ -39,6 +42,24 @@ void CloudVoxelizer::setCropBox(const Eigen::Vector3d& min, const Eigen::Vector3
   crop_ = std::make_pair(min, max);
 }
 
+namespace {
+// True when at most 2% of the points off the plane (and off the planes
+// already found) lie beyond it on its far side: the floor under a scene, a
+// wall behind it.
+bool sceneOnOneSide(const pcl::PointCloud<pcl::PointXYZ>& cloud, const std::vector<char>& on_plane,
+                    const std::vector<char>& in, const Eigen::VectorXf& plane, double distance) {
+  std::size_t above = 0, below = 0;
+  for (std::size_t i = 0; i < cloud.size(); ++i) {
+    if (on_plane[i] || in[i]) continue;
+    const auto& p = cloud[i];
+    const double d = plane[0] * p.x + plane[1] * p.y + plane[2] * p.z + plane[3];
+    above += d > distance;
+    below += d < -distance;
+  }
+  return 50 * std::min(above, below) <= above + below;
+}
+}  // namespace
+
 int markLargePlanes(const pcl::PointCloud<pcl::PointXYZ>& cloud, double distance,
                     std::vector<char>& on_plane, double min_share, int max_planes) {
   on_plane.assign(cloud.size(), 0);
@@ -47,7 +68,12 @@ int markLargePlanes(const pcl::PointCloud<pcl::PointXYZ>& cloud, double distance
   std::iota(left.begin(), left.end(), 0);
   const double need = min_share * static_cast<double>(cloud.size());
   int planes = 0;
-  while (planes < max_planes && left.size() >= 3 && static_cast<double>(left.size()) >= need) {
+  // A plane through the subjects (the fronts of people standing in a row)
+  // can hold as many points as a wall; a room's plane has the scene on one
+  // side. A plane that is not one is set aside, and the search goes on.
+  for (int tries = 0; planes < max_planes && tries < 2 * max_planes && left.size() >= 3 &&
+                      static_cast<double>(left.size()) >= need;
+       ++tries) {
     // The plane is found on at most 20000 of the points left (evenly
     // chosen), its inliers among all of them. random = false: PCL seeds its
     // sampler with a constant.
@@ -64,11 +90,15 @@ int markLargePlanes(const pcl::PointCloud<pcl::PointXYZ>& cloud, double distance
     pcl::Indices inliers;
     model->selectWithinDistance(coefficients, distance, inliers);
     if (static_cast<double>(inliers.size()) < need) break;
-    for (int i : inliers) on_plane[static_cast<std::size_t>(i)] = 1;
+    std::vector<char> in(cloud.size(), 0);
+    for (int i : inliers) in[static_cast<std::size_t>(i)] = 1;
+    const bool room = sceneOnOneSide(cloud, on_plane, in, coefficients, distance);
     pcl::Indices rest;
     for (int i : left)
-      if (!on_plane[static_cast<std::size_t>(i)]) rest.push_back(i);
+      if (!in[static_cast<std::size_t>(i)]) rest.push_back(i);
     left.swap(rest);
+    if (!room) continue;
+    for (int i : inliers) on_plane[static_cast<std::size_t>(i)] = 1;
     ++planes;
   }
   return planes;
@@ -115,17 +145,15 @@ double planeDistance(const Eigen::Vector3d& span, int grid_size) {
 
 // Marks the pixels of an organized cloud's depth image that lie on a large
 // plane as unmeasured; returns the planes and the pixels.
-template <class InCrop>
 std::pair<int, std::size_t> dropPlanePixels(const pcl::PointCloud<pcl::PointXYZ>& input,
-                                            cv::Mat& depth, const InCrop& inCrop,
-                                            int grid_size) {
+                                            cv::Mat& depth, int grid_size) {
   pcl::PointCloud<pcl::PointXYZ> pts;
   std::vector<std::pair<int, int>> pixel;
   Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e300), hi = -lo;
   for (int v = 0; v < depth.rows; ++v)
     for (int u = 0; u < depth.cols; ++u) {
       const auto& p = input.at(static_cast<std::size_t>(u), static_cast<std::size_t>(v));
-      if (!(depth.at<float>(v, u) > 0) || !inCrop(p)) continue;
+      if (!(depth.at<float>(v, u) > 0)) continue;
       pts.push_back(p);
       pixel.emplace_back(u, v);
       lo = lo.cwiseMin(Eigen::Vector3d(p.x, p.y, p.z));
@@ -145,70 +173,63 @@ std::pair<int, std::size_t> dropPlanePixels(const pcl::PointCloud<pcl::PointXYZ>
 
 }  // namespace
 
-void CloudVoxelizer::compute(VoxelGrid& output) {
-  if (!input_) throw std::logic_error("CloudVoxelizer: setInputCloud before compute");
-  used_depth_ = false;
-  used_closing_ = 0;
-  dropped_planes_ = 0;
-  dropped_plane_points_ = 0;
-  auto inCrop = [&](const pcl::PointXYZ& p) {
-    if (!crop_) return true;
-    const Eigen::Vector3d q(p.x, p.y, p.z);
-    return (q.array() >= crop_->first.array()).all() && (q.array() <= crop_->second.array()).all();
-  };
+namespace {
 
-  if (organized_as_depth_ && input_->height > 1) {
-    DepthCamera cam;
-    cv::Mat depth;
-    if (depthFromOrganizedCloud(*input_, cam, depth)) {
-      if (drop_planes_)
-        std::tie(dropped_planes_, dropped_plane_points_) =
-            dropPlanePixels(*input_, depth, inCrop, grid_size_);
-      Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e300), hi = -lo;
-      const Eigen::Vector3d o = cam.camera.center();
-      std::size_t n = 0;
-      for (int v = 0; v < depth.rows; ++v)
-        for (int u = 0; u < depth.cols; ++u) {
+using Box = std::pair<Eigen::Vector3d, Eigen::Vector3d>;
+
+bool inBox(const pcl::PointXYZ& p, const std::optional<Box>& box) {
+  if (!box) return true;
+  const Eigen::Vector3d q(p.x, p.y, p.z);
+  return (q.array() >= box->first.array()).all() && (q.array() <= box->second.array()).all();
+}
+
+}  // namespace
+
+// The points of the frame as they will be voxelised, whatever the volume:
+// finite, in the crop box, off the large planes; an organized cloud as its
+// sensor's depth image.
+struct CloudVoxelizer::Prepared {
+  bool depth = false;
+  DepthCamera camera;
+  cv::Mat depth_map;                // CV_32F, 0 = no point
+  pcl::PointCloud<pcl::PointXYZ> points;  // unorganized input
+  std::vector<Eigen::Vector3d> edge;      // depth: the points at the edge of the view
+};
+
+CloudVoxelizer::Prepared CloudVoxelizer::prepare() {
+  Prepared prep;
+  if (organized_as_depth_ && input_->height > 1 &&
+      depthFromOrganizedCloud(*input_, prep.camera, prep.depth_map)) {
+    prep.depth = true;
+    cv::Mat& depth = prep.depth_map;
+    for (int v = 0; v < depth.rows; ++v)
+      for (int u = 0; u < depth.cols; ++u)
+        if (!inBox(input_->at(static_cast<std::size_t>(u), static_cast<std::size_t>(v)), crop_))
+          depth.at<float>(v, u) = 0;
+    // The view's edge: within 2% of the image size of the rectangle that
+    // holds every measured pixel (a sensor's outer rows and columns are
+    // often blank), before the planes go.
+    const cv::Mat valid = depth > 0;
+    const cv::Rect r = cv::countNonZero(valid) ? cv::boundingRect(valid) : cv::Rect();
+    if (drop_planes_)
+      std::tie(dropped_planes_, dropped_plane_points_) =
+          dropPlanePixels(*input_, depth, grid_size_);
+    const int band = std::max(2, (depth.cols + depth.rows) / 100);
+    for (int v = r.y; v < r.y + r.height; ++v)
+      for (int u = r.x; u < r.x + r.width; ++u) {
+        if (!(depth.at<float>(v, u) > 0)) continue;
+        if (u - r.x < band || r.x + r.width - 1 - u < band || v - r.y < band ||
+            r.y + r.height - 1 - v < band) {
           const auto& p = input_->at(static_cast<std::size_t>(u), static_cast<std::size_t>(v));
-          if (!(depth.at<float>(v, u) > 0) || !inCrop(p)) {
-            depth.at<float>(v, u) = 0;
-            continue;
-          }
-          const Eigen::Vector3d q(p.x, p.y, p.z);
-          const Eigen::Vector3d back = q + thickness_ * (q - o).normalized();
-          lo = lo.cwiseMin(q).cwiseMin(back);
-          hi = hi.cwiseMax(q).cwiseMax(back);
-          ++n;
+          prep.edge.emplace_back(p.x, p.y, p.z);
         }
-      if (n == 0) throw InputError("point cloud: no finite point" +
-                                   std::string(crop_ ? " inside the crop box" : ""));
-      DepthRig rig;
-      rig.cameras.push_back(cam);
-      if (crop_) {
-        lo = crop_->first;
-        hi = crop_->second;
-      } else {
-        const double pad = 1e-3 * (hi - lo).maxCoeff() + 1e-9;
-        lo -= Eigen::Vector3d::Constant(pad);
-        hi += Eigen::Vector3d::Constant(pad);
       }
-      rig.volume_min = lo;
-      rig.volume_max = hi;
-      DepthHullSource src;
-      src.setDepthRig(rig);
-      src.setGridSize(grid_size_);
-      src.setThickness(thickness_);
-      src.setDepthMaps({depth});
-      src.compute(output);
-      used_depth_ = true;
-      return;
-    }
+    return prep;
   }
-
-  pcl::PointCloud<pcl::PointXYZ> pts;
+  pcl::PointCloud<pcl::PointXYZ>& pts = prep.points;
   Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e300), hi = -lo;
   for (const auto& p : input_->points)
-    if (finite(p) && inCrop(p)) {
+    if (finite(p) && inBox(p, crop_)) {
       pts.push_back(p);
       lo = lo.cwiseMin(Eigen::Vector3d(p.x, p.y, p.z));
       hi = hi.cwiseMax(Eigen::Vector3d(p.x, p.y, p.z));
@@ -227,16 +248,67 @@ void CloudVoxelizer::compute(VoxelGrid& output) {
     dropped_plane_points_ = pts.size() - kept.size();
     if (kept.empty()) throw InputError("point cloud: every point lies on a large plane");
     pts.swap(kept);
-    lo = Eigen::Vector3d::Constant(1e300);
-    hi = -lo;
-    for (const auto& p : pts) {
+  }
+  return prep;
+}
+
+void CloudVoxelizer::voxelize(const Prepared& prep, const std::optional<Box>& box, int margin,
+                              VoxelGrid& output) {
+  const char* where = &box == &crop_ && box ? " inside the crop box" : box ? " inside the subject's box" : "";
+  if (prep.depth) {
+    cv::Mat depth = prep.depth_map.clone();
+    Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e300), hi = -lo;
+    const Eigen::Vector3d o = prep.camera.camera.center();
+    std::size_t n = 0;
+    for (int v = 0; v < depth.rows; ++v)
+      for (int u = 0; u < depth.cols; ++u) {
+        const auto& p = input_->at(static_cast<std::size_t>(u), static_cast<std::size_t>(v));
+        if (!(depth.at<float>(v, u) > 0) || !inBox(p, box)) {
+          depth.at<float>(v, u) = 0;
+          continue;
+        }
+        const Eigen::Vector3d q(p.x, p.y, p.z);
+        const Eigen::Vector3d back = q + thickness_ * (q - o).normalized();
+        lo = lo.cwiseMin(q).cwiseMin(back);
+        hi = hi.cwiseMax(q).cwiseMax(back);
+        ++n;
+      }
+    if (n == 0) throw InputError(std::string("point cloud: no finite point") + where);
+    DepthRig rig;
+    rig.cameras.push_back(prep.camera);
+    if (box) {
+      lo = box->first;
+      hi = box->second;
+    } else {
+      const double ext = (hi - lo).maxCoeff();
+      const double pad = 1e-3 * ext + 1e-9 + margin * ext / grid_size_;
+      lo -= Eigen::Vector3d::Constant(pad);
+      hi += Eigen::Vector3d::Constant(pad);
+    }
+    rig.volume_min = lo;
+    rig.volume_max = hi;
+    DepthHullSource src;
+    src.setDepthRig(rig);
+    src.setGridSize(grid_size_);
+    src.setThickness(thickness_);
+    src.setDepthMaps({depth});
+    src.compute(output);
+    used_depth_ = true;
+    return;
+  }
+
+  pcl::PointCloud<pcl::PointXYZ> pts;
+  Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e300), hi = -lo;
+  for (const auto& p : prep.points)
+    if (inBox(p, box)) {
+      pts.push_back(p);
       lo = lo.cwiseMin(Eigen::Vector3d(p.x, p.y, p.z));
       hi = hi.cwiseMax(Eigen::Vector3d(p.x, p.y, p.z));
     }
-  }
-  if (crop_) {
-    lo = crop_->first;
-    hi = crop_->second;
+  if (pts.empty()) throw InputError(std::string("point cloud: no finite point") + where);
+  if (box) {
+    lo = box->first;
+    hi = box->second;
   }
   double longest = (hi - lo).maxCoeff();
   if (!(longest > 0)) longest = 1.0;  // a single point
@@ -250,11 +322,11 @@ void CloudVoxelizer::compute(VoxelGrid& output) {
     k = std::min(k, std::max(1, grid_size_ / 10));
   }
   used_closing_ = k;
-  if (crop_) {
+  if (box) {
     output = VoxelGrid::fromBox(lo, hi, grid_size_);
   } else {
     // Margin so that the closing and the fill see free space all round.
-    const int m = k + 1;
+    const int m = k + 1 + margin;
     const Eigen::Vector3d ext = (hi - lo).cwiseMax(Eigen::Vector3d::Constant(s));
     const Eigen::Vector3d c = 0.5 * (lo + hi);
     const Eigen::Vector3d half = 0.5 * ext + Eigen::Vector3d::Constant(m * s);
@@ -268,6 +340,74 @@ void CloudVoxelizer::compute(VoxelGrid& output) {
     closeAndFill(output, k);
   else if (k > 0)
     closeHull(output, k);
+}
+
+std::optional<std::pair<Eigen::Vector3d, Eigen::Vector3d>> subjectBox(
+    const VoxelGrid& scene, const std::vector<Eigen::Vector3d>& edge, int* subjects, int margin) {
+  std::vector<int> labels;
+  std::vector<std::size_t> sizes;
+  const int n = label26(scene, labels, sizes);
+  // A shape that holds a point at the edge of the view is cut by it: the
+  // room's remains (a wall, furniture at the edge of the view), not a
+  // subject.
+  std::vector<char> cut(static_cast<std::size_t>(n) + 1, 0);
+  std::vector<Eigen::Vector3i> lo(static_cast<std::size_t>(n) + 1, Eigen::Vector3i::Constant(INT_MAX)),
+      hi(static_cast<std::size_t>(n) + 1, Eigen::Vector3i::Constant(INT_MIN));
+  for (std::size_t i = 0; i < scene.size(); ++i) {
+    const int l = labels[i];
+    if (!l) continue;
+    const Eigen::Vector3i c = scene.coords(i);
+    const auto li = static_cast<std::size_t>(l);
+    lo[li] = lo[li].cwiseMin(c);
+    hi[li] = hi[li].cwiseMax(c);
+  }
+  for (const Eigen::Vector3d& p : edge) {
+    const Eigen::Vector3i c = scene.toVoxel(p);
+    for (int dz = -1; dz <= 1; ++dz)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+          const Eigen::Vector3i q = c + Eigen::Vector3i(dx, dy, dz);
+          if (scene.contains(q)) cut[static_cast<std::size_t>(labels[scene.index(q)])] = 1;
+        }
+  }
+  int best = 0;
+  for (int l = 1; l <= n; ++l)
+    if (!cut[static_cast<std::size_t>(l)] &&
+        (!best || sizes[static_cast<std::size_t>(l)] > sizes[static_cast<std::size_t>(best)]))
+      best = l;
+  if (subjects) {
+    *subjects = 0;
+    for (int l = 1; best && l <= n; ++l)
+      if (!cut[static_cast<std::size_t>(l)] &&
+          sizes[static_cast<std::size_t>(l)] * 10 >= sizes[static_cast<std::size_t>(best)])
+        ++*subjects;
+  }
+  if (!best) return std::nullopt;
+  const auto b = static_cast<std::size_t>(best);
+  const Eigen::Vector3d grow = Eigen::Vector3d::Constant((margin + 0.5) * scene.voxelSize());
+  return std::make_pair(Eigen::Vector3d(scene.toWorld(lo[b]) - grow),
+                        Eigen::Vector3d(scene.toWorld(hi[b]) + grow));
+}
+
+void CloudVoxelizer::compute(VoxelGrid& output) {
+  if (!input_) throw std::logic_error("CloudVoxelizer: setInputCloud before compute");
+  used_depth_ = false;
+  used_closing_ = 0;
+  dropped_planes_ = 0;
+  dropped_plane_points_ = 0;
+  subjects_ = 0;
+  subject_box_.reset();
+  const Prepared prep = prepare();
+  if (!focus_ || crop_) {
+    voxelize(prep, crop_, 0, output);
+    return;
+  }
+  // The scene at the grid, with room all round, then the largest subject
+  // that does not reach its edge at the grid again, in a box of its own.
+  constexpr int kMargin = 2;  // voxels of the scene's grid
+  voxelize(prep, std::nullopt, kMargin, output);
+  subject_box_ = hull::subjectBox(output, prep.edge, &subjects_, kMargin);
+  if (subject_box_) voxelize(prep, subject_box_, 0, output);
 }
 
 void CloudVoxelizer::compute(Cloud& output) {

@@ -48,6 +48,16 @@ class CloudVoxelizer {
   /** \brief Drop the room's large planes before voxelising (default false). */
   void setDropPlanes(bool on) { drop_planes_ = on; }
   bool getDropPlanes() const { return drop_planes_; }
+  /** \brief Scenes (default false): voxelise the scene at the grid, take
+   * its largest 26-connected shape that the edge of the view does not cut
+   * (an organized cloud: no point of it within 1% of the image size of the
+   * image's measured edge; that is a wall, a table, a person half in view),
+   * and voxelise again at the grid in that shape's box grown by two of the
+   * scene's voxels, so that the subject gets the grid's resolution. An
+   * unorganized cloud has no view: its largest shape is taken. Ignored with
+   * a crop box (the box is then the volume). */
+  void setFocusOnSubject(bool on) { focus_ = on; }
+  bool getFocusOnSubject() const { return focus_; }
 
   /** \brief The closing radius used by the last compute (voxels). */
   int usedClosing() const { return used_closing_; }
@@ -56,6 +66,16 @@ class CloudVoxelizer {
   /** \brief The planes and their points the last compute dropped. */
   int droppedPlanes() const { return dropped_planes_; }
   std::size_t droppedPlanePoints() const { return dropped_plane_points_; }
+  /** \brief Focus on the subject: the shapes the last compute found away
+   * from the scene's edge with at least a tenth of the largest one's
+   * voxels (0 when none, or without focus). */
+  int subjects() const { return subjects_; }
+  /** \brief Focus on the subject: the box the last compute voxelised the
+   * largest of them in (none: no shape stayed off the edge, and the
+   * scene's volume was kept). */
+  const std::optional<std::pair<Eigen::Vector3d, Eigen::Vector3d>>& subjectBox() const {
+    return subject_box_;
+  }
 
   /** \brief The solid volume. InputError when no finite point (in the box). */
   void compute(VoxelGrid& output);
@@ -64,6 +84,13 @@ class CloudVoxelizer {
   const std::string& getClassName() const { return class_name_; }
 
  private:
+  struct Prepared;
+  using Box = std::pair<Eigen::Vector3d, Eigen::Vector3d>;
+  Prepared prepare();
+  // Voxelises in `box` (none: the points' box grown by `margin` voxels and
+  // what the closing needs).
+  void voxelize(const Prepared& prep, const std::optional<Box>& box, int margin, VoxelGrid& output);
+
   Cloud::ConstPtr input_;
   int grid_size_ = 100;
   std::optional<std::pair<Eigen::Vector3d, Eigen::Vector3d>> crop_;
@@ -72,6 +99,9 @@ class CloudVoxelizer {
   bool organized_as_depth_ = true;
   double thickness_ = 0.3;
   bool drop_planes_ = false;
+  bool focus_ = false;
+  int subjects_ = 0;
+  std::optional<std::pair<Eigen::Vector3d, Eigen::Vector3d>> subject_box_;
   int used_closing_ = 0;
   bool used_depth_ = false;
   int dropped_planes_ = 0;
@@ -79,12 +109,25 @@ class CloudVoxelizer {
   std::string class_name_ = "CloudVoxelizer";
 };
 
-/** \brief Which points lie on a large plane: RANSAC plane fits (PCL's,
- * deterministic), each kept while it holds at least `min_share` of the
- * points within `distance`, at most `max_planes` of them; returns the
+/** \brief Which points lie on a large plane of a room: RANSAC plane fits
+ * (PCL's, deterministic), each kept while it holds at least `min_share` of
+ * the points within `distance` and has the rest of the scene on one side
+ * (at most 2% of the other points beyond it: a floor, a wall; a plane
+ * through the fronts of people in a row is set aside and the search goes
+ * on), at most `max_planes` of them in 2 x `max_planes` fits; returns the
  * number of planes found. */
 int markLargePlanes(const pcl::PointCloud<pcl::PointXYZ>& cloud, double distance,
                     std::vector<char>& on_plane, double min_share = 0.05, int max_planes = 6);
+
+/** \brief The largest 26-connected shape of `scene` that is not cut by the
+ * edge of the view: no voxel of it lies within one voxel of an `edge` point
+ * (a depth sensor's points at the edge of its image). Returned as a world
+ * box around its voxels grown by `margin` voxels; none when every shape is
+ * cut. `subjects`, when given, receives the number of uncut shapes with at
+ * least a tenth of its voxels. */
+std::optional<std::pair<Eigen::Vector3d, Eigen::Vector3d>> subjectBox(
+    const VoxelGrid& scene, const std::vector<Eigen::Vector3d>& edge = {},
+    int* subjects = nullptr, int margin = 2);
 
 /** \brief Median distance from a point to its nearest neighbour (over at
  * most `samples` points, evenly chosen); 0 with fewer than 2 points. */
