@@ -15,10 +15,11 @@ TOPOPOSE_COMMAND("synth", "write a synthetic capture (rig.yaml, silhouettes, gro
                  ([](CLI::App& sub) {
   struct Opts {
     std::string model, bvh, joint_map, image_size = "640x480", out, pose = "random",
-        side = "right";
-    int poses = 4, cameras = 8, max_frames = 0, frame_step = 1;
+        side = "right", flexion;
+    int poses = 4, cameras = 8, max_frames = 0, frame_step = 1, depth_cameras = 0;
     unsigned seed = 1;
     bool overhead = false, quiet = false;
+    synth::DepthSensorModel sensor;
   };
   auto o = std::make_shared<Opts>();
   sub.description(
@@ -28,6 +29,13 @@ TOPOPOSE_COMMAND("synth", "write a synthetic capture (rig.yaml, silhouettes, gro
       "                             all looking at its centre (FORMATS.md section 1)\n"
       "  OUT/camNN/%06d.png         exact silhouettes (255 = subject), frames 0..K-1\n"
       "  OUT/truth/<frame>.json     true part positions (FORMATS.md section 4)\n"
+      "or, with --depth-cameras N, N depth cameras d00.. placed as the ring's cameras are:\n"
+      "  OUT/depth_rig.yaml         (FORMATS.md section 2), the same volume and up\n"
+      "  OUT/dNN/%06d.png           16-bit depth, 0.1 mm units, 0 = no return, through a\n"
+      "                             sensor model: --depth-noise S (sigma at 1 m, grows with\n"
+      "                             depth squared), --depth-step Q (quantisation at 1 m,\n"
+      "                             likewise), --drop-edges (no return next to a depth edge),\n"
+      "                             --holes F (that fraction of the pixels lost in small holes)\n"
       "Models: human (1.75 m, +z up, volume [-1.2,-1.2,0]..[1.2,1.2,2.2]), hand (fingers\n"
       "towards +z, the forearm leaves the volume through its bottom face), quadruped.\n"
       "Poses: seeded random plausible poses (default), a preset (--pose), or the frames\n"
@@ -54,6 +62,9 @@ TOPOPOSE_COMMAND("synth", "write a synthetic capture (rig.yaml, silhouettes, gro
       "  topopose synth --model human --bvh cmu_131_01.bvh --frame-step 12 --cameras 8 \\\n"
       "      --overhead --out walk10fps     (120 fps file: 10 frames per second)\n"
       "  topopose synth --model human --bvh rig.bvh --joint-map rig_joints.json --out rig\n"
+      "  topopose synth --model hand --poses 40 --flexion 0.3:1 --depth-cameras 1 \\\n"
+      "      --depth-noise 0.0015 --depth-step 0.0028 --drop-edges --holes 0.01 --out kinect\n"
+      "      (flexed hands seen by one structured-light sensor)\n"
       "then: topopose run --rig capture/rig.yaml --model human --out res &&\n"
       "      topopose eval --results res --truth capture/truth");
   sub.add_option("--model", o->model, "subject: human, hand or quadruped")->required();
@@ -83,6 +94,25 @@ TOPOPOSE_COMMAND("synth", "write a synthetic capture (rig.yaml, silhouettes, gro
                  "presets but rest turn the subject about the up axis by the seed, and the new "
                  "ones vary their angles by a few degrees");
   sub.add_option("--side", o->side, "hand: right (default) or left");
+  sub.add_option("--flexion", o->flexion,
+                 "hand, random poses: MIN:MAX, each finger's flexion drawn in this range, as a "
+                 "fraction of a fist (default 0.05:0.45)");
+  sub.add_option("--depth-cameras", o->depth_cameras,
+                 "depth images from this many cameras instead of silhouettes (default 0)")
+      ->check(CLI::Range(0, 99));
+  sub.add_option("--depth-noise", o->sensor.noise,
+                 "depth cameras: noise, metres of standard deviation at 1 m, growing with the "
+                 "square of the depth (default 0)")
+      ->check(CLI::NonNegativeNumber);
+  sub.add_option("--depth-step", o->sensor.step,
+                 "depth cameras: quantisation step at 1 m, metres, growing likewise (default 0)")
+      ->check(CLI::NonNegativeNumber);
+  sub.add_flag("--drop-edges", o->sensor.drop_edges,
+               "depth cameras: no return on pixels next to a depth edge or the background");
+  sub.add_option("--holes", o->sensor.holes,
+                 "depth cameras: this fraction of the measured pixels lost in holes of radius "
+                 "1-3 pixels (default 0)")
+      ->check(CLI::Range(0.0, 0.9));
   sub.add_flag("--quiet", o->quiet, "no progress lines on stderr");
   sub.add_option("--out", o->out, "output folder (created)")->required();
   return std::function<int()>{[o]() {
@@ -108,6 +138,18 @@ TOPOPOSE_COMMAND("synth", "write a synthetic capture (rig.yaml, silhouettes, gro
     c.overhead = o->overhead;
     c.pose_preset = o->pose;
     c.side = o->side;
+    if (!o->flexion.empty()) {
+      double lo = 0, hi = 0;
+      char colon = 0, extra = 0;
+      if (std::sscanf(o->flexion.c_str(), "%lf%c%lf%c", &lo, &colon, &hi, &extra) != 3 || colon != ':')
+        throw InputError("--flexion \"" + o->flexion + "\": expected MIN:MAX, e.g. 0.3:1");
+      if (c.kind != synth::SubjectKind::Hand)
+        throw InputError("--flexion: only for --model hand");
+      c.flexion_min = lo;
+      c.flexion_max = hi;
+    }
+    c.depth_cameras = o->depth_cameras;
+    c.sensor = o->sensor;
     c.progress = !o->quiet;
     synth::writeCapture(c, o->out);
     return 0;

@@ -133,7 +133,7 @@ while IFS= read -r line || [ -n "$line" ]; do
     # synth changes the subject), and kept in the work folder.
     key="$(printf '%s\n%s\n%s\n' "$model" "$synth" "$synth_id" | sha1sum | cut -c1-10)"
     cap="$work/captures/$name-$key"
-    if [ ! -f "$cap/rig.yaml" ]; then
+    if [ ! -f "$cap/rig.yaml" ] && [ ! -f "$cap/depth_rig.yaml" ]; then
       # Options this synth does not know yet: say so plainly.
       unknown=
       for a in "${sargs[@]}"; do
@@ -155,7 +155,11 @@ while IFS= read -r line || [ -n "$line" ]; do
     else
       say "$name: capture cached ($cap)"
     fi
-    rargs=(--rig "$cap/rig.yaml" "${rargs[@]}")
+    if [ -f "$cap/depth_rig.yaml" ]; then
+      rargs=(--depth-rig "$cap/depth_rig.yaml" "${rargs[@]}")
+    else
+      rargs=(--rig "$cap/rig.yaml" "${rargs[@]}")
+    fi
     truth="$cap/truth"
   fi
   printf '%s\n' "${rargs[@]}" | grep -qx -- '--grid' || rargs+=(--grid "$grid")

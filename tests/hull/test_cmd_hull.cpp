@@ -87,7 +87,8 @@ TEST(CmdHull, DepthRigAndCloudInputs) {
   // 40 px at 1 m with f = 200: 0.2 m square, 0.1 m deep (+ half a voxel in front).
   EXPECT_NEAR(static_cast<double>(g.count()), 10.0 * 10 * 5.5, 60.0);
   // Without --thickness, the model's default, as in run: 0.04 for the hand
-  // (3 voxels deep), 0.3 for a body (15, widening with depth).
+  // (3 voxels deep), 0.3 for a body; each pixel's own thickness is capped
+  // by it, and a 0.2 m square is at most about 0.2 m deep.
   auto depthVoxels = [&](const std::string& extra) {
     EXPECT_EQ(test::runTopopose("hull --depth-rig \"" + dir + "/depth_rig.yaml\" --grid 30 " + extra +
                                     " --out \"" + dir + "/m.pcd\"",
@@ -98,7 +99,8 @@ TEST(CmdHull, DepthRigAndCloudInputs) {
   };
   EXPECT_EQ(depthVoxels("--model hand"), depthVoxels("--thickness 0.04"));
   EXPECT_EQ(depthVoxels("--model human"), depthVoxels("--thickness 0.3"));
-  EXPECT_GT(depthVoxels("--model human"), 5 * depthVoxels("--model hand"));
+  EXPECT_GT(depthVoxels("--model human"), 2.5 * depthVoxels("--model hand"));
+  EXPECT_LT(depthVoxels("--model human"), 10.0 * 10 * 11.5);
   EXPECT_EQ(depthVoxels(""), depthVoxels("--model human"));
 
   // Clouds: two files of one frame, merged.

@@ -103,6 +103,8 @@ TEST(DepthHull, BoxFromOneDepthImageToAVoxel) {
   hull::DepthHullSource src;
   src.setDepthRig(rig);
   src.setGridSize(60);
+  EXPECT_TRUE(src.getShapedThickness());
+  src.setShapedThickness(false);  // the rig's thickness everywhere
   src.setDepthImages({boxDepth(rig.cameras[0].camera)});
   VoxelGrid g;
   src.compute(g);
@@ -124,10 +126,132 @@ TEST(DepthHull, TwoOpposedCamerasCarveTheBoxWithALargeThickness) {
   src.setDepthRig(rig);
   src.setGridSize(60);
   src.setThreads(2);
+  src.setShapedThickness(false);
   src.setDepthImages({boxDepth(rig.cameras[0].camera), boxDepth(rig.cameras[1].camera)});
   VoxelGrid g;
   src.compute(g);
   expectBox(g, 0.0, g.voxelSize());
+}
+
+namespace {
+
+// A cylinder of radius 5 cm along y (|y| <= 8 cm), axis 2.55 m in front of
+// the camera: seen side on, 20 pixels of radius.
+constexpr double kCylR = 0.05, kCylHalf = 0.08, kCylZ = 2.55;
+
+cv::Mat cylinderDepth(const Camera& cam) {
+  cv::Mat img(cam.height, cam.width, CV_16U, cv::Scalar(0));
+  for (int v = 0; v < cam.height; ++v)
+    for (int u = 0; u < cam.width; ++u) {
+      Eigen::Vector3d o, d;
+      test::pixelRay(cam, u, v, o, d);
+      // |(o + t d) - axis|^2 = r^2 in x and z.
+      const double ox = o.x(), oz = o.z() - kCylZ;
+      const double a = d.x() * d.x() + d.z() * d.z(), b = 2 * (ox * d.x() + oz * d.z()),
+                   c = ox * ox + oz * oz - kCylR * kCylR;
+      const double disc = b * b - 4 * a * c;
+      if (disc < 0) continue;
+      const double t = (-b - std::sqrt(disc)) / (2 * a);
+      const Eigen::Vector3d p = o + t * d;
+      if (std::abs(p.y()) > kCylHalf) continue;
+      img.at<std::uint16_t>(v, u) = static_cast<std::uint16_t>(std::lround(p.z() / kScale));
+    }
+  return img;
+}
+
+double volumeOf(const VoxelGrid& g) {
+  return static_cast<double>(g.count()) * std::pow(g.voxelSize(), 3);
+}
+
+}  // namespace
+
+// One depth image of a cylinder seen side on: each pixel's own thickness
+// (the chord of the round limb through it) gives the cylinder's volume, a
+// fixed thickness a slab.
+TEST(DepthHull, ShapedThicknessGivesACylinderItsVolume) {
+  DepthRig rig = boxRig();
+  rig.cameras[0].thickness = 0.15;  // the cap: more than the cylinder's 0.1
+  hull::DepthHullSource src;
+  src.setDepthRig(rig);
+  src.setGridSize(100);  // 2.3 mm voxels
+  src.setDepthImages({cylinderDepth(rig.cameras[0].camera)});
+  VoxelGrid g;
+  src.compute(g);
+  const double truth = M_PI * kCylR * kCylR * 2 * kCylHalf;
+  EXPECT_NEAR(volumeOf(g) / truth, 1.0, 0.08) << volumeOf(g) << " vs " << truth;
+  // Inside is inside (but for a radius from the ends, where the silhouette's
+  // edge is near and the chord shorter), and nothing lies a voxel and a half
+  // off the cylinder.
+  std::size_t missing = 0, extra = 0;
+  const double s = g.voxelSize();
+  for (std::size_t i = 0; i < g.size(); ++i) {
+    const Eigen::Vector3d p = g.toWorld(i);
+    const double r = std::hypot(p.x(), p.z() - kCylZ);
+    if (r < kCylR - 1.5 * s && std::abs(p.y()) < kCylHalf - kCylR && !g[i]) ++missing;
+    if ((r > kCylR + 1.5 * s || std::abs(p.y()) > kCylHalf + 1.5 * s) && g[i]) ++extra;
+  }
+  EXPECT_LT(missing, g.count() / 200) << "of " << g.count();
+  EXPECT_LT(extra, g.count() / 50) << "of " << g.count();
+
+  src.setShapedThickness(false);
+  VoxelGrid slab;
+  src.compute(slab);
+  EXPECT_GT(volumeOf(slab) / truth, 1.5);
+}
+
+// A box seen face on, 0.1 m deep (the cap): its middle is carved to the
+// cap, its rim (where the round-limb chord is under 0.1 m) thinner; nothing
+// outside it.
+TEST(DepthHull, ShapedThicknessKeepsABoxInsideItsVolume) {
+  const DepthRig rig = boxRig();  // thickness 0.1: the box's depth
+  hull::DepthHullSource src;
+  src.setDepthRig(rig);
+  src.setGridSize(60);
+  src.setDepthImages({boxDepth(rig.cameras[0].camera)});
+  VoxelGrid g;
+  src.compute(g);
+  const double s = g.voxelSize();
+  // The chord reaches 0.1 m 1.8 cm from the sides (2 sqrt(2 R e - e^2), R =
+  // 8 cm): inside that, the box is whole.
+  const double rim = 0.018 + s;
+  std::size_t missing = 0, extra = 0;
+  for (std::size_t i = 0; i < g.size(); ++i) {
+    const Eigen::Vector3d p = g.toWorld(i);
+    const bool core = p.x() > kBoxMin.x() + rim && p.x() < kBoxMax.x() - rim &&
+                      p.y() > kBoxMin.y() + rim && p.y() < kBoxMax.y() - rim &&
+                      p.z() > kBoxMin.z() && p.z() < kBoxMax.z();
+    const bool outer = (p.array() >= kBoxMin.array() - s).all() && (p.array() <= kBoxMax.array() + s).all();
+    if (core && !g[i]) ++missing;
+    if (!outer && g[i]) ++extra;
+  }
+  EXPECT_EQ(missing, 0u);
+  EXPECT_EQ(extra, 0u);
+  const double truth = (kBoxMax - kBoxMin).prod();
+  EXPECT_GT(volumeOf(g) / truth, 0.8);
+  EXPECT_LT(volumeOf(g) / truth, 1.05);
+}
+
+// filterDepth: a hole in a surface is filled, a pixel flying between two
+// surfaces and a lone pixel are dropped, a spike is smoothed away, and the
+// edge between the surfaces stays where it is.
+TEST(DepthHull, FilterFillsHolesAndDropsFlyingPixels) {
+  cv::Mat d(20, 20, CV_32F, cv::Scalar(0));
+  d(cv::Rect(0, 0, 10, 16)).setTo(1.0f);   // a near surface
+  d(cv::Rect(10, 0, 10, 16)).setTo(1.5f);  // a far one beside it
+  d.at<float>(5, 4) = 0;                   // a hole
+  d.at<float>(8, 3) = 1.03f;               // a spike on the near surface
+  d.at<float>(12, 10) = 1.25f;             // flying between the two
+  d.at<float>(19, 19) = 2.0f;              // alone
+  const cv::Mat f = hull::filterDepth(d);
+  EXPECT_FLOAT_EQ(f.at<float>(5, 4), 1.0f);
+  EXPECT_FLOAT_EQ(f.at<float>(8, 3), 1.0f);
+  EXPECT_EQ(f.at<float>(12, 10), 0.0f);
+  EXPECT_EQ(f.at<float>(19, 19), 0.0f);
+  for (int v = 1; v < 15; ++v) {
+    EXPECT_FLOAT_EQ(f.at<float>(v, 9), 1.0f) << v;
+    EXPECT_FLOAT_EQ(f.at<float>(v, 11), 1.5f) << v;
+  }
+  EXPECT_EQ(f.at<float>(17, 5), 0.0f);  // no return stays so
 }
 
 TEST(DepthHull, DepthRangeAndSizeChecks) {
@@ -258,6 +382,7 @@ TEST(CloudVoxelizer, OrganizedCloudIsCarvedLikeItsDepthImage) {
   vox.setInputCloud(cloud);
   vox.setGridSize(50);
   vox.setThickness(0.1);
+  vox.setShapedThickness(false);
   vox.setCropBox(Eigen::Vector3d(-0.15, -0.15, 2.45), Eigen::Vector3d(0.15, 0.15, 2.68));
   VoxelGrid g;
   vox.compute(g);

@@ -291,6 +291,7 @@ void CloudVoxelizer::voxelize(const Prepared& prep, const std::optional<Box>& bo
     src.setDepthRig(rig);
     src.setGridSize(grid_size_);
     src.setThickness(thickness_);
+    src.setShapedThickness(shaped_);
     src.setDepthMaps({depth});
     src.compute(output);
     used_depth_ = true;

@@ -7,6 +7,8 @@
 #include <Eigen/Geometry>
 #include <Eigen/LU>
 
+#include <opencv2/imgproc.hpp>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -16,6 +18,115 @@
 #include <thread>
 
 namespace topopose::hull {
+
+namespace {
+// Two neighbouring depths on one surface: no depth edge between them.
+bool continuous(float a, float b) {
+  return std::abs(a - b) <= std::max(0.02f, 0.03f * std::min(a, b));
+}
+}  // namespace
+
+cv::Mat filterDepth(const cv::Mat& depth) {
+  const int h = depth.rows, w = depth.cols;
+  cv::Mat filled = depth.clone();
+  std::vector<float> near;
+  auto around = [&](const cv::Mat& d, int v, int u, float ref) {
+    near.clear();
+    for (int dv = -1; dv <= 1; ++dv)
+      for (int du = -1; du <= 1; ++du) {
+        const int vv = v + dv, uu = u + du;
+        if ((!dv && !du) || vv < 0 || uu < 0 || vv >= h || uu >= w) continue;
+        const float q = d.at<float>(vv, uu);
+        if (q > 0 && (!(ref > 0) || continuous(q, ref))) near.push_back(q);
+      }
+  };
+  auto median = [&near] {
+    std::nth_element(near.begin(), near.begin() + static_cast<std::ptrdiff_t>(near.size() / 2), near.end());
+    return near[near.size() / 2];
+  };
+  // 1. A pixel with no return among at least 5 measured neighbours of one
+  // surface (their spread within a depth edge) is a hole: their median.
+  for (int v = 0; v < h; ++v)
+    for (int u = 0; u < w; ++u) {
+      if (depth.at<float>(v, u) > 0) continue;
+      around(depth, v, u, 0.0f);
+      if (near.size() < 5) continue;
+      const auto [lo, hi] = std::minmax_element(near.begin(), near.end());
+      if (continuous(*lo, *hi)) filled.at<float>(v, u) = median();
+    }
+  // 2. Each measured pixel: the median of itself and its neighbours on its
+  // surface; 3. a pixel with fewer than 2 such neighbours flies between two
+  // surfaces (or is alone): no return.
+  cv::Mat out(h, w, CV_32F, cv::Scalar(0));
+  for (int v = 0; v < h; ++v)
+    for (int u = 0; u < w; ++u) {
+      const float d = filled.at<float>(v, u);
+      if (!(d > 0)) continue;
+      around(filled, v, u, d);
+      if (near.size() < 2) continue;
+      near.push_back(d);
+      out.at<float>(v, u) = median();
+    }
+  return out;
+}
+
+cv::Mat shapedThickness(const cv::Mat& depth, const Camera& cam, double cap) {
+  const int h = depth.rows, w = depth.cols;
+  // The silhouette of each surface: measured pixels, cut along depth edges.
+  cv::Mat inside(h, w, CV_8U, cv::Scalar(0));
+  for (int v = 0; v < h; ++v)
+    for (int u = 0; u < w; ++u) {
+      const float d = depth.at<float>(v, u);
+      if (!(d > 0)) continue;
+      bool edge = false;
+      const int du[4] = {1, -1, 0, 0}, dv[4] = {0, 0, 1, -1};
+      for (int k = 0; k < 4 && !edge; ++k) {
+        const int uu = u + du[k], vv = v + dv[k];
+        if (uu < 0 || vv < 0 || uu >= w || vv >= h) continue;
+        const float q = depth.at<float>(vv, uu);
+        edge = q > 0 && !continuous(d, q);
+      }
+      if (!edge) inside.at<std::uint8_t>(v, u) = 255;
+    }
+  cv::Mat e;  // pixels to the silhouette's edge
+  cv::distanceTransform(inside, e, cv::DIST_L2, cv::DIST_MASK_5);
+  // The local radius: the largest disc inside the silhouette that holds the
+  // pixel (discs centred on the local maxima of the distance suffice).
+  cv::Mat radius(h, w, CV_32F, cv::Scalar(0));
+  for (int v = 0; v < h; ++v)
+    for (int u = 0; u < w; ++u) {
+      const float r = e.at<float>(v, u);
+      if (!(r > 0)) continue;
+      bool peak = true;
+      for (int dv = -1; dv <= 1 && peak; ++dv)
+        for (int du = -1; du <= 1 && peak; ++du) {
+          const int vv = v + dv, uu = u + du;
+          if (vv >= 0 && uu >= 0 && vv < h && uu < w && e.at<float>(vv, uu) > r) peak = false;
+        }
+      if (!peak) continue;
+      const int ri = static_cast<int>(std::ceil(r));
+      for (int vv = std::max(0, v - ri); vv <= std::min(h - 1, v + ri); ++vv)
+        for (int uu = std::max(0, u - ri); uu <= std::min(w - 1, u + ri); ++uu)
+          if ((uu - u) * (uu - u) + (vv - v) * (vv - v) <= r * r) {
+            float& R = radius.at<float>(vv, uu);
+            R = std::max(R, r);
+          }
+    }
+  // Round limbs: a pixel e from the edge of a limb of radius R sees a chord
+  // of 2 sqrt(2 R e - e^2) through it; pixels to world units at its depth.
+  const double f = 0.5 * (cam.K(0, 0) + cam.K(1, 1));
+  cv::Mat t(h, w, CV_32F, cv::Scalar(0));
+  for (int v = 0; v < h; ++v)
+    for (int u = 0; u < w; ++u) {
+      const float d = depth.at<float>(v, u);
+      if (!(d > 0)) continue;
+      const double ei = e.at<float>(v, u) + 0.5;
+      const double R = std::max<double>(radius.at<float>(v, u) + 0.5, ei);
+      const double chord = 2.0 * std::sqrt(std::max(0.0, 2.0 * R * ei - ei * ei));
+      t.at<float>(v, u) = static_cast<float>(std::min(cap, chord * d / f));
+    }
+  return t;
+}
 
 void DepthHullSource::setDepthRig(const DepthRig& rig) {
   if (rig.cameras.empty()) throw InputError("DepthHullSource: the depth rig has no camera");
@@ -64,7 +175,7 @@ void DepthHullSource::setDepthMaps(const std::vector<cv::Mat>& depth) {
         if (!ok) p[u] = 0.0f;
       }
     }
-    maps[i] = f;
+    maps[i] = filter_ ? filterDepth(f) : f;
   }
   depth_ = std::move(maps);
   volume_cache_.reset();
@@ -127,8 +238,10 @@ void DepthHullSource::compute(VoxelGrid& output) {
     double thickness;
     const Camera* cam;
     const cv::Mat* depth;
+    const cv::Mat* thick;  // per pixel (shaped), or none: `thickness` everywhere
   };
   std::vector<Table> tabs;
+  std::vector<cv::Mat> thick(rig_.cameras.size());
   for (std::size_t i = 0; i < rig_.cameras.size(); ++i) {
     const DepthCamera& dc = rig_.cameras[i];
     const Camera& c = dc.camera;
@@ -141,6 +254,11 @@ void DepthHullSource::compute(VoxelGrid& output) {
     t.thickness = dc.thickness.value_or(thickness_);
     t.cam = &c;
     t.depth = &depth_[i];
+    t.thick = nullptr;
+    if (shaped_) {
+      thick[i] = shapedThickness(depth_[i], c, t.thickness);
+      t.thick = &thick[i];
+    }
     tabs.push_back(t);
   }
   const double half = 0.5 * s;
@@ -162,7 +280,8 @@ void DepthHullSource::compute(VoxelGrid& output) {
     }
     const double d = t.depth->at<float>(iv, iu);
     if (!(d > 0.0)) return false;
-    return xc.z() >= d - half && xc.z() <= d + t.thickness;
+    return xc.z() >= d - half &&
+           xc.z() <= d + (t.thick ? static_cast<double>(t.thick->at<float>(iv, iu)) : t.thickness);
   };
   int nthreads = threads_ > 0 ? threads_ : static_cast<int>(std::thread::hardware_concurrency());
   nthreads = std::max(1, nthreads);
@@ -210,9 +329,6 @@ struct UnionFind {
   }
 };
 
-bool continuous(float a, float b) {
-  return std::abs(a - b) <= std::max(0.02f, 0.03f * std::min(a, b));
-}
 
 }  // namespace
 

@@ -3,6 +3,7 @@
 
 #include "topopose/common/error.h"
 #include "topopose/io/bvh_io.h"
+#include "topopose/io/depth_rig_io.h"
 #include "topopose/io/files.h"
 #include "topopose/io/rig_io.h"
 #include "topopose/io/truth_io.h"
@@ -110,6 +111,14 @@ void writeCapture(const CaptureOptions& o, const std::string& out_dir) {
   if (o.bvh.empty() && (o.poses < 1 || o.poses > 100000))
     throw InputError("--poses " + std::to_string(o.poses) + ": expected at least 1");
   if (out_dir.empty()) throw InputError("--out: an output folder is required");
+  if (o.depth_cameras < 0 || o.depth_cameras > 99)
+    throw InputError("--depth-cameras " + std::to_string(o.depth_cameras) + ": expected 0..99");
+  if (!(o.flexion_min >= 0 && o.flexion_min <= o.flexion_max && o.flexion_max <= 1))
+    throw InputError("--flexion: expected MIN:MAX with 0 <= MIN <= MAX <= 1 (a fraction of a fist)");
+  if (!(o.sensor.noise >= 0 && o.sensor.step >= 0 && o.sensor.holes >= 0 && o.sensor.holes < 1))
+    throw InputError("the depth sensor model: expected noise and step >= 0 and holes in [0, 1)");
+  if (!o.sensor.exact() && o.depth_cameras == 0)
+    throw InputError("--depth-noise, --depth-step, --drop-edges and --holes are for --depth-cameras");
   if (o.bvh.empty() && !o.joint_map.empty())
     throw InputError("--joint-map " + o.joint_map + ": a joint map is for --bvh only");
 
@@ -135,6 +144,8 @@ void writeCapture(const CaptureOptions& o, const std::string& out_dir) {
     PoseOptions pose;
     pose.preset = o.pose_preset;
     pose.side = o.side;
+    pose.flexion_min = o.flexion_min;
+    pose.flexion_max = o.flexion_max;
     for (int k = 0; k < o.poses; ++k) subjects.push_back(makeSubject(o.kind, pose, frameSeed(o.seed, k)));
   }
   const Eigen::AlignedBox3d vol =
@@ -142,30 +153,65 @@ void writeCapture(const CaptureOptions& o, const std::string& out_dir) {
   if (o.kind == SubjectKind::Hand)
     for (Subject& s : subjects) setForearmTruth(s, vol);
 
-  Rig rig = makeRingRig(o.cameras, o.width, o.height, vol.min(), vol.max(), o.overhead);
+  const bool depth = o.depth_cameras > 0;
+  Rig rig = makeRingRig(depth ? o.depth_cameras : o.cameras, o.width, o.height, vol.min(), vol.max(),
+                        o.overhead);
   rig.frames = std::make_pair(0, static_cast<int>(subjects.size()) - 1);
   if (!subjects.empty()) rig.front = subjectFront(subjects.front(), rig.up);
+  DepthRig drig;
+  if (depth) {
+    drig.up = rig.up;
+    drig.front = rig.front;
+    drig.volume_min = rig.volume_min;
+    drig.volume_max = rig.volume_max;
+    drig.frames = rig.frames;
+    for (std::size_t i = 0; i < rig.cameras.size(); ++i) {
+      DepthCamera dc;
+      dc.camera = rig.cameras[i];
+      dc.camera.name = (i < 10 ? "d0" : "d") + std::to_string(i);
+      dc.camera.silhouettes.clear();
+      dc.depth_scale = kSynthDepthScale;
+      dc.depth = dc.camera.name + "/%06d.png";
+      drig.cameras.push_back(dc);
+    }
+  }
   std::error_code ec;
   fs::create_directories(out_dir, ec);
   if (ec) throw InputError(out_dir + ": cannot create the output folder: " + ec.message());
-  for (const Camera& c : rig.cameras) fs::create_directories(fs::path(out_dir) / c.name);
+  if (depth)
+    for (const DepthCamera& c : drig.cameras) fs::create_directories(fs::path(out_dir) / c.camera.name);
+  else
+    for (const Camera& c : rig.cameras) fs::create_directories(fs::path(out_dir) / c.name);
   fs::create_directories(fs::path(out_dir) / "truth");
 
   for (std::size_t k = 0; k < subjects.size(); ++k) {
     const int frame = static_cast<int>(k);
-    for (const Camera& c : rig.cameras)
-      writePng(renderSilhouette(subjects[k], c),
-               (fs::path(out_dir) / formatFramePattern(c.silhouettes, frame)).string());
+    if (depth) {
+      for (std::size_t i = 0; i < drig.cameras.size(); ++i) {
+        const DepthCamera& c = drig.cameras[i];
+        const cv::Mat exact = renderDepth(subjects[k], c.camera, kSynthDepthScale);
+        const unsigned seed = frameSeed(o.seed, frame) * 100u + static_cast<unsigned>(i);
+        writePng(applyDepthSensor(exact, kSynthDepthScale, o.sensor, seed),
+                 (fs::path(out_dir) / formatFramePattern(c.depth, frame)).string());
+      }
+    } else {
+      for (const Camera& c : rig.cameras)
+        writePng(renderSilhouette(subjects[k], c),
+                 (fs::path(out_dir) / formatFramePattern(c.silhouettes, frame)).string());
+    }
     io::Truth truth;
     truth.frame = frame;
     truth.parts = subjects[k].truth;
     io::writeTruth(truth, io::truthPath((fs::path(out_dir) / "truth").string(), frame));
     if (o.progress)
       std::cerr << "synth: frame " << frame + 1 << "/" << subjects.size() << " ("
-                << rig.cameras.size() << " silhouettes, truth)\n";
+                << rig.cameras.size() << (depth ? " depth images" : " silhouettes") << ", truth)\n";
   }
-  // The rig last: a capture with a rig.yaml is complete.
-  io::writeRig(rig, (fs::path(out_dir) / "rig.yaml").string());
+  // The rig last: a capture with a rig file is complete.
+  if (depth)
+    io::writeDepthRig(drig, (fs::path(out_dir) / "depth_rig.yaml").string());
+  else
+    io::writeRig(rig, (fs::path(out_dir) / "rig.yaml").string());
 }
 
 }  // namespace topopose::synth

@@ -45,6 +45,10 @@ class CloudVoxelizer {
   void setOrganizedAsDepth(bool on) { organized_as_depth_ = on; }
   /** \brief Thickness behind the surface for organized clouds (default 0.3). */
   void setThickness(double t) { thickness_ = t; }
+  /** \brief Organized clouds: each pixel's thickness from the silhouette,
+   * capped by the thickness (default true; DepthHullSource::setShapedThickness). */
+  void setShapedThickness(bool on) { shaped_ = on; }
+  bool getShapedThickness() const { return shaped_; }
   /** \brief Drop the room's large planes before voxelising (default false). */
   void setDropPlanes(bool on) { drop_planes_ = on; }
   bool getDropPlanes() const { return drop_planes_; }
@@ -100,6 +104,7 @@ class CloudVoxelizer {
   double thickness_ = 0.3;
   bool drop_planes_ = false;
   bool focus_ = false;
+  bool shaped_ = true;
   int subjects_ = 0;
   std::optional<std::pair<Eigen::Vector3d, Eigen::Vector3d>> subject_box_;
   int used_closing_ = 0;

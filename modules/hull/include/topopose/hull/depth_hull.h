@@ -41,6 +41,13 @@ class DepthHullSource {
   /** \brief Thickness for the cameras whose rig entry gives none (default
    * 0.3, a body; ~0.03-0.05 for a hand). World units. */
   void setThickness(double t);
+  /** \brief Each pixel's thickness from the silhouette of its surface,
+   * capped by the thickness (default true); false: the thickness everywhere. */
+  void setShapedThickness(bool on) { shaped_ = on; }
+  bool getShapedThickness() const { return shaped_; }
+  /** \brief Filter the depth images (filterDepth) as they are set (default true). */
+  void setFilterDepth(bool on) { filter_ = on; }
+  bool getFilterDepth() const { return filter_; }
   /** \brief Worker threads (default 1; 0 = one per hardware thread). */
   void setThreads(int n) { threads_ = n; }
 
@@ -69,6 +76,8 @@ class DepthHullSource {
   int grid_size_ = 100;
   double thickness_ = 0.3;
   int threads_ = 1;
+  bool shaped_ = true;
+  bool filter_ = true;
   std::vector<cv::Mat> depth_;  ///< CV_32F, world units, 0 = invalid (range applied)
   mutable std::optional<std::pair<Eigen::Vector3d, Eigen::Vector3d>> volume_cache_;
   std::string class_name_ = "DepthHullSource";
@@ -82,6 +91,24 @@ class DepthHullSource {
  * by box mean-shift from its nearest points. Nothing when no blob is found. */
 std::optional<std::pair<Eigen::Vector3d, Eigen::Vector3d>> autoVolume(
     const DepthRig& rig, const std::vector<cv::Mat>& depth, double size);
+
+/** \brief A depth map (CV_32F, 0 = no return) cleaned as a sensor's needs:
+ * a pixel with no return among at least 5 measured neighbours of one
+ * surface gets their median (a hole); each measured pixel becomes the
+ * median of itself and its 8-neighbours on its surface; a pixel with fewer
+ * than 2 such neighbours (a flying pixel between two surfaces, or a lone
+ * one) is dropped. Two depths are on one surface when they differ by at
+ * most 2 cm or 3% of the nearer. */
+cv::Mat filterDepth(const cv::Mat& depth);
+
+/** \brief Each measured pixel's thickness (CV_32F, world units), from the
+ * silhouette of its surface (measured pixels, cut along depth edges): a
+ * pixel e pixels from its edge, in a limb whose largest inscribed disc
+ * through it has radius R, gets the chord 2 sqrt(2Re - e^2) of a round limb
+ * of that radius, converted at its depth (x depth / focal length), at most
+ * `cap`. Exact for a cylinder seen side on; a limb seen from the front is
+ * about as thick as it is wide. */
+cv::Mat shapedThickness(const cv::Mat& depth, const Camera& cam, double cap);
 
 /** \brief An organized cloud (width x height > 1, NaNs for no return, sensor
  * pose from its sensor_origin_ / sensor_orientation_) as a pinhole depth

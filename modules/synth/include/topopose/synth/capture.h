@@ -1,10 +1,13 @@
 /** \file capture.h
  * \brief Whole synthetic captures on disk, in the formats of FORMATS.md:
  * DIR/rig.yaml (section 1), DIR/camNN/%06d.png silhouettes, and the ground
- * truth DIR/truth/<frame>.json (section 4), frames numbered 0..K-1.
+ * truth DIR/truth/<frame>.json (section 4), frames numbered 0..K-1; or,
+ * with depth cameras, DIR/depth_rig.yaml (section 2) and DIR/dNN/%06d.png
+ * 16-bit depth images (0.1 mm units) through a sensor model.
  */
 #pragma once
 
+#include "topopose/synth/depth_sensor.h"
 #include "topopose/synth/subject.h"
 
 #include <string>
@@ -24,6 +27,13 @@ struct CaptureOptions {
   bool overhead = false;    ///< add a camera above the subject
   std::string pose_preset = "random";  ///< see PoseOptions::preset
   std::string side = "right";          ///< hand chirality
+  /** \brief Hand, random poses: finger flexion as a fraction of a fist, drawn in [min, max]. */
+  double flexion_min = PoseOptions{}.flexion_min;
+  double flexion_max = PoseOptions{}.flexion_max;
+  /** \brief Depth cameras instead of silhouettes (0: silhouettes): placed
+   * as the ring's cameras are, named d00, d01, ... */
+  int depth_cameras = 0;
+  DepthSensorModel sensor;  ///< what the depth cameras do to the exact depth
   bool progress = true;     ///< one line per frame on stderr
 };
 
@@ -37,6 +47,10 @@ struct CaptureOptions {
  * Every file is written atomically. Throws InputError for bad options
  * (cameras < 1, image size < 16, poses < 1, unreadable BVH, ...). */
 void writeCapture(const CaptureOptions& options, const std::string& out_dir);
+
+/** \brief Metres per raw unit of the depth PNGs a capture writes (0.1 mm:
+ * up to 6.5 m). */
+constexpr double kSynthDepthScale = 0.0001;
 
 /** \brief Margin (metres) between a BVH human's box over the take and the
  * volume: room for the visual hull, which is larger than the subject, so
