@@ -70,7 +70,8 @@ cv::Mat applyDepthSensor(const cv::Mat& exact, double scale, const DepthSensorMo
       double z = metres(v, u);
       const double z2 = z * z;
       if (m.noise > 0) z += m.noise * z2 * gauss(rng);
-      if (m.step > 0) z = std::round(z / (m.step * z2)) * (m.step * z2);
+      // Steps of disparity (inverse depth): levels step * z^2 apart.
+      if (m.step > 0 && z > 0) z = 1.0 / (std::round(1.0 / (m.step * z)) * m.step);
       o = static_cast<unsigned short>(std::clamp(std::round(z / scale), 1.0, 65535.0));
     }
   return out;

@@ -13,7 +13,7 @@ namespace topopose::synth {
 
 struct DepthSensorModel {
   double noise = 0.0;   ///< standard deviation at 1 m (metres); sigma(z) = noise * z^2
-  double step = 0.0;    ///< quantisation step at 1 m (metres); step(z) = step * z^2
+  double step = 0.0;    ///< quantisation step at 1 m (metres), in disparity: levels step * z^2 apart
   bool drop_edges = false;  ///< no return on pixels next to a depth edge or the background
   double holes = 0.0;   ///< fraction of the measured pixels lost in small holes (radius 1-3 px)
 
