@@ -14,6 +14,7 @@
 #include <cstdlib>
 #include <iostream>
 #include <random>
+#include <set>
 
 using topopose::Chirality;
 using topopose::FrameResult;
@@ -212,4 +213,88 @@ TEST(SyntheticHands, DeclaringTheWrongHandGivesTheMirror) {
   wrong.chirality = Chirality::Right;
   const int poses = 12;
   EXPECT_LE(countRight("left", poses, wrong), poses / 2);
+}
+
+namespace {
+
+// The hull radii a skeleton would carry: 8 mm along every finger, 11 mm
+// along the thumb (the synthetic hand's phalanges), 2 cm elsewhere.
+void giveRadii(HandCase& hc) {
+  for (TreeEdge& e : hc.tree.edges) {
+    e.radius = 0.02;
+    for (int x : {e.a, e.b}) {
+      const TreeVertex& v = hc.tree.vertices[static_cast<std::size_t>(x)];
+      if (v.kind != VertexKind::Ending || !v.tip) continue;
+      e.radius = (*v.tip - hc.tips.at("thumb")).norm() < 1e-9 ? 0.011 : 0.008;
+    }
+  }
+}
+
+FrameResult alignHand(const HandCase& hc, topopose::ModelTree::BetweenRule rule) {
+  auto model = topopose::io::readModel("hand", {std::string(TOPOPOSE_DATA_DIR) + "/models"});
+  model.between_rule = rule;
+  TreeMatchingRegistration reg;
+  reg.setModel(model);
+  reg.setInputTree(hc.tree);
+  FrameResult r;
+  reg.align(r);
+  return r;
+}
+
+}  // namespace
+
+// The built-in hand uses the fan rule: the thumb is the branch whose base is
+// nearest the wrist and the thickest, and the fingers follow from its side;
+// neighbours too close across the palm are reported missing. With the thumb
+// leaving where the fingers do (structure says nothing), it is seldom
+// wrong; the ball rule, which never stays silent, labels more of these
+// ideal trees (each finger one straight edge) but is wrong more often on
+// skeletons of real hulls (docs/ALGORITHMS.md section 5).
+TEST(SyntheticHands, TheFanRuleFindsTheThumbWhereTheFingersLeave) {
+  const auto model = topopose::io::readModel("hand", {std::string(TOPOPOSE_DATA_DIR) + "/models"});
+  EXPECT_EQ(model.between_rule, topopose::ModelTree::BetweenRule::Fan);
+  const int poses = 40;
+  int fan = 0, fan_wrong = 0, ball = 0, ball_wrong = 0;
+  for (int k = 0; k < poses; ++k) {
+    HandCase hc = handTree("right", 2000u + static_cast<unsigned>(k), 0.6, /*thumb_junction=*/false);
+    giveRadii(hc);
+    const FrameResult rf = alignHand(hc, topopose::ModelTree::BetweenRule::Fan);
+    const FrameResult rb = alignHand(hc, topopose::ModelTree::BetweenRule::Ball);
+    fan += allFingersRight(rf, hc);
+    fan_wrong += rf.matched && !allFingersRight(rf, hc);
+    ball += allFingersRight(rb, hc);
+    ball_wrong += rb.matched && !allFingersRight(rb, hc);
+  }
+  std::cout << "[ hands    ] thumb at the fingers' junction, with radii, of " << poses
+            << ": fan " << fan << " right, " << fan_wrong << " wrong; ball " << ball << " right, "
+            << ball_wrong << " wrong\n";
+  EXPECT_GE(fan, poses * 8 / 10);
+  EXPECT_LE(fan_wrong, 2);
+}
+
+// Two fingers whose branches lie at one place across the palm cannot be
+// ordered: both are missing, the frame partial, the others still labelled.
+TEST(SyntheticHands, FingersAtOnePlaceAcrossThePalmAreMissing) {
+  HandCase hc = handTree("right", 2003u, 0.3, true);
+  giveRadii(hc);
+  const FrameResult whole = alignHand(hc, topopose::ModelTree::BetweenRule::Fan);
+  ASSERT_TRUE(allFingersRight(whole, hc)) << whole.message;
+  // The ring finger's ending moved next to the middle's (a finger curled
+  // behind its neighbour).
+  for (TreeVertex& v : hc.tree.vertices)
+    if (v.tip && (*v.tip - hc.tips.at("ring")).norm() < 1e-9) {
+      const V shift = hc.tips.at("middle") - hc.tips.at("ring");
+      v.position += shift - 0.01 * shift.normalized();
+      *v.tip += shift - 0.01 * shift.normalized();
+    }
+  const FrameResult r = alignHand(hc, topopose::ModelTree::BetweenRule::Fan);
+  EXPECT_TRUE(r.partial) << r.message;
+  EXPECT_NE(r.message.find("their order is not clear"), std::string::npos) << r.message;
+  std::set<std::string> missing(r.missing.begin(), r.missing.end());
+  EXPECT_TRUE(missing.count("middle") && missing.count("ring")) << r.message;
+  for (const auto& p : r.parts)
+    for (const char* f : {"thumb", "index", "little"})
+      if (p.name == f) {
+        EXPECT_LT((p.position - hc.tips.at(f)).norm(), 0.01) << f;
+      }
 }

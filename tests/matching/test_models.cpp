@@ -171,6 +171,24 @@ TEST(ModelFiles, OtherBadKeys) {
   j = goodModel();
   j["between_constraints"][0] = {"left", "up"};
   expectMentions(refusal(j), {"between_constraints[0]", "at least 3"});
+  j = goodModel();
+  j["between_rule"] = "zigzag";
+  expectMentions(refusal(j), {"between_rule", "\"ball\" or \"fan\""});
+  j["between_rule"] = "fan";  // a complete model has no root to measure the fan from
+  expectMentions(refusal(j), {"between_rule", "incomplete model"});
+}
+
+// The between rule: ball by default, fan as the built-in hand has it, and
+// written back as read.
+TEST(ModelFiles, BetweenRule) {
+  EXPECT_EQ(topopose::io::modelFromJson(goodModel(), "toy.json").between_rule,
+            ModelTree::BetweenRule::Ball);
+  const ModelTree hand = topopose::io::readModel("hand", dirs());
+  EXPECT_EQ(hand.between_rule, ModelTree::BetweenRule::Fan);
+  const ModelTree again = topopose::io::modelFromJson(topopose::io::modelToJson(hand), "again");
+  EXPECT_EQ(again.between_rule, ModelTree::BetweenRule::Fan);
+  EXPECT_FALSE(topopose::io::modelToJson(topopose::io::modelFromJson(goodModel(), "toy.json"))
+                   .contains("between_rule"));
 }
 
 TEST(ModelFiles, ResolvesNamesAndPaths) {

@@ -199,6 +199,16 @@ ModelTree modelFromJson(const json& j, const std::string& source) {
       m.between_constraints.push_back(chain);
     }
   }
+  if (j.contains("between_rule")) {
+    const json& r = j["between_rule"];
+    if (!r.is_string() || (r != "ball" && r != "fan"))
+      throw jsonError(source, "between_rule", "expected \"ball\" or \"fan\"");
+    m.between_rule = r == "fan" ? ModelTree::BetweenRule::Fan : ModelTree::BetweenRule::Ball;
+    if (m.between_rule == ModelTree::BetweenRule::Fan && m.complete)
+      throw jsonError(source, "between_rule",
+                      "\"fan\" needs an incomplete model (its infinite limb is the root the fan is "
+                      "measured from)");
+  }
   if (j.contains("symmetric")) {
     const json& ss = j["symmetric"];
     if (!ss.is_array()) throw jsonError(source, "symmetric", "expected an array of part groups");
@@ -274,6 +284,7 @@ json modelToJson(const ModelTree& m) {
     return out;
   };
   j["between_constraints"] = groups(m.between_constraints);
+  if (m.between_rule == ModelTree::BetweenRule::Fan) j["between_rule"] = "fan";
   j["symmetric"] = groups(m.symmetric);
   if (!m.facing.empty()) j["facing"] = groups({m.facing})[0];
   if (m.chirality != Chirality::None) j["chirality"] = toString(m.chirality);

@@ -2,6 +2,7 @@
 
 #include "topopose/common/error.h"
 
+#include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 
 #include <algorithm>
@@ -256,6 +257,149 @@ bool TreeMatchingRegistration::chainsHold(const std::vector<int>& m2d) const {
   return true;
 }
 
+double TreeMatchingRegistration::branchRadius(int d) const {
+  const auto inc = tree_.incidentEdges();
+  double sum = 0, len = 0;
+  int prev = -1, cur = d;
+  for (std::size_t steps = 0; steps <= tree_.vertices.size(); ++steps) {
+    const auto& es = inc[static_cast<std::size_t>(cur)];
+    if (prev >= 0 && es.size() != 2) break;  // the junction
+    int next = -1;
+    for (int e : es) {
+      const TreeEdge& te = tree_.edges[static_cast<std::size_t>(e)];
+      const int o = te.a == cur ? te.b : te.a;
+      if (o == prev) continue;
+      if (!te.infinite && te.weight > 0) {
+        sum += te.radius * te.weight;
+        len += te.weight;
+      }
+      next = o;
+      break;
+    }
+    if (next < 0) break;
+    prev = cur;
+    cur = next;
+  }
+  return len > 0 ? sum / len : 0.0;
+}
+
+std::vector<std::vector<int>> TreeMatchingRegistration::fanOrders(
+    const std::vector<int>& members, const std::vector<int>& data, std::vector<int>& unclear) const {
+  const auto& chain = model_.between_constraints.front();
+  std::vector<int> rest_m;  // the matched members after the first, in chain order
+  for (int m : chain)
+    if (m != chain.front() && std::find(members.begin(), members.end(), m) != members.end())
+      rest_m.push_back(m);
+  const bool has_first = std::find(members.begin(), members.end(), chain.front()) != members.end();
+  auto base = [&](int d) {
+    auto it = geo_.base.find(d);
+    return it != geo_.base.end() ? it->second : branchStart(tree_, d).junction;
+  };
+  // 1. The first: the base nearest the root along the hand's axis, and the
+  // thickest (by rank; ties to the nearer base).
+  int first = -1;
+  std::vector<int> others = data;
+  if (has_first) {
+    std::vector<int> by_h = data, by_r = data;
+    auto h = [&](int d) { return (base(d) - geo_.wrist).dot(geo_.axis); };
+    std::sort(by_h.begin(), by_h.end(), [&](int a, int b) { return h(a) < h(b); });
+    std::map<int, double> radius;
+    for (int d : data) radius[d] = branchRadius(d);
+    std::sort(by_r.begin(), by_r.end(), [&](int a, int b) { return radius[a] > radius[b]; });
+    auto rank = [](const std::vector<int>& v, int d) {
+      return static_cast<int>(std::find(v.begin(), v.end(), d) - v.begin());
+    };
+    for (int d : data) {
+      if (first < 0) {
+        first = d;
+        continue;
+      }
+      const int sd = rank(by_h, d) + rank(by_r, d), sf = rank(by_h, first) + rank(by_r, first);
+      if (sd < sf || (sd == sf && h(d) < h(first))) first = d;
+    }
+    others.erase(std::find(others.begin(), others.end(), first));
+  }
+  // 2. The others across the palm. Flexion turns a finger in its own plane,
+  // across the palm's line of knuckles, so a branch's mean point keeps its
+  // place along that line, w, where its base (the bases' principal
+  // direction off the axis, in the palm plane when its normal is known)
+  // and its tip may not.
+  auto flat = [&](Eigen::Vector3d v) {
+    v -= v.dot(geo_.axis) * geo_.axis;
+    if (geo_.has_normal) v -= v.dot(geo_.normal) * geo_.normal;
+    return v;
+  };
+  Eigen::Vector3d w = Eigen::Vector3d::Zero();
+  if (others.size() >= 2) {
+    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+    for (int d : others) mean += flat(base(d) - geo_.wrist);
+    mean /= static_cast<double>(others.size());
+    Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+    for (int d : others) {
+      const Eigen::Vector3d v = flat(base(d) - geo_.wrist) - mean;
+      cov += v * v.transpose();
+    }
+    w = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(cov).eigenvectors().col(2);
+  }
+  std::vector<std::vector<int>> out;
+  if (!(w.norm() > 0)) return out;
+  std::map<int, double> at;
+  for (int d : data) at[d] = branchMean(d).dot(w);
+  std::sort(others.begin(), others.end(), [&](int x, int y) { return at[x] < at[y]; });
+  // Neighbours closer than fan_min_gap of their radii: no order between them.
+  for (std::size_t i = 0; i + 1 < others.size(); ++i) {
+    const int x = others[i], y = others[i + 1];
+    const double r = 0.5 * (branchRadius(x) + branchRadius(y));
+    if (params_.fan_min_gap > 0 && r > 0 && at[y] - at[x] < params_.fan_min_gap * r)
+      for (int d : {x, y})
+        if (std::find(unclear.begin(), unclear.end(), d) == unclear.end()) unclear.push_back(d);
+  }
+  // 3. The direction: from the first's side (the end nearer it along w);
+  // without the first, both.
+  std::vector<std::vector<int>> orders;
+  if (first >= 0) {
+    if (std::abs(at[first] - at[others.back()]) < std::abs(at[first] - at[others.front()]))
+      std::reverse(others.begin(), others.end());
+    orders.push_back(others);
+  } else {
+    orders.push_back(others);
+    orders.push_back(std::vector<int>(others.rbegin(), others.rend()));
+  }
+  for (const auto& order : orders) {
+    std::vector<int> m2d = alignment_.model_to_data;
+    if (first >= 0) m2d[static_cast<std::size_t>(chain.front())] = first;
+    for (std::size_t i = 0; i < rest_m.size() && i < order.size(); ++i)
+      m2d[static_cast<std::size_t>(rest_m[i])] = order[i];
+    out.push_back(std::move(m2d));
+  }
+  return out;
+}
+
+Eigen::Vector3d TreeMatchingRegistration::branchMean(int d) const {
+  const auto inc = tree_.incidentEdges();
+  Eigen::Vector3d sum = tipOf(d);
+  int n = 1, prev = -1, cur = d;
+  for (std::size_t steps = 0; steps <= tree_.vertices.size(); ++steps) {
+    const auto& es = inc[static_cast<std::size_t>(cur)];
+    if (prev >= 0 && es.size() != 2) break;  // the junction
+    sum += tree_.vertices[static_cast<std::size_t>(cur)].position;
+    ++n;
+    int next = -1;
+    for (int e : es) {
+      const TreeEdge& te = tree_.edges[static_cast<std::size_t>(e)];
+      const int o = te.a == cur ? te.b : te.a;
+      if (o != prev) {
+        next = o;
+        break;
+      }
+    }
+    if (next < 0) break;
+    prev = cur;
+    cur = next;
+  }
+  return sum / n;
+}
+
 int TreeMatchingRegistration::palmSide(const std::vector<int>& m2d) const {
   const Chirality chir =
       params_.chirality != Chirality::None ? params_.chirality : model_.chirality;
@@ -300,22 +444,35 @@ void TreeMatchingRegistration::settleBetween(FrameResult& result) {
     bool identity;
   };
   std::vector<Candidate> kept;
-  do {
-    std::vector<int> m2d = alignment_.model_to_data;
-    bool identity = true;
-    for (std::size_t i = 0; i < members.size(); ++i) {
-      m2d[static_cast<std::size_t>(members[i])] = data[perm[i]];
-      identity &= perm[i] == i;
+  if (model_.between_rule == ModelTree::BetweenRule::Fan && geo_.has_axis) {
+    for (std::vector<int>& m2d : fanOrders(members, data, between_.unclear)) {
+      ++between_.orders_tried;
+      const int side = palmSide(m2d);
+      if (side < 0) {
+        ++between_.palm_side_rejected;
+        continue;
+      }
+      const bool identity = m2d == alignment_.model_to_data;
+      kept.push_back({std::move(m2d), side, identity});
     }
-    ++between_.orders_tried;
-    if (!chainsHold(m2d)) continue;
-    const int side = palmSide(m2d);
-    if (side < 0) {
-      ++between_.palm_side_rejected;
-      continue;
-    }
-    kept.push_back({std::move(m2d), side, identity});
-  } while (std::next_permutation(perm.begin(), perm.end()));
+  } else {
+    do {
+      std::vector<int> m2d = alignment_.model_to_data;
+      bool identity = true;
+      for (std::size_t i = 0; i < members.size(); ++i) {
+        m2d[static_cast<std::size_t>(members[i])] = data[perm[i]];
+        identity &= perm[i] == i;
+      }
+      ++between_.orders_tried;
+      if (!chainsHold(m2d)) continue;
+      const int side = palmSide(m2d);
+      if (side < 0) {
+        ++between_.palm_side_rejected;
+        continue;
+      }
+      kept.push_back({std::move(m2d), side, identity});
+    } while (std::next_permutation(perm.begin(), perm.end()));
+  }
   between_.orders_kept = static_cast<int>(kept.size());
   // A conclusive palm side beats an unknown one.
   if (std::any_of(kept.begin(), kept.end(), [](const Candidate& c) { return c.side > 0; }))
@@ -580,7 +737,43 @@ bool TreeMatchingRegistration::align(FrameResult& result) {
     }
     dropAmbiguousParts(result);
   }
+  dropUnclearOrder(result);
   return result.matched;
+}
+
+void TreeMatchingRegistration::dropUnclearOrder(FrameResult& result) const {
+  if (between_.unclear.empty() || !(result.matched || result.partial)) return;
+  std::vector<std::string> dropped;
+  for (const LabelledPart& p : result.parts)
+    if (std::find(between_.unclear.begin(), between_.unclear.end(), p.vertex) != between_.unclear.end())
+      dropped.push_back(p.name);
+  if (dropped.empty()) return;
+  result.parts.erase(std::remove_if(result.parts.begin(), result.parts.end(),
+                                    [&](const LabelledPart& p) {
+                                      return std::find(dropped.begin(), dropped.end(), p.name) !=
+                                             dropped.end();
+                                    }),
+                     result.parts.end());
+  result.missing.insert(result.missing.end(), dropped.begin(), dropped.end());
+  std::string names;
+  for (const std::string& n : dropped) names += (names.empty() ? "" : ", ") + n;
+  const std::string why = names + ": closer across the palm than " + fmt(params_.fan_min_gap) +
+                          " finger radii to a neighbour, so their order is not clear";
+  if (result.matched) {
+    result.matched = false;
+    result.partial = true;
+    result.message = "partial: " + why + "; distance " + fmt(alignment_.distance);
+  } else {
+    result.message += "; " + why;
+  }
+  std::optional<double> frame;
+  const auto deg = model_.degrees();
+  for (const LabelledPart& p : result.parts) {
+    const int m = model_.partIndex(p.name);
+    if (m >= 0 && deg[static_cast<std::size_t>(m)] == 1 && p.confidence)
+      frame = frame ? std::min(*frame, *p.confidence) : *p.confidence;
+  }
+  if (result.confidence) result.confidence = frame;
 }
 
 void TreeMatchingRegistration::dropAmbiguousParts(FrameResult& result) const {

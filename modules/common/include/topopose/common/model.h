@@ -69,6 +69,13 @@ struct ModelTree {
   /** \brief Ordered chains m0..mn (part indices): each inner mi lies strictly
    * inside the ball of diameter P(mi-1) P(mi+1). */
   std::vector<std::vector<int>> between_constraints;
+  /** \brief How a between chain is tested. Ball: the rule above, where the
+   * branches leave the tree. Fan: the first part is the branch whose base
+   * is nearest the root (the infinite limb) and thickest, by rank; the
+   * others hold the ball rule among themselves, from the end nearest the
+   * first (the hand: the thumb, then the fingers from the index). */
+  enum class BetweenRule { Ball, Fan };
+  BetweenRule between_rule = BetweenRule::Ball;
   /** \brief Groups of parts that shape cannot tell apart (left/right). */
   std::vector<std::vector<int>> symmetric;
   /** \brief Parts whose tip points where the subject faces, seen from the

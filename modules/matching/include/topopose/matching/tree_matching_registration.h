@@ -126,6 +126,12 @@ struct MatchingParameters {
    * The default is measured in docs/ALGORITHMS.md section 7 (needs
    * `confidence`). */
   double min_cut_end_confidence = 0.1;
+  /** \brief The fan rule (ModelTree::BetweenRule::Fan): two neighbours
+   * whose places across the palm (their branches' mean points along the
+   * line of knuckles) are closer than this many of their mean hull radii
+   * cannot be told apart: both are reported missing and the frame partial
+   * (0: off). Measured in docs/ALGORITHMS.md section 5. */
+  double fan_min_gap = 1.5;
   AlignmentLimits limits;
 };
 
@@ -137,6 +143,9 @@ struct BetweenReport {
   int palm_side_rejected = 0;
   bool changed = false;      ///< the optimum's order was replaced
   bool satisfied = true;
+  /** \brief The fan rule: data branches too close to a neighbour across the
+   * palm to be ordered (fan_min_gap). */
+  std::vector<int> unclear;
 };
 
 class TreeMatchingRegistration {
@@ -198,6 +207,22 @@ class TreeMatchingRegistration {
   /** \brief Base points, hand axis and palm side for the data vertices in `data`. */
   void prepareChainGeometry(const std::vector<int>& data);
   bool chainsHold(const std::vector<int>& model_to_data) const;
+  /** \brief The fan rule (ModelTree::BetweenRule::Fan): the assignments of
+   * the chain's matched `members` to their data branches `data` it keeps:
+   * the chain's first part on the branch whose base is nearest the root
+   * along the hand's axis and thickest (by rank), the others in every order
+   * that holds the ball rule and starts at the end nearest the first. */
+  std::vector<std::vector<int>> fanOrders(const std::vector<int>& members,
+                                          const std::vector<int>& data,
+                                          std::vector<int>& unclear) const;
+  /** \brief Moves the chain's parts on BetweenReport::unclear branches to `missing`. */
+  void dropUnclearOrder(FrameResult& result) const;
+  /** \brief Length-weighted mean hull radius of the branch from ending d to
+   * its junction (0 when the tree has no radii). */
+  double branchRadius(int d) const;
+  /** \brief Mean of the branch's vertices from ending d (its tip counted)
+   * up to its junction (not counted). */
+  Eigen::Vector3d branchMean(int d) const;
   /** \brief +1 palm side agrees with the chirality, -1 disagrees, 0 unknown. */
   int palmSide(const std::vector<int>& model_to_data) const;
   void settleBetween(FrameResult& result);
