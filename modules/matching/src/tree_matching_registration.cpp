@@ -748,13 +748,7 @@ void TreeMatchingRegistration::dropUnclearOrder(FrameResult& result) const {
     if (std::find(between_.unclear.begin(), between_.unclear.end(), p.vertex) != between_.unclear.end())
       dropped.push_back(p.name);
   if (dropped.empty()) return;
-  result.parts.erase(std::remove_if(result.parts.begin(), result.parts.end(),
-                                    [&](const LabelledPart& p) {
-                                      return std::find(dropped.begin(), dropped.end(), p.name) !=
-                                             dropped.end();
-                                    }),
-                     result.parts.end());
-  result.missing.insert(result.missing.end(), dropped.begin(), dropped.end());
+  const std::optional<double> frame = moveToMissing(result, dropped);
   std::string names;
   for (const std::string& n : dropped) names += (names.empty() ? "" : ", ") + n;
   const std::string why = names + ": closer across the palm than " + fmt(params_.fan_min_gap) +
@@ -766,14 +760,27 @@ void TreeMatchingRegistration::dropUnclearOrder(FrameResult& result) const {
   } else {
     result.message += "; " + why;
   }
-  std::optional<double> frame;
+  if (result.confidence) result.confidence = frame;
+}
+
+std::optional<double> TreeMatchingRegistration::moveToMissing(
+    FrameResult& result, const std::vector<std::string>& dropped) const {
+  result.parts.erase(std::remove_if(result.parts.begin(), result.parts.end(),
+                                    [&](const LabelledPart& p) {
+                                      return std::find(dropped.begin(), dropped.end(), p.name) !=
+                                             dropped.end();
+                                    }),
+                     result.parts.end());
+  result.missing.insert(result.missing.end(), dropped.begin(), dropped.end());
+  // The frame's confidence is now that of the extremities it still labels.
   const auto deg = model_.degrees();
+  std::optional<double> frame;
   for (const LabelledPart& p : result.parts) {
     const int m = model_.partIndex(p.name);
     if (m >= 0 && deg[static_cast<std::size_t>(m)] == 1 && p.confidence)
       frame = frame ? std::min(*frame, *p.confidence) : *p.confidence;
   }
-  if (result.confidence) result.confidence = frame;
+  return frame;
 }
 
 void TreeMatchingRegistration::dropAmbiguousParts(FrameResult& result) const {
@@ -810,20 +817,7 @@ void TreeMatchingRegistration::dropAmbiguousParts(FrameResult& result) const {
       on_cut, " on a cut end (a loop of the skeleton was cut there, where a limb touched the body),",
       params_.min_cut_end_confidence);
   if (!cut_why.empty()) why += (why.empty() ? "" : "; ") + cut_why;
-  result.parts.erase(std::remove_if(result.parts.begin(), result.parts.end(),
-                                    [&](const LabelledPart& p) {
-                                      return std::find(dropped.begin(), dropped.end(), p.name) !=
-                                             dropped.end();
-                                    }),
-                     result.parts.end());
-  result.missing.insert(result.missing.end(), dropped.begin(), dropped.end());
-  // The frame's confidence is now that of the extremities it still labels.
-  std::optional<double> frame;
-  for (const LabelledPart& p : result.parts) {
-    const int m = model_.partIndex(p.name);
-    if (m >= 0 && deg[static_cast<std::size_t>(m)] == 1 && p.confidence)
-      frame = frame ? std::min(*frame, *p.confidence) : *p.confidence;
-  }
+  const std::optional<double> frame = moveToMissing(result, dropped);
   if (!frame) {
     // An ambiguous frame's `missing` keeps only what its labelling could not
     // place: the sequence pass may label the ambiguous parts from the take.

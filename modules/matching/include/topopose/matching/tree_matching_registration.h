@@ -217,6 +217,9 @@ class TreeMatchingRegistration {
                                           std::vector<int>& unclear) const;
   /** \brief Moves the chain's parts on BetweenReport::unclear branches to `missing`. */
   void dropUnclearOrder(FrameResult& result) const;
+  /** \brief Moves the named parts to `missing`; the smallest confidence of
+   * the extremities left (none when none has one). */
+  std::optional<double> moveToMissing(FrameResult& result, const std::vector<std::string>& names) const;
   /** \brief Length-weighted mean hull radius of the branch from ending d to
    * its junction (0 when the tree has no radii). */
   double branchRadius(int d) const;
