@@ -198,6 +198,28 @@ TEST(CloudReaders, APlyWithoutVerticesIsAnInputError) {
   EXPECT_NE(err.find(path + ": corrupt PLY header: no vertex"), std::string::npos) << err;
 }
 
+// fuzz_ply: "element vertex 4444444444444444444" whose property lines were
+// misspelt. PCL's reader skips lines it does not know and then visits every
+// record of an element it has no property for (a timeout). Refused: a line
+// that is not a PLY header keyword, and an element with records but no
+// property; comments and obj_info are still read.
+TEST(CloudReaders, APlyElementWithoutPropertiesIsAnInputError) {
+  const std::string dir = topopose::test::scratchDir("ply_no_property");
+  const std::string fuzzed = std::string(
+      "ply\nformat binary_little_endian 1.0\nelement vertex 4444444444444444444\nproprety uint8 x\n"
+      "propy\nproploat y\nz\nend_header\ndoubl\0\0\0\0\0\0\0\xcd\xcc\xcc\0\0@", 136);
+  write(dir + "/fuzzed.ply", fuzzed);
+  std::string err = inputErrorOf([&] { io::readCloud(dir + "/fuzzed.ply"); });
+  EXPECT_NE(err.find("corrupt PLY header: unknown line \"proprety\""), std::string::npos) << err;
+  write(dir + "/bare.ply", "ply\nformat ascii 1.0\nelement vertex 3\nend_header\n\n\n\n");
+  err = inputErrorOf([&] { io::readCloud(dir + "/bare.ply"); });
+  EXPECT_NE(err.find("element vertex declares 3 records but no property"), std::string::npos) << err;
+  write(dir + "/ok.ply",
+        "ply\nformat ascii 1.0\ncomment made by hand\nobj_info none\nelement vertex 2\n"
+        "property float x\nproperty float y\nproperty float z\nend_header\n0 0 0\n1 2 3\n");
+  EXPECT_EQ(io::readCloud(dir + "/ok.ply").size(), 2u);
+}
+
 // fuzz_volume, twice: a FIELDS line after DATA. PCL's reader reads header
 // lines on past DATA, so it undid the fields checked before it; PCL then read
 // past its data (ASan: heap-buffer-overflow) or crashed (SEGV, a wild string

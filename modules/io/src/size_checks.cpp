@@ -302,6 +302,7 @@ void checkPlySizes(const std::string& path) {
   };
   std::vector<Element> elements;
   for (const auto& l : lines) {
+    if (l[0] == "ply" || l[0] == "comment" || l[0] == "obj_info" || l[0] == "end_header") continue;
     if (l[0] == "format" && l.size() >= 2) {
       format = l[1];
     } else if (l[0] == "element") {
@@ -321,8 +322,19 @@ void checkPlySizes(const std::string& path) {
         if (l.size() != 3) throw InputError(path + ": corrupt PLY header: \"property TYPE NAME\" expected");
         e.min_bytes = add(e.min_bytes, typeSize(l[1]));
       }
+    } else {
+      // PCL's reader skips a line it does not know, and may then loop over
+      // the elements of a property it never saw (fuzz_ply: a timeout).
+      throw InputError(path + ": corrupt PLY header: unknown line \"" + l[0] +
+                       "\" (expected format, element, property, comment or obj_info)");
     }
   }
+  // An element without properties is COUNT empty records that PCL visits one
+  // by one, whatever COUNT says (fuzz_ply: 4.4e18 of them).
+  for (const Element& e : elements)
+    if (e.count > 0 && e.properties == 0)
+      throw InputError(path + ": corrupt PLY header: element " + e.name + " declares " +
+                       std::to_string(e.count) + " records but no property");
   const bool ascii = format == "ascii";
   if (!ascii && format != "binary_little_endian" && format != "binary_big_endian")
     throw InputError(path + ": corrupt PLY header: format \"" + format +
