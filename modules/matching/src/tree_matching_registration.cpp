@@ -297,26 +297,21 @@ std::vector<std::vector<int>> TreeMatchingRegistration::fanOrders(
   };
   // 1. The first: the base nearest the root along the hand's axis, and the
   // thickest (by rank; ties to the nearer base).
+  std::map<int, double> radius;
+  for (int d : data) radius[d] = branchRadius(d);
   int first = -1;
   std::vector<int> others = data;
   if (has_first) {
-    std::vector<int> by_h = data, by_r = data;
     auto h = [&](int d) { return (base(d) - geo_.wrist).dot(geo_.axis); };
-    std::sort(by_h.begin(), by_h.end(), [&](int a, int b) { return h(a) < h(b); });
-    std::map<int, double> radius;
-    for (int d : data) radius[d] = branchRadius(d);
-    std::sort(by_r.begin(), by_r.end(), [&](int a, int b) { return radius[a] > radius[b]; });
-    auto rank = [](const std::vector<int>& v, int d) {
-      return static_cast<int>(std::find(v.begin(), v.end(), d) - v.begin());
+    // A branch's rank: how many are strictly nearer the wrist, plus how many
+    // are strictly thicker (equal radii, or none known, rank alike).
+    auto rank = [&](int d) {
+      int k = 0;
+      for (int o : data) k += (h(o) < h(d)) + (radius[o] > radius[d]);
+      return k;
     };
-    for (int d : data) {
-      if (first < 0) {
-        first = d;
-        continue;
-      }
-      const int sd = rank(by_h, d) + rank(by_r, d), sf = rank(by_h, first) + rank(by_r, first);
-      if (sd < sf || (sd == sf && h(d) < h(first))) first = d;
-    }
+    for (int d : data)
+      if (first < 0 || rank(d) < rank(first) || (rank(d) == rank(first) && h(d) < h(first))) first = d;
     others.erase(std::find(others.begin(), others.end(), first));
   }
   // 2. The others across the palm. Flexion turns a finger in its own plane,
@@ -349,7 +344,7 @@ std::vector<std::vector<int>> TreeMatchingRegistration::fanOrders(
   // Neighbours closer than fan_min_gap of their radii: no order between them.
   for (std::size_t i = 0; i + 1 < others.size(); ++i) {
     const int x = others[i], y = others[i + 1];
-    const double r = 0.5 * (branchRadius(x) + branchRadius(y));
+    const double r = 0.5 * (radius[x] + radius[y]);
     if (params_.fan_min_gap > 0 && r > 0 && at[y] - at[x] < params_.fan_min_gap * r)
       for (int d : {x, y})
         if (std::find(unclear.begin(), unclear.end(), d) == unclear.end()) unclear.push_back(d);
@@ -753,6 +748,11 @@ void TreeMatchingRegistration::dropUnclearOrder(FrameResult& result) const {
   for (const std::string& n : dropped) names += (names.empty() ? "" : ", ") + n;
   const std::string why = names + ": closer across the palm than " + fmt(params_.fan_min_gap) +
                           " finger radii to a neighbour, so their order is not clear";
+  demoteToPartial(result, why);
+  if (result.confidence) result.confidence = frame;
+}
+
+void TreeMatchingRegistration::demoteToPartial(FrameResult& result, const std::string& why) const {
   if (result.matched) {
     result.matched = false;
     result.partial = true;
@@ -760,7 +760,6 @@ void TreeMatchingRegistration::dropUnclearOrder(FrameResult& result) const {
   } else {
     result.message += "; " + why;
   }
-  if (result.confidence) result.confidence = frame;
 }
 
 std::optional<double> TreeMatchingRegistration::moveToMissing(
@@ -826,13 +825,7 @@ void TreeMatchingRegistration::dropAmbiguousParts(FrameResult& result) const {
     return;
   }
   result.confidence = frame;
-  if (result.matched) {
-    result.matched = false;
-    result.partial = true;
-    result.message = "partial: " + why + "; distance " + fmt(alignment_.distance);
-  } else {
-    result.message += "; " + why;
-  }
+  demoteToPartial(result, why);
 }
 
 std::vector<std::string> TreeMatchingRegistration::dropStubs(FrameResult& result) const {

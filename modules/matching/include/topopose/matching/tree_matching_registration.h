@@ -220,6 +220,9 @@ class TreeMatchingRegistration {
   /** \brief Moves the named parts to `missing`; the smallest confidence of
    * the extremities left (none when none has one). */
   std::optional<double> moveToMissing(FrameResult& result, const std::vector<std::string>& names) const;
+  /** \brief A matched frame becomes partial because of `why`; a partial one
+   * adds `why` to its message. */
+  void demoteToPartial(FrameResult& result, const std::string& why) const;
   /** \brief Length-weighted mean hull radius of the branch from ending d to
    * its junction (0 when the tree has no radii). */
   double branchRadius(int d) const;
