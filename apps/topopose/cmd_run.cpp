@@ -101,6 +101,7 @@ TOPOPOSE_COMMAND("run", "the whole pipeline over every frame of a capture", [](C
                "keep each frame's own left/right labelling (no sequence pass at the end; "
                "see topopose track --help)");
   addPersistenceOption(sub, o->pipe.persistence);
+  addBumpFactorOption(sub, o->pipe.bump_factor);
   addOnCycleOption(sub, o->on_cycle);
   sub.add_option("--chirality", o->pipe.chirality, "left|right: which hand the capture shows")
       ->check(CLI::IsMember({"left", "right"}));

@@ -40,6 +40,7 @@ TOPOPOSE_COMMAND(
         double voxel_size = 0.0;
         bool voxel_size_given = false;
         bool keep_stumps = false;
+        double bump_factor = topopose::graph::TreeOptions{}.bump_factor;
       };
       auto o = std::make_shared<Options>();
       sub.description(
@@ -77,6 +78,7 @@ TOPOPOSE_COMMAND(
                      "incomplete models, e.g. a forearm leaving the volume), or explicit\n"
                      "X,Y,Z[;X,Y,Z...] points; their edges become infinite");
       topopose::app::addOnCycleOption(sub, o->on_cycle);
+      topopose::app::addBumpFactorOption(sub, o->bump_factor);
       sub.add_flag("--keep-stumps", o->keep_stumps,
                    "keep the short branch a cut leaves on a thick junction (default: remove)");
       sub.add_option("--out", o->out, "tree JSON to write")->required();
@@ -84,8 +86,9 @@ TOPOPOSE_COMMAND(
           "Example:\n"
           "  topopose skeletonize --in hull.pcd --out skeleton.pcd\n"
           "  topopose tree --in skeleton.pcd --hull hull.pcd --out tree.json\n"
-          "Prints one line: vertices, ends, junctions, edges and cycles cut. Exit status 0\n"
-          "(also when a cycle is kept with --on-cycle abort), 1 for bad input.");
+          "Prints one line: vertices, ends, junctions, edges, cycles cut and bumps pruned\n"
+          "(bumps need --hull). Exit status 0 (also when a cycle is kept with --on-cycle\n"
+          "abort), 1 for bad input.");
 
       return std::function<int()>([o] {
         using namespace topopose;
@@ -106,6 +109,7 @@ TOPOPOSE_COMMAND(
         opt.on_cycle = o->on_cycle == "abort" ? graph::CyclePolicy::Abort
                                               : graph::CyclePolicy::Break;
         opt.prune_cut_stumps = !o->keep_stumps;
+        opt.bump_factor = o->bump_factor;
         if (hull) opt.hull = &*hull;
         try {
           if (o->anchors == "border") {
@@ -129,7 +133,7 @@ TOPOPOSE_COMMAND(
           std::cout << "tree: " << tree.vertices.size() << " vertices (" << ends << " ends, "
                     << junctions << " junctions, " << anchors << " anchors), "
                     << tree.edges.size() << " edges, " << tree.cycles_broken
-                    << " cycles broken";
+                    << " cycles broken, " << tree.bumps_pruned << " bumps pruned";
           if (tree.has_cycle) std::cout << "; the skeleton has a cycle (skeleton_has_cycle)";
           std::cout << " -> " << o->out << "\n";
         } catch (const std::invalid_argument& e) {

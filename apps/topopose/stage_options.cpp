@@ -52,6 +52,19 @@ void addPersistenceOption(CLI::App& app, int& persistence) {
       ->capture_default_str();
 }
 
+void addBumpFactorOption(CLI::App& app, double& bump_factor) {
+  app.add_option("--bump-factor", bump_factor,
+                 "a skeleton branch whose limb (to the hull's surface) is shorter than K times "
+                 "the body's radius at its junction is a bump of the hull (a ripple of a noisy "
+                 "depth surface, a lump of a visual hull), not a limb: it is removed before "
+                 "matching and counted (bumps_pruned); an extremity the tree with its bumps "
+                 "puts elsewhere is reported missing. 0 keeps every branch: on real motion the "
+                 "rule also removes the stub of an arm along the body and costs more right "
+                 "frames than it gives (docs/ALGORITHMS.md section 3); 2 is the measured value")
+      ->check(CLI::Range(0.0, 10.0))
+      ->capture_default_str();
+}
+
 void addOnCycleOption(CLI::App& app, std::string& on_cycle) {
   app.add_option("--on-cycle", on_cycle,
                  "break: cut skeleton cycles in their thinnest stretch, where the model matches "

@@ -28,6 +28,9 @@ void addBoxOption(CLI::App& app, std::string& box);
 void addDropPlanesOption(CLI::App& app, bool& drop_planes);
 /** \brief --persistence: ACK3p persistence (0: ACK3a). */
 void addPersistenceOption(CLI::App& app, int& persistence);
+/** \brief --bump-factor: skeleton branches shorter than this many radii of
+ * the body at their junction are bumps of the hull, removed (0: kept). */
+void addBumpFactorOption(CLI::App& app, double& bump_factor);
 /** \brief --on-cycle: break (cut the cycles of the skeleton) or abort. */
 void addOnCycleOption(CLI::App& app, std::string& on_cycle);
 

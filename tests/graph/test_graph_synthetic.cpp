@@ -409,5 +409,95 @@ TEST(GraphSynthetic, HandOnHipWithoutClosingStillGivesATree) {
   EXPECT_EQ(std::size_t(t.cycles_broken), t.cycle_cuts.size());
 }
 
+// Bumps (skeleton_graph.h): a cylinder of radius 6 voxels with lumps on
+// it, balls of radius 3 and 3.5 half out of its surface, thinned by ACK3a: the
+// lumps grow side branches, and the rule leaves the axis alone.
+TEST(GraphSynthetic, ABumpyCylinderIsOneEdge) {
+  VoxelGrid g(Eigen::Vector3i(40, 40, 84), Eigen::Vector3d::Zero(), 0.01);
+  const Eigen::Vector3d axis(20, 20, 0);
+  struct Lump {
+    double z, angle, r;
+  };
+  const std::vector<Lump> lumps = {{16, 0.0, 3.0}, {26, 2.1, 3.5}, {36, 4.2, 3.5},
+                                   {46, 1.0, 3.5}, {56, 3.1, 3.0}, {66, 5.2, 3.5}};
+  for (int z = 0; z < g.nz(); ++z)
+    for (int y = 0; y < g.ny(); ++y)
+      for (int x = 0; x < g.nx(); ++x) {
+        const Eigen::Vector3d p(x, y, z);
+        bool in = z >= 8 && z <= 76 && (p - axis).head<2>().norm() <= 6.0;
+        for (const Lump& l : lumps) {
+          const double out = 6.0 + 0.5 * l.r;
+          const Eigen::Vector3d c = axis + Eigen::Vector3d(out * std::cos(l.angle), out * std::sin(l.angle), l.z);
+          in = in || (p - c).norm() <= l.r;
+        }
+        if (in) g.set(x, y, z, 1);
+      }
+  const Stages st = skeletonOf(g, 0);
+  TreeOptions o;
+  o.hull = &st.hull;
+  o.bump_factor = 0.0;
+  const SkeletonTree all = buildTree(st.skeleton, o);
+  EXPECT_GE(all.edges.size(), 5u) << "the lumps grow branches";
+  o.bump_factor = 2.0;
+  const SkeletonTree t = buildTree(st.skeleton, o);
+  EXPECT_EQ(t.edges.size(), 1u);
+  EXPECT_EQ(t.vertices.size(), 2u);
+  const auto ends = std::count_if(all.vertices.begin(), all.vertices.end(),
+                                  [](const topopose::TreeVertex& v) { return v.kind == VertexKind::Ending; });
+  EXPECT_EQ(t.bumps_pruned, int(ends) - 2) << "every branch but the axis's two ends";
+  for (const auto& v : t.vertices) EXPECT_EQ(v.kind, VertexKind::Ending);
+}
+
+// Fingers are limbs, not bumps: on open and flexed hands (solid and visual
+// hull, grids 64 and 100) the rule removes no ending within two voxels of
+// a fingertip, and an open hand keeps its five.
+TEST(GraphSynthetic, AHandKeepsItsFingers) {
+  const std::vector<std::string> fingers = {"thumb", "index", "middle", "ring", "little"};
+  int poses = 0, fingertips = 0;
+  for (int n : kGrids)
+    for (unsigned seed = 1; seed <= 8; ++seed) {
+      SCOPED_TRACE("grid " + std::to_string(n) + ", seed " + std::to_string(seed));
+      synth::PoseOptions pose;
+      pose.preset = seed == 1 ? "rest" : "random";
+      if (seed > 4) pose.flexion_min = 0.3, pose.flexion_max = 0.9;
+      const synth::Subject s = synth::makeSubject(synth::SubjectKind::Hand, pose, seed);
+      for (const bool visual : {false, true}) {
+        VoxelGrid hull_grid = visual ? visualHull(s, n) : solidHull(s, n);
+        hull::PostprocessOptions po;
+        po.closing = visual ? 1 : 0;
+        po.incomplete = true;
+        const auto report = hull::postprocessHull(hull_grid, po);
+        thinning::ThinningOptions to;
+        to.selection = thinning::SelectionRule::MaxDistance;
+        to.anchors = report.anchors;
+        const VoxelGrid skeleton = thinning::skeletonize(hull_grid, to);
+        TreeOptions o;
+        o.hull = &hull_grid;
+        o.anchors = report.anchors;
+        o.bump_factor = 2.0;
+        std::vector<SkeletonTree> kept;
+        const SkeletonTree t = buildTreeAlternatives(skeleton, o, 1, &kept).front();
+        ASSERT_EQ(kept.size(), 1u);
+        // Endings with a tip within two voxels of a fingertip, before and after.
+        auto nearTips = [&](const SkeletonTree& tree) {
+          std::set<std::string> near;
+          for (const auto& v : tree.vertices)
+            if (v.kind == VertexKind::Ending && v.tip)
+              for (const auto& f : fingers)
+                if ((*v.tip - s.truth.at(f)).norm() <= 2.0 * hull_grid.voxelSize()) near.insert(f);
+          return near;
+        };
+        const std::set<std::string> before = nearTips(kept.front()), after = nearTips(t);
+        EXPECT_EQ(after, before) << (visual ? "visual hull" : "solid");
+        if (seed <= 4) {
+          EXPECT_EQ(after.size(), 5u) << (visual ? "visual hull" : "solid");
+        }
+        ++poses;
+        fingertips += int(after.size());
+      }
+    }
+  EXPECT_GE(fingertips, 4 * poses) << "fingertips found, on average at least 4 of 5";
+}
+
 }  // namespace
 

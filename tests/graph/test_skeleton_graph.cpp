@@ -821,4 +821,116 @@ TEST(SkeletonGraphEstimation, LabelsEveryPointAndBuildsTheTree) {
   EXPECT_EQ(labels[0].label, std::uint32_t(kinds[index[0]]));
 }
 
+// Bumps: a cylinder of radius 5 voxels along x, its skeleton the axis, and
+// side branches drawn by hand into what stands on it. The rule (header):
+// a branch whose limb (skeleton length + the ending's distance to the
+// background) is shorter than bump_factor x the junction's distance to the
+// background is removed.
+void drawBall(VoxelGrid& g, const V3d& c, double r) {
+  for (int z = 0; z < g.nz(); ++z)
+    for (int y = 0; y < g.ny(); ++y)
+      for (int x = 0; x < g.nx(); ++x)
+        if ((V3d(x, y, z) - c).norm() <= r) g.set(x, y, z, 1);
+}
+
+struct BumpyCylinder {
+  VoxelGrid hull = grid(48), skel = grid(48);
+  BumpyCylinder() {
+    drawCapsule(hull, V3d(6, 24, 24), V3d(42, 24, 24), 5.0);
+    drawLine(skel, V3i(6, 24, 24), V3i(42, 24, 24));
+  }
+  // A ball of radius 3 on the surface at x (towards +y, -y or +z), and the
+  // branch from the axis to its centre.
+  void bump(int x, const V3i& dir) {
+    const V3i c = V3i(x, 24, 24) + 5 * dir;
+    drawBall(hull, c.cast<double>(), 3.0);
+    drawLine(skel, V3i(x, 24, 24), c);
+  }
+  // A limb of radius 2.5 and 16 voxels from the axis towards +y.
+  void limb(int x) {
+    drawCapsule(hull, V3d(x, 24, 24), V3d(x, 40, 24), 2.5);
+    drawLine(skel, V3i(x, 24, 24), V3i(x, 40, 24));
+  }
+  SkeletonTree tree(double factor, std::vector<V3i> anchors = {}) const {
+    TreeOptions o;
+    o.hull = &hull;
+    o.bump_factor = factor;
+    o.anchors = std::move(anchors);
+    return buildTree(skel, o);
+  }
+};
+
+// Limb / junction radius: the bump's about (5 + 3) / 5.1 = 1.5, the limb's
+// about (16 + 2.5) / 5.4 = 3.4 (voxel centres: the axis is 5.1 from the
+// nearest background centre, a little more where the limb leaves it).
+TEST(Bumps, ABumpIsPrunedAndALimbKeptByTheirSizeAgainstTheJunction) {
+  BumpyCylinder c;
+  c.bump(16, V3i(0, 1, 0));
+  c.limb(30);
+  const SkeletonTree kept = c.tree(0.0);
+  EXPECT_EQ(countKind(kept, VertexKind::Ending), 4);
+  EXPECT_EQ(kept.bumps_pruned, 0);
+  const SkeletonTree t = c.tree(2.0);
+  EXPECT_EQ(t.bumps_pruned, 1);
+  EXPECT_EQ(countKind(t, VertexKind::Ending), 3);
+  bool limb_end = false;
+  for (const TreeVertex& v : t.vertices)
+    if (v.kind == VertexKind::Ending && (v.position - world(c.skel, V3i(30, 40, 24))).norm() < 1e-9)
+      limb_end = true;
+  EXPECT_TRUE(limb_end) << "the limb's end is kept";
+  for (const TreeVertex& v : t.vertices)
+    EXPECT_GT((v.position - world(c.skel, V3i(16, 29, 24))).norm(), 1.0) << "the bump's end is gone";
+  // On each side of the measured ratios.
+  EXPECT_EQ(c.tree(1.2).bumps_pruned, 0);
+  EXPECT_EQ(c.tree(1.8).bumps_pruned, 1);
+  EXPECT_EQ(c.tree(2.6).bumps_pruned, 1);
+  EXPECT_EQ(c.tree(4.5).bumps_pruned, 2);
+}
+
+// A comb of bumps on every side: all go, the junctions merge away, and the
+// tree is the cylinder's axis alone, of the same weight as without them.
+TEST(Bumps, ACombOfBumpsLeavesTheAxisAlone) {
+  BumpyCylinder c;
+  c.bump(12, V3i(0, 1, 0));
+  c.bump(18, V3i(0, -1, 0));
+  c.bump(24, V3i(0, 0, 1));
+  c.bump(30, V3i(0, 1, 0));
+  c.bump(36, V3i(0, 0, -1));
+  const SkeletonTree t = c.tree(2.0);
+  EXPECT_EQ(t.bumps_pruned, 5);
+  ASSERT_EQ(t.edges.size(), 1u);
+  ASSERT_EQ(t.vertices.size(), 2u);
+  BumpyCylinder plain;
+  const SkeletonTree line = plain.tree(2.0);
+  ASSERT_EQ(line.edges.size(), 1u);
+  EXPECT_NEAR(t.edges[0].weight, line.edges[0].weight, 1e-9);
+  EXPECT_EQ(line.bumps_pruned, 0);
+  EXPECT_GT(c.tree(0.0).edges.size(), 5u);
+}
+
+// What the rule leaves alone: an anchored branch, any branch of a tree
+// built without its hull, and the last two branches of a junction (a Y of
+// three bumps keeps a line).
+TEST(Bumps, AnchorsTreesWithoutAHullAndTheLastTwoBranchesStay) {
+  BumpyCylinder c;
+  c.bump(24, V3i(0, 1, 0));
+  EXPECT_EQ(c.tree(2.0, {V3i(24, 29, 24)}).bumps_pruned, 0);
+  EXPECT_EQ(c.tree(2.0).bumps_pruned, 1);
+  TreeOptions bare;
+  bare.bump_factor = 2.0;
+  EXPECT_EQ(buildTree(c.skel, bare).bumps_pruned, 0);
+  // A ball of radius 6 with three short branches from its centre.
+  VoxelGrid hull = grid(48), skel = grid(48);
+  const V3i o(24, 24, 24);
+  drawBall(hull, o.cast<double>(), 6.0);
+  for (const V3i& d : {V3i(1, 0, 0), V3i(-1, 1, 0), V3i(0, -1, 1)}) drawLine(skel, o, o + 3 * d);
+  TreeOptions opt;
+  opt.hull = &hull;
+  opt.bump_factor = 2.0;
+  const SkeletonTree y = buildTree(skel, opt);
+  EXPECT_EQ(y.bumps_pruned, 1);
+  EXPECT_EQ(countKind(y, VertexKind::Ending), 2);
+  EXPECT_EQ(y.edges.size(), 1u);
+}
+
 }  // namespace

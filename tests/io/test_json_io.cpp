@@ -64,6 +64,31 @@ TEST(TreeIo, CutEndingsRoundTrip) {
   EXPECT_FALSE(t.vertices[2].tip_capped);
 }
 
+// The bumps a tree lost (skeleton_graph.h): written when there were any,
+// read back, in the tree file and in a result.
+TEST(TreeIo, BumpsPrunedRoundTrip) {
+  const std::string dir = topopose::test::scratchDir("tree_bumps");
+  topopose::SkeletonTree in = sampleTree();
+  io::writeTree(in, dir + "/none.json");
+  EXPECT_FALSE(io::readJsonFile(dir + "/none.json").contains("bumps_pruned"));
+  EXPECT_EQ(io::readTree(dir + "/none.json").bumps_pruned, 0);
+  in.bumps_pruned = 3;
+  io::writeTree(in, dir + "/tree.json");
+  EXPECT_EQ(io::readJsonFile(dir + "/tree.json")["bumps_pruned"], 3);
+  EXPECT_EQ(io::readTree(dir + "/tree.json").bumps_pruned, 3);
+  topopose::FrameResult r;
+  r.frame = 4;
+  r.model = "human";
+  r.bumps_pruned = 2;
+  r.tree = in;
+  io::writeResult(r, dir + "/4.json");
+  EXPECT_EQ(io::readJsonFile(dir + "/4.json")["bumps_pruned"], 2);
+  const topopose::FrameResult back = io::readResult(dir + "/4.json");
+  EXPECT_EQ(back.bumps_pruned, 2);
+  ASSERT_TRUE(back.tree.has_value());
+  EXPECT_EQ(back.tree->bumps_pruned, 3);
+}
+
 // Hull radii on an edge: written when known (radius > 0), read back; an
 // edge without them reads as unknown (0).
 TEST(TreeIo, EdgeRadiiRoundTrip) {

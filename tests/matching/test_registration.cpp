@@ -607,3 +607,63 @@ TEST(TreeMatchingRegistration, ThicknessTellsHeadFromTail) {
   EXPECT_EQ(labels(match(builtin("quadruped"), withThickLimb(front), without))["head"],
             labels(match(builtin("quadruped"), withThickLimb(back), without))["head"]);
 }
+
+// Two alignments of one frame (the skeleton with and without its bumps):
+// an extremity is kept only where both put it, within the tolerance.
+TEST(TreeMatchingRegistration, ExtremitiesTwoTreesDisagreeOnAreMissing) {
+  Person p;
+  const ModelTree model = builtin("human");
+  const FrameResult base = match(model, p.b.tree);
+  ASSERT_TRUE(base.matched) << base.message;
+  ASSERT_EQ(base.parts.size(), 7u);
+  TreeMatchingRegistration reg;
+  reg.setModel(model);
+  reg.setInputTree(p.b.tree);
+  FrameResult r;
+  reg.align(r);
+  auto at = [](FrameResult& f, const std::string& name) -> topopose::LabelledPart& {
+    return *std::find_if(f.parts.begin(), f.parts.end(),
+                         [&](const topopose::LabelledPart& q) { return q.name == name; });
+  };
+  // The same labels, one a little off (within the tolerance): nothing changes.
+  FrameResult same = r;
+  at(same, "head").position += V(0.004, 0, 0);
+  FrameResult kept = r;
+  reg.keepAgreedExtremities(kept, same, 0.005, "why");
+  EXPECT_TRUE(kept.matched);
+  EXPECT_EQ(kept.parts.size(), 7u);
+  // Left and right swapped is the same labelling (they cost the same).
+  FrameResult swapped = r;
+  std::swap(at(swapped, "hand_l").name, at(swapped, "hand_r").name);
+  FrameResult same_sides = r;
+  reg.keepAgreedExtremities(same_sides, swapped, 0.005, "why");
+  EXPECT_TRUE(same_sides.matched);
+  EXPECT_EQ(same_sides.parts.size(), 7u);
+  // The other puts one hand elsewhere and has no right foot; an internal
+  // part moved is not compared (junctions merge when a bump goes).
+  FrameResult other = r;
+  at(other, "hand_l").position += V(0, 0, -0.3);
+  at(other, "neck").position += V(0, 0, -0.2);
+  other.parts.erase(std::find_if(other.parts.begin(), other.parts.end(),
+                                 [](const topopose::LabelledPart& q) { return q.name == "foot_r"; }));
+  other.missing.push_back("foot_r");
+  other.matched = false;
+  other.partial = true;
+  FrameResult out = r;
+  reg.keepAgreedExtremities(out, other, 0.005, "labelled elsewhere with the bumps kept");
+  EXPECT_FALSE(out.matched);
+  EXPECT_TRUE(out.partial);
+  EXPECT_EQ(out.parts.size(), 5u);
+  std::set<std::string> missing(out.missing.begin(), out.missing.end());
+  EXPECT_EQ(missing, (std::set<std::string>{"hand_l", "foot_r"}));
+  EXPECT_NE(out.message.find("hand_l, foot_r: labelled elsewhere with the bumps kept"), std::string::npos)
+      << out.message;
+  EXPECT_EQ(labels(out).count("neck"), 1u);
+  // An other that aborted says nothing about the labels.
+  FrameResult aborted = r;
+  aborted.abort(AbortReason::TreeTooLarge, "too large");
+  FrameResult untouched = r;
+  reg.keepAgreedExtremities(untouched, aborted, 0.005, "why");
+  EXPECT_TRUE(untouched.matched);
+  EXPECT_EQ(untouched.parts.size(), 7u);
+}

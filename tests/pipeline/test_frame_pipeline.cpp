@@ -23,7 +23,9 @@ namespace {
 
 // A human's hull of capsules (voxel units, z up): head, trunk, arms down and
 // out, legs apart, `lift` voxels above the bottom of the grid.
-VoxelGrid stickPerson(double lift = 6) {
+// `lumps`: balls of radius 3.5 on the trunk, at these heights above the
+// pelvis, half out of it towards the front and the back in turn.
+VoxelGrid stickPerson(double lift = 6, const std::vector<double>& lumps = {}) {
   const V pelvis(30, 20, 40 + lift), neck(30, 20, 67 + lift), head(30, 20, 80 + lift);
   const V hands[2] = {V(8, 20, 45 + lift), V(52, 20, 45 + lift)};
   const V feet[2] = {V(22, 20, lift), V(38, 20, lift)};
@@ -32,6 +34,8 @@ VoxelGrid stickPerson(double lift = 6) {
     bool in = segmentDistance(p, pelvis, neck) <= 6.5 || segmentDistance(p, neck, head) <= 5;
     for (int s = 0; s < 2; ++s)
       in = in || segmentDistance(p, neck, hands[s]) <= 2.5 || segmentDistance(p, pelvis, feet[s]) <= 3;
+    for (std::size_t i = 0; i < lumps.size(); ++i)
+      in = in || (p - (pelvis + V(0, (i % 2 ? -1 : 1) * 8.25, lumps[i]))).norm() <= 3.5;
     return in;
   });
 }
@@ -104,4 +108,34 @@ TEST(FramePipeline, AbortsWhatItCannotLabel) {
   strict.matching.threshold = 1e-6;
   labeller.setParameters(strict);
   EXPECT_EQ(labeller.process(stickPerson()).reason, AbortReason::DistanceAboveThreshold);
+}
+
+// Lumps on the trunk grow skeleton branches; they are pruned as bumps
+// (graph::TreeOptions::bump_factor), the count is reported, and since the
+// tree with its bumps puts every extremity in the same place, nothing is
+// demoted.
+TEST(FramePipeline, BumpsOfTheHullArePrunedAndCounted) {
+  FramePipeline labeller;
+  labeller.setModel(human());
+  topopose::pipeline::FrameParameters prune;
+  prune.bump_factor = 2.0;
+  labeller.setParameters(prune);
+  const FrameResult plain = labeller.process(stickPerson());
+  ASSERT_TRUE(plain.matched) << plain.message;
+  EXPECT_EQ(plain.bumps_pruned, 0);
+  const VoxelGrid lumpy = stickPerson(6, {8, 14, 20});
+  const FrameResult r = labeller.process(lumpy);
+  ASSERT_TRUE(r.matched) << r.message;
+  EXPECT_GE(r.bumps_pruned, 2);
+  ASSERT_TRUE(r.tree.has_value());
+  EXPECT_EQ(r.tree->bumps_pruned, r.bumps_pruned);
+  const auto at = positions(r), was = positions(plain);
+  for (const char* part : {"head", "hand_l", "hand_r", "foot_l", "foot_r"})
+    EXPECT_LT((at.at(part) - was.at(part)).norm(), 1.5) << part;
+  // Kept (the default), they are extra branches of the tree.
+  labeller.setParameters({});
+  const FrameResult k = labeller.process(lumpy);
+  EXPECT_EQ(k.bumps_pruned, 0);
+  ASSERT_TRUE(k.tree.has_value());
+  EXPECT_GT(k.tree->vertices.size(), r.tree->vertices.size());
 }

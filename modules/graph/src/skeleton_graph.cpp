@@ -119,7 +119,9 @@ class Builder {
           const std::vector<std::uint32_t>& hull_dt2, std::vector<int> variants = {})
       : skel_(skeleton), opt_(options), hull_dt2_(hull_dt2), variants_(std::move(variants)) {}
 
-  SkeletonTree run();
+  // The tree; `with_bumps` (when given) gets the same tree before the
+  // bumps are pruned.
+  SkeletonTree run(SkeletonTree* with_bumps = nullptr);
 
  private:
   void selectComponent();
@@ -131,6 +133,7 @@ class Builder {
   std::size_t thinnestCut(const std::vector<std::size_t>& path, int variant) const;
   void mergeDegreeTwo();
   void splitLoops();
+  void pruneBumps();
   SkeletonTree output() const;
   void setRadii(const std::vector<std::size_t>& path, TreeEdge& e) const;
   void computeTips();
@@ -541,6 +544,38 @@ void Builder::splitLoops() {
   }
 }
 
+// Bumps (the rule is in the header): one branch at a time, the smallest
+// against its junction first, since removing a branch may merge its
+// junction away and change what its neighbours leave.
+void Builder::pruneBumps() {
+  if (!hull_ || !(opt_.bump_factor > 0.0) || tree_.has_cycle) return;
+  for (;;) {
+    int best_arc = -1, best_end = -1;
+    double best_ratio = 1.0;
+    for (std::size_t n = 0; n < nodes_.size(); ++n) {
+      const Node& end = nodes_[n];
+      if (!end.alive || end.kind != VertexKind::Ending || end.anchor || end.cut) continue;
+      if (inc_[n].size() != 1) continue;
+      const int e = inc_[n].front();
+      const Arc& arc = arcs_[static_cast<std::size_t>(e)];
+      const std::size_t root_id = static_cast<std::size_t>(arc.a == static_cast<int>(n) ? arc.b : arc.a);
+      const Node& root = nodes_[root_id];
+      if (root.kind != VertexKind::Junction || root.anchor || inc_[root_id].size() < 3) continue;
+      double r2 = 0.0;
+      for (std::size_t v : root.voxels) r2 = std::max(r2, dt2(v));
+      if (r2 <= 0.0) continue;
+      const double limb = polylineLength(skel_, arc.path) + std::sqrt(dt2(end.voxels.front()));
+      const double ratio = limb / (opt_.bump_factor * std::sqrt(r2));
+      if (ratio < best_ratio) best_ratio = ratio, best_arc = e, best_end = static_cast<int>(n);
+    }
+    if (best_arc < 0) return;
+    killArc(best_arc);
+    nodes_[static_cast<std::size_t>(best_end)].alive = false;
+    ++tree_.bumps_pruned;
+    mergeDegreeTwo();
+  }
+}
+
 void Builder::mergeDegreeTwo() {
   bool changed = true;
   while (changed) {
@@ -812,6 +847,7 @@ SkeletonTree Builder::output() const {
   SkeletonTree out;
   out.cycles_broken = tree_.cycles_broken;
   out.cycle_cuts = tree_.cycle_cuts;
+  out.bumps_pruned = tree_.bumps_pruned;
   out.has_cycle = tree_.has_cycle;
   std::vector<int> id(nodes_.size(), -1);
   for (std::size_t n = 0; n < nodes_.size(); ++n) {
@@ -847,7 +883,7 @@ SkeletonTree Builder::output() const {
   return out;
 }
 
-SkeletonTree Builder::run() {
+SkeletonTree Builder::run(SkeletonTree* with_bumps) {
   if (opt_.hull) {
     hull_ = opt_.hull;
     offset_ = latticeOffset(skel_, *hull_);
@@ -864,8 +900,16 @@ SkeletonTree Builder::run() {
   breakCycles();
   mergeDegreeTwo();
   splitLoops();
+  // Tips first: a bump's part of the hull stays its own, whether or not
+  // its branch is pruned, so both trees put every limb's tip in one place.
   computeTips();
-  return output();
+  SkeletonTree before;
+  const bool pruning = hull_ && opt_.bump_factor > 0.0 && !tree_.has_cycle;
+  if (with_bumps && pruning) before = output();
+  pruneBumps();
+  SkeletonTree out = output();
+  if (with_bumps) *with_bumps = tree_.bumps_pruned > 0 ? std::move(before) : out;
+  return out;
 }
 
 }  // namespace
@@ -989,10 +1033,13 @@ class CroppedInput {
     for (Eigen::Vector3i& a : options_.anchors) a -= lo;
   }
 
-  SkeletonTree build(const std::vector<int>& variants = {}) const {
-    if (skel_.size() == 0) return {};  // an empty skeleton
+  SkeletonTree build(const std::vector<int>& variants = {}, SkeletonTree* with_bumps = nullptr) const {
+    if (skel_.size() == 0) {  // an empty skeleton
+      if (with_bumps) *with_bumps = {};
+      return {};
+    }
     Builder builder(skel_, options_, dt2_, variants);
-    return builder.run();
+    return builder.run(with_bumps);
   }
 
  private:
@@ -1015,9 +1062,14 @@ SkeletonTree buildTree(const VoxelGrid& skeleton, const TreeOptions& options) {
 }
 
 std::vector<SkeletonTree> buildTreeAlternatives(const VoxelGrid& skeleton,
-                                                const TreeOptions& options, int max_trees) {
+                                                const TreeOptions& options, int max_trees,
+                                                std::vector<SkeletonTree>* with_bumps) {
   const CroppedInput input(skeleton, options);
-  std::vector<SkeletonTree> out{input.build()};
+  SkeletonTree twin;
+  SkeletonTree* twin_out = with_bumps ? &twin : nullptr;
+  if (with_bumps) with_bumps->clear();
+  std::vector<SkeletonTree> out{input.build({}, twin_out)};
+  if (with_bumps) with_bumps->push_back(std::move(twin));
   const int cuts = out.front().cycles_broken;
   if (cuts == 0 || !options.hull || options.on_cycle == CyclePolicy::Abort) return out;
   // Every combination of the three places per cut, while they are few. A
@@ -1034,9 +1086,11 @@ std::vector<SkeletonTree> buildTreeAlternatives(const VoxelGrid& skeleton,
   }
   for (const auto& plan : plans) {
     if (static_cast<int>(out.size()) >= max_trees) break;
-    SkeletonTree t = input.build(plan);
+    SkeletonTree t = input.build(plan, twin_out);
     const bool seen = std::any_of(out.begin(), out.end(), [&](const SkeletonTree& u) { return sameCuts(u, t); });
-    if (!seen) out.push_back(std::move(t));
+    if (seen) continue;
+    out.push_back(std::move(t));
+    if (with_bumps) with_bumps->push_back(std::move(twin));
   }
   return out;
 }

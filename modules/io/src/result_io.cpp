@@ -108,6 +108,7 @@ json resultToJson(const FrameResult& r) {
   j["timings_ms"] = t;
   j["parts"] = partsToJson(r.parts);
   j["cycles_broken"] = r.cycles_broken;
+  j["bumps_pruned"] = r.bumps_pruned;
   j["dropped"] = {{"components", r.dropped_components}, {"voxels", r.dropped_voxels}};
   if (!r.labellings.empty()) {
     json ls = json::array();
@@ -207,6 +208,8 @@ FrameResult resultFromJson(const json& j, const std::string& source) {
   }
   if (j.contains("cycles_broken") && j["cycles_broken"].is_number_integer())
     r.cycles_broken = j["cycles_broken"];
+  if (j.contains("bumps_pruned") && j["bumps_pruned"].is_number_integer())
+    r.bumps_pruned = j["bumps_pruned"];
   if (j.contains("dropped") && j["dropped"].is_object()) {
     const json& d = j["dropped"];
     for (const auto& [key, field] :

@@ -36,6 +36,7 @@ json treeToJson(const SkeletonTree& tree) {
     for (const auto& c : tree.cycle_cuts) cuts.push_back(detail::toJson(c));
     j["cycle_cuts"] = cuts;
   }
+  if (tree.bumps_pruned > 0) j["bumps_pruned"] = tree.bumps_pruned;
   if (tree.has_cycle) j["has_cycle"] = true;
   return j;
 }
@@ -124,6 +125,8 @@ SkeletonTree treeFromJson(const json& j, const std::string& source) {
       tree.cycle_cuts.push_back(
           detail::vec3(j["cycle_cuts"][i], source, "cycle_cuts[" + std::to_string(i) + "]"));
   if (j.contains("has_cycle") && j["has_cycle"].is_boolean()) tree.has_cycle = j["has_cycle"];
+  if (j.contains("bumps_pruned") && j["bumps_pruned"].is_number_integer())
+    tree.bumps_pruned = j["bumps_pruned"].get<int>();
   return tree;
 }
 

@@ -596,6 +596,7 @@ bool TreeMatchingRegistration::align(FrameResult& result) {
   result.threshold = params_.threshold;
   result.tree = tree_;
   result.cycles_broken = tree_.cycles_broken;
+  result.bumps_pruned = tree_.bumps_pruned;
   result.parts.clear();
   result.distance.reset();
   result.matched = false;
@@ -749,6 +750,33 @@ void TreeMatchingRegistration::dropUnclearOrder(FrameResult& result) const {
   const std::string why = names + ": closer across the palm than " + fmt(params_.fan_min_gap) +
                           " finger radii to a neighbour, so their order is not clear";
   demoteToPartial(result, why);
+  if (result.confidence) result.confidence = frame;
+}
+
+void TreeMatchingRegistration::keepAgreedExtremities(FrameResult& result, const FrameResult& other,
+                                                     double tolerance, const std::string& why) const {
+  if (!(result.matched || result.partial) || !(other.matched || other.partial)) return;
+  const auto deg = model_.degrees();
+  std::vector<std::string> dropped;
+  for (const LabelledPart& p : result.parts) {
+    const int m = model_.partIndex(p.name);
+    if (m < 0 || deg[static_cast<std::size_t>(m)] != 1) continue;
+    // A part of a symmetric group may carry its partner's name in the
+    // other (left and right cost the same): the group's parts count alike.
+    std::vector<int> alike{m};
+    for (const std::vector<int>& group : model_.symmetric)
+      if (std::find(group.begin(), group.end(), m) != group.end()) alike = group;
+    const bool agreed = std::any_of(other.parts.begin(), other.parts.end(), [&](const LabelledPart& o) {
+      return std::find(alike.begin(), alike.end(), model_.partIndex(o.name)) != alike.end() &&
+             (o.position - p.position).norm() <= tolerance;
+    });
+    if (!agreed) dropped.push_back(p.name);
+  }
+  if (dropped.empty()) return;
+  const std::optional<double> frame = moveToMissing(result, dropped);
+  std::string names;
+  for (const std::string& n : dropped) names += (names.empty() ? "" : ", ") + n;
+  demoteToPartial(result, names + ": " + why);
   if (result.confidence) result.confidence = frame;
 }
 

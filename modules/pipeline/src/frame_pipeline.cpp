@@ -58,6 +58,8 @@ FrameResult FramePipeline::process(VoxelGrid raw, FrameStages* stages) const {
     std::size_t entry = 0;  // into tried
     std::size_t stage = 0;  // into kept (when stages are asked for)
     std::size_t hull_voxels = 0;
+    double voxel_size = 0.0;
+    std::optional<SkeletonTree> with_bumps;  // its tree before bumps were pruned, when any were
   };
   std::vector<HypothesisInfo> tried;
   std::vector<Aligned> aligned;
@@ -112,8 +114,11 @@ FrameResult FramePipeline::process(VoxelGrid raw, FrameStages* stages) const {
     graph::TreeOptions tree_options;
     tree_options.hull = &hull;
     tree_options.anchors = report.anchors;
+    tree_options.bump_factor = params_.bump_factor;
     tree_options.on_cycle = params_.abort_on_cycle ? graph::CyclePolicy::Abort : graph::CyclePolicy::Break;
-    std::vector<SkeletonTree> trees = graph::buildTreeAlternatives(skeleton, tree_options);
+    std::vector<SkeletonTree> with_bumps;
+    std::vector<SkeletonTree> trees =
+        graph::buildTreeAlternatives(skeleton, tree_options, 9, &with_bumps);
     t_graph += msSince(t0);
     if (stages) kept.push_back({std::move(hull), std::move(skeleton)});
     if (trees.front().has_cycle) {
@@ -132,6 +137,8 @@ FrameResult FramePipeline::process(VoxelGrid raw, FrameStages* stages) const {
       h.result.cycles_broken = trees[i].cycles_broken;
       h.closing = closing;
       h.hull_voxels = hull_voxels;
+      h.voxel_size = hull.voxelSize();
+      if (trees[i].bumps_pruned > 0) h.with_bumps = std::move(with_bumps[i]);
       h.entry = tried.size();
       h.stage = kept.empty() ? 0 : kept.size() - 1;
       tried.push_back({trees.size() > 1 ? name + ", cut " + std::to_string(i) : name,
@@ -177,9 +184,23 @@ FrameResult FramePipeline::process(VoxelGrid raw, FrameStages* stages) const {
     params.min_limb_ratio = params_.matching.min_limb_ratio;
     params.drop_resting_ends = params_.matching.drop_resting_ends;
     reg.setParameters(params);
+    // The same skeleton with its bumps kept: a short branch the rule removed
+    // may have been a real limb's stub, so a label is kept only where both
+    // trees put it.
+    std::optional<FrameResult> with_bumps;
+    if (win.with_bumps) {
+      reg.setInputTree(*win.with_bumps);
+      with_bumps = r;
+      reg.align(*with_bumps);
+    }
     reg.setInputTree(*win.result.tree);
     out = r;
     reg.align(out);
+    if (with_bumps)
+      reg.keepAgreedExtremities(out, *with_bumps, win.voxel_size,
+                                "labelled elsewhere when the skeleton's " +
+                                    std::to_string(win.result.tree->bumps_pruned) +
+                                    " bump(s) are kept, so not clear");
     out.cycles_broken = win.result.cycles_broken;
     out.dropped_components = win.result.dropped_components;
     out.dropped_voxels = win.result.dropped_voxels;

@@ -114,6 +114,9 @@ struct FrameResult {
   std::vector<LabelledPart> parts;
   std::optional<SkeletonTree> tree;
   int cycles_broken = 0;
+  /** \brief Short branches of the skeleton removed as bumps of the hull
+   * (docs/ALGORITHMS.md section 3). */
+  int bumps_pruned = 0;
   /** \brief 0..1, the smallest part confidence (unset when not computed). */
   std::optional<double> confidence;
   /** \brief The distinct labellings the matching weighed, best first (at

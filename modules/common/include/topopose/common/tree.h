@@ -70,6 +70,7 @@ struct SkeletonTree {
   std::vector<TreeEdge> edges;
   int cycles_broken = 0;                     ///< cycles cut to get a tree
   std::vector<Eigen::Vector3d> cycle_cuts;   ///< where each cycle was cut
+  int bumps_pruned = 0;                      ///< short branches removed as bumps of the hull
   bool has_cycle = false;                    ///< the skeleton had a cycle left uncut
 
   /** \brief Neighbour lists (vertex index -> incident edge indices). */

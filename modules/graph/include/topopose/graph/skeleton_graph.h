@@ -61,6 +61,23 @@
  *   background at that junction + 1 voxel never left the body part it grows
  *   from (the hip side of a hand resting on the hip): it is removed, and the
  *   junction, left with two edges, is merged away.
+ * - Bumps (with a hull, `bump_factor` k > 0): a branch from a junction to a
+ *   free ending (not an anchor, not a cut end) whose limb, its skeleton
+ *   length from the junction's voxel to the ending plus the ending's
+ *   distance to the background (the skeleton stops about a limb radius
+ *   short of the limb's end), is shorter than k x the junction's distance
+ *   to the background (the largest over its voxels: the radius of the body
+ *   the branch leaves) is a bump of the hull, not a limb: a ripple of a
+ *   noisy depth surface, a lump of a visual hull. It is removed, the
+ *   junction merged away when it is left with two edges, and the test run
+ *   again, the branch shortest against its junction first, until no branch
+ *   is one. A junction keeps at least two branches, so a tree never loses
+ *   all its limbs to the rule. `bumps_pruned` counts them. Limb tips are
+ *   found before the rule runs (below), so a tree keeps its tips with or
+ *   without its bumps. A short branch may also be a real limb's stub (an
+ *   arm along the body): buildTreeAlternatives gives the tree with its
+ *   bumps too, and the frame pipeline keeps only the labels both agree on.
+ *   What k is and why: docs/ALGORITHMS.md section 3.
  * - Limb tips (with a hull): for every ending vertex that is not an anchor,
  *   the limb's end is the part of the hull nearest (breadth-first through the
  *   hull, 26-connected, from every skeleton voxel at once) to the last k
@@ -158,6 +175,10 @@ struct TreeOptions {
   /** \brief Remove the short stump a cut leaves on a thick junction (hull only). */
   bool prune_cut_stumps = true;
   double stump_factor = 1.5;
+  /** \brief Remove bumps (see above): branches whose limb is shorter than
+   * this many times the radius of the body at their junction; 0 (the
+   * default): keep them. 2 is the value measured in docs/ALGORITHMS.md. */
+  double bump_factor = 0.0;
   /** \brief Voxels of mean thickness by which one side of a cycle's thin
    * stretch must be thinner than the other for the cut to move to its end. */
   double taper_margin = 0.2;
@@ -184,14 +205,18 @@ SkeletonTree buildTree(const VoxelGrid& skeleton, const TreeOptions& options = {
  * default 9: one or two cuts). The default tree (buildTree) comes first;
  * trees with the same cuts are given once. Only the default tree without a
  * hull, without cycles, with more cuts (a hull full of small tunnels), or
- * with CyclePolicy::Abort.
+ * with CyclePolicy::Abort. `with_bumps`, when given, gets each tree as it was
+ * before its bumps were pruned, in the same order (the same tree when
+ * `bumps_pruned` is 0): a caller can check that a labelling does not hang
+ * on what the rule removed.
  *
  * Why: where a hand rests on the hip the visual hull is thin all along the
  * arm, and whether the arm stays whole on the shoulder (cut at the hand) or
  * hangs from the hip (cut at the shoulder) is not decided by thickness
  * alone; a model tree decides it at once. */
 std::vector<SkeletonTree> buildTreeAlternatives(const VoxelGrid& skeleton,
-                                                const TreeOptions& options, int max_trees = 9);
+                                                const TreeOptions& options, int max_trees = 9,
+                                                std::vector<SkeletonTree>* with_bumps = nullptr);
 
 /** \brief Anchors for an incomplete model, when only the hull and the
  * skeleton are known (not the acquisition box): the ending points of the

@@ -170,6 +170,15 @@ class TreeMatchingRegistration {
    * matched are results with a reason, not exceptions. */
   bool align(FrameResult& result);
 
+  /** \brief Keeps in `result` (this registration's last align()) only the
+   * extremities that `other`, the same frame aligned on another tree of it
+   * (the skeleton with its bumps kept), puts within `tolerance` (world units)
+   * of the same place: the others are moved to `missing`, and a matched
+   * frame becomes partial, its message naming them and `why`. Nothing
+   * changes unless both are matched or partial. */
+  void keepAgreedExtremities(FrameResult& result, const FrameResult& other, double tolerance,
+                             const std::string& why) const;
+
   /** \brief The final alignment of the last align() (model / data vertices). */
   const Alignment& getAlignment() const { return alignment_; }
   const BetweenReport& getBetweenReport() const { return between_; }

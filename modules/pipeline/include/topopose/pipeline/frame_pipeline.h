@@ -50,6 +50,11 @@ struct FrameParameters {
   Pick pick = Pick::Closing;
   int persistence = 0;          ///< ACK3p persistence of the thinning (0: ACK3a)
   bool abort_on_cycle = false;  ///< a cyclic skeleton aborts (the paper) instead of being cut
+  /** \brief Skeleton branches shorter than this many radii of the body at
+   * their junction are bumps, removed (graph::TreeOptions::bump_factor; 0,
+   * the default: kept). Where the tree with its bumps labels an extremity
+   * elsewhere, it is reported missing. */
+  double bump_factor = 0.0;
   /** \brief The alignment's parameters (threshold, up, confidences, stubs,
    * ...). Stubs, resting ends and confidences judge the winner only. */
   matching::MatchingParameters matching;
