@@ -36,12 +36,6 @@ TOPOPOSE_COMMAND("demo", "synthesise a human and a hand capture, run, evaluate a
     bool no_snapshots = false;
   };
   auto o = std::make_shared<Opts>();
-  sub.description(
-      "The whole tool on built-in synthetic data, in a minute: writes a human capture (8\n"
-      "cameras on a ring, a few random poses) and a right-hand capture (the forearm leaves\n"
-      "the volume), runs the pipeline on both, scores the labelled parts against the\n"
-      "ground truth, draws a picture of every frame, and prints where everything is.\n\n"
-      "Example:\n  topopose demo --out demo");
   sub.add_option("--out", o->out, "output folder")->capture_default_str();
   sub.add_option("--grid", o->grid, "voxels along the longest side of the volume")
       ->check(CLI::Range(VoxelGrid::kMinGridSize, VoxelGrid::kMaxGridSize))

@@ -149,22 +149,6 @@ TOPOPOSE_COMMAND("eval", "score results against ground truth", [](CLI::App& sub)
     std::string grids = "40,100", thresholds = "0.4,2.0";
   };
   auto o = std::make_shared<Opts>();
-  sub.description(
-      "Scores the results of `topopose run` against ground truth (FORMATS.md section 4):\n"
-      "the matching rate (matched frames / frames), the false positives (matched frames\n"
-      "with an extremity - head, hands, feet, fingertips, tail - farther than the\n"
-      "tolerance from its truth, or missing), and the error of every part. Parts of a\n"
-      "symmetric group (left/right) are compared as a set, since shape cannot tell a\n"
-      "subject's left from its right; with --sides, hand_l must be the truth's hand_l (for\n"
-      "runs whose sequence pass named the sides: a person's feet show them, as do\n"
-      "rig.yaml `front` and run --front). Prints a\n"
-      "table and writes RESULTS/eval.json.\n\n"
-      "With --sweep it first runs the pipeline on the capture (--rig, --depth-rig or --cloud)\n"
-      "at grid sizes 40 and 100, then scores thresholds 0.4 and 2.0 and prints the layout of\n"
-      "Table 1 of Raynal, Couprie and Nozick (matching rate and false positives).\n\n"
-      "Examples:\n  topopose eval --results out --truth capture/truth\n"
-      "  topopose eval --sweep --rig capture/rig.yaml --model human --truth capture/truth "
-      "--results sweep_out");
   sub.add_option("--results", o->results, "the --out folder of topopose run (holds frames/)")
       ->required();
   sub.add_option("--truth", o->truth, "folder of <frame>.json truth files")->required();

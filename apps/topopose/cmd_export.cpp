@@ -112,20 +112,6 @@ std::string toCsv(const std::vector<FrameResult>& results, const std::vector<std
 
 std::function<int()> setup(CLI::App& sub) {
   auto o = std::make_shared<Options>();
-  sub.description(
-      "Writes the labelled parts of a run (OUT/frames/*.json) as trajectories, one row\n"
-      "per frame in frame order: --trc FILE, a TRC marker file (OpenSim, Pose2Sim; needs\n"
-      "the frame rate, --fps), and/or --csv FILE, a table (frame, time with --fps, status,\n"
-      "then x, y, z of each part). Every part of the model is a column; a part a frame\n"
-      "does not label (partial or aborted frames) has empty cells. Positions are the\n"
-      "`position` of FORMATS.md section 3 (limb tips), in the rig's world units.\n"
-      "`_l` and `_r` are the two sides of a symmetric pair, kept through the take by\n"
-      "the sequence pass (topopose track): the subject's left and right as the feet point\n"
-      "(the model's `facing` parts) or as the run's front says (rig.yaml `front`, run\n"
-      "--front); for a model with neither (hand, quadruped without a front), not necessarily.\n\n"
-      "Examples:\n"
-      "  topopose export out --trc take.trc --fps 30\n"
-      "  topopose export out --csv take.csv");
   sub.add_option("OUT", o->results, "the --out folder of topopose run")->required();
   sub.add_option("--trc", o->trc, "write a TRC marker file here");
   sub.add_option("--csv", o->csv, "write a CSV table here");

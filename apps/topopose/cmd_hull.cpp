@@ -47,27 +47,6 @@ std::function<int()> setupHull(CLI::App& sub) {
     bool incomplete = false, raw = false, ascii = false;
   };
   auto o = std::make_shared<Opts>();
-  sub.description(
-      "Computes the voxel hull of one frame and writes it as a PCD of voxel centres.\n"
-      "  --rig: the visual hull of the silhouettes (a voxel is kept iff its centre projects\n"
-      "         inside every camera's silhouette); cameras with images: and background:\n"
-      "         are segmented against their empty-scene image or video first.\n"
-      "  --depth-rig: the depth hull (inside iff behind every camera's measured surface by\n"
-      "         at most the thickness); volume {auto: nearest, size: S} is supported.\n"
-      "  --cloud: a .pcd/.ply point cloud (several files of one frame: repeat or separate\n"
-      "         with commas) voxelised, closed and filled; an organized cloud is carved like\n"
-      "         a depth image from its VIEWPOINT.\n"
-      "Then post-processing: tunnel closing (--closing), the largest 26-connected component,\n"
-      "cavities filled. The grid has --grid voxels along the longest side of the volume.\n"
-      "The PCD carries its grid (voxel size, origin, dimensions: FORMATS.md section 6), which\n"
-      "the later stages read from it. Prints the grid and what the post-processing did. Exit 0 "
-      "also for an empty hull (it is reported).\n\n"
-      "Examples:\n"
-      "  topopose hull --rig capture/rig.yaml --frame 0 --grid 100 --out hull.pcd\n"
-      "  topopose hull --depth-rig hand/depth_rig.yaml --frame 30 --grid 64 --model hand \\\n"
-      "      --incomplete --out hand.pcd\n"
-      "  topopose hull --cloud scan.pcd --grid 100 --out body.pcd\n"
-      "  topopose hull --cloud frame.pcd --box -1,-1,0,1,1,2 --grid 80 --out crop.pcd");
   sub.add_option("--rig", o->rig, "rig.yaml: multi-view silhouettes (FORMATS.md 1)");
   sub.add_option("--depth-rig", o->depth_rig, "depth_rig.yaml: depth images (FORMATS.md 2)");
   sub.add_option("--cloud", o->clouds, "point cloud file(s) of the frame (.pcd, .ply)");

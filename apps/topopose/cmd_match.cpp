@@ -27,27 +27,6 @@ struct Options {
 
 std::function<int()> setup(CLI::App& sub) {
   auto o = std::make_shared<Options>();
-  sub.description(
-      "Aligns a data tree (from `topopose tree`, or the \"tree\" of a result file) with a\n"
-      "model tree by the optimal homeomorphic alignment of edge-weighted trees (Raynal,\n"
-      "Couprie & Biri 2009; ALGORITHMS.md sections 4-5) and writes the labelled parts as\n"
-      "a result file (FORMATS.md section 3).\n"
-      "  - Edge weights of both trees are normalised to sum to 1, so the distance of two\n"
-      "    finite trees lies in [0, 2]; a frame whose distance exceeds --threshold is\n"
-      "    aborted (distance_above_threshold). Default 2.0, the paper's permissive value;\n"
-      "    0.4 is its strict one (fewer frames matched, fewer false positives).\n"
-      "  - Coordinate constraints of the model (human: head above neck) use --up.\n"
-      "  - Between constraints (hand: thumb, index, middle, ring, little in a row where the\n"
-      "    fingers leave the palm) choose among equally good labellings; the mirror order\n"
-      "    is told apart by the hand's chirality and the palm side (fingers flex towards\n"
-      "    the palm). No order within --between-tolerance of the optimum satisfying them:\n"
-      "    constraints_unsatisfiable (or, with --keep-best, the optimum, said so).\n"
-      "  - Left and right limbs (symmetric groups) cannot be told apart by shape: they are\n"
-      "    assigned in increasing data vertex id; evaluation compares them as a set.\n"
-      "  - Data trees beyond 40 vertices or degree 6 are refused (tree_too_large; see\n"
-      "    --max-tree-vertices and --max-tree-degree).\n"
-      "The result is written whole or not at all; an aborted frame is still a result\n"
-      "(exit status 0).");
   sub.add_option("--model", o->model,
                  "human | hand | quadruped (built-in) or a model .json file (FORMATS.md 5)")
       ->required();

@@ -19,21 +19,6 @@ struct Options {
 
 std::function<int()> setup(CLI::App& sub) {
   auto o = std::make_shared<Options>();
-  sub.description(
-      "Without options: lists the built-in model trees (human, hand, quadruped) with\n"
-      "their parts and where their files are. A model tree (FORMATS.md section 5) names\n"
-      "the parts to label (vertices), joins them by edges of relative length (\"inf\" for\n"
-      "a limb that leaves the acquisition space: an incomplete model such as the hand),\n"
-      "and may carry coordinate constraints (head above neck), between constraints (the\n"
-      "order of the fingers), symmetric groups (left/right) and a chirality.\n"
-      "--show NAME|FILE validates a model and prints it as JSON.\n"
-      "--from-bvh FILE derives a model from any BVH skeleton, so a rig gives a model\n"
-      "without writing one: every end site becomes a part (named after its joint), every\n"
-      "joint with several children a junction part, and each chain of single-child joints\n"
-      "one edge whose length is the sum of the joint offsets along it; parts whose names\n"
-      "differ only by Left/Right (or _l/_r) form symmetric groups. Edit the result to add\n"
-      "constraints. Built-in models are looked up in $TOPOPOSE_MODELS_DIR, the source data\n"
-      "folder, then ../share/topopose/models next to the executable.");
   sub.add_option("--show", o->show, "a built-in name or a model file: validate and print it");
   sub.add_option("--from-bvh", o->bvh, "derive a model tree from this BVH file")
       ->check(CLI::ExistingFile);

@@ -36,15 +36,6 @@ std::function<int()> setup(CLI::App& sub) {
     std::string out, png, parts, size = "1400x700", up;
   };
   auto o = std::make_shared<Options>();
-  sub.description(
-      "Draws a take at a glance into a PNG: a strip with one cell per frame (green\n"
-      "matched, amber partial, red aborted), each part's height over the frames (one line\n"
-      "per part, in the colours of the snapshots, broken where the part is missing) and a\n"
-      "triangle at each frame the sequence pass relabelled (OUT/track.json). Needs no\n"
-      "display.\n\n"
-      "Examples:\n"
-      "  topopose plot out\n"
-      "  topopose plot out --parts hand_l,hand_r --out hands.png");
   sub.add_option("OUT", o->out, "the --out folder of topopose run")->required();
   sub.add_option("--out", o->png, "the PNG to write (default: OUT/timeline.png)");
   sub.add_option("--parts", o->parts, "parts to draw, comma-separated (default: every part)");

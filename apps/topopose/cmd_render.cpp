@@ -56,19 +56,6 @@ TOPOPOSE_COMMAND(
         bool no_labels = false;
       };
       auto o = std::make_shared<Options>();
-      sub.description(
-          "Draws one frame's result into a PNG, offscreen: the hull as a translucent surface\n"
-          "(or its voxels), the skeleton as dark cubes, the data tree in blue and each matched\n"
-          "part as a coloured ball with its name, with the frame, status and distance as title.\n"
-          "Works without a display: when DISPLAY is unset or does not answer, a private Xvfb is\n"
-          "started for the run and stopped after it (install: apt-get install xvfb xauth\n"
-          "libgl1-mesa-dri).\n"
-          "The volumes are the PCD files of `topopose hull` / `skeletonize` (or run\n"
-          "--save-stages); they carry their lattice (FORMATS.md section 6); for volumes from\n"
-          "another tool it is the result's grid unless --voxel-size/--origin say.\n"
-          "Example:\n"
-          "  topopose render --result OUT/frames/12.json --hull OUT/stages/12/hull.pcd \\\n"
-          "      --skeleton OUT/stages/12/skeleton.pcd --view all --out frame12.png");
       sub.add_option("--result", o->result, "the frame's result (OUT/frames/F.json)")
           ->required();
       sub.add_option("--out", o->out, "the PNG to write (replaced whole)")->required();

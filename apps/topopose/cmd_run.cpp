@@ -38,21 +38,6 @@ TOPOPOSE_COMMAND("run", "the whole pipeline over every frame of a capture", [](C
     BatchOptions batch;
   };
   auto o = std::make_shared<Opts>();
-  sub.description(
-      "Runs every stage on every frame of a capture: hull, tunnel closing, ACK3a thinning,\n"
-      "data tree (cycles cut where the shape is thinnest; where that is a long thin\n"
-      "stretch, the model picks the place), alignment with the model tree, labelled\n"
-      "parts. Writes OUT/frames/<frame>.json (FORMATS.md section 3) as each frame\n"
-      "is done, and OUT/summary.json. Frames run in parallel; the results do not depend on\n"
-      "the thread count. A frame that already has a result is skipped (resume), unless\n"
-      "--force; a result made with other settings (input, model, any option that changes\n"
-      "a result: each result records them) is refused, and one that could not read its\n"
-      "input is tried again. --shard K/N takes every N-th frame, for clusters (see the\n"
-      "README). An input none of whose frames exists is refused before any frame.\n\n"
-      "Examples:\n"
-      "  topopose run --rig capture/rig.yaml --model human --out out\n"
-      "  topopose run --depth-rig hand/depth_rig.yaml --model hand --grid 64 --out out\n"
-      "  topopose run --cloud a.pcd --cloud b0.pcd,b1.pcd --model human --out out --snapshots");
   auto* in = sub.add_option_group("input", "exactly one of these");
   in->add_option("--rig", o->input.rig, "multi-view capture: rig.yaml (FORMATS.md section 1)");
   in->add_option("--depth-rig", o->input.depth_rig, "depth capture: depth_rig.yaml (section 2)");

@@ -51,18 +51,6 @@ std::function<int()> setupSkeletonize(CLI::App& sub) {
     bool ascii = false, plain = false;
   };
   auto o = std::make_shared<Opts>();
-  sub.description(
-      "Thins a voxel hull to its curvilinear skeleton by ACK3a, the asymmetric parallel\n"
-      "thinning on critical kernels (Bertrand & Couprie): one voxel thick curves that keep\n"
-      "the hull's topology (components, cavities, tunnels). The input and the output are\n"
-      "PCD files of voxel centres; a hull written by topopose carries its lattice and grid\n"
-      "(FORMATS.md section 6), and the skeleton is written on the same grid. A PCD from\n"
-      "another tool needs --voxel-size (its lattice through --origin, default the minimum\n"
-      "corner of its points). Prints the voxel counts, iterations and time.\n\n"
-      "Examples:\n"
-      "  topopose skeletonize --in hull.pcd --out skeleton.pcd\n"
-      "  topopose skeletonize --in hand.pcd --anchors border --persistence 2 --out hand_skeleton.pcd\n"
-      "  topopose skeletonize --in scan_voxels.pcd --voxel-size 0.01 --out skeleton.pcd");
   sub.add_option("--in", o->in, "hull: PCD (or PLY) of voxel centres")->required();
   sub.add_option_function<double>(
       "--voxel-size", [o](const double& v) { o->voxel_size = v, o->voxel_size_given = true; },

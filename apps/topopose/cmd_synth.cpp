@@ -22,51 +22,6 @@ TOPOPOSE_COMMAND("synth", "write a synthetic capture (rig.yaml, silhouettes, gro
     synth::DepthSensorModel sensor;
   };
   auto o = std::make_shared<Opts>();
-  sub.description(
-      "Writes a synthetic multi-view capture of a subject made of capsules and ellipsoids,\n"
-      "with its ground truth, so that the whole pipeline can be run and scored:\n"
-      "  OUT/rig.yaml               cameras cam00.. on a ring around the acquisition volume,\n"
-      "                             all looking at its centre (FORMATS.md section 1)\n"
-      "  OUT/camNN/%06d.png         exact silhouettes (255 = subject), frames 0..K-1\n"
-      "  OUT/truth/<frame>.json     true part positions (FORMATS.md section 4)\n"
-      "or, with --depth-cameras N, N depth cameras d00.. placed as the ring's cameras are:\n"
-      "  OUT/depth_rig.yaml         (FORMATS.md section 2), the same volume and up\n"
-      "  OUT/dNN/%06d.png           16-bit depth, 0.1 mm units, 0 = no return, through a\n"
-      "                             sensor model: --depth-noise S (sigma at 1 m, grows with\n"
-      "                             depth squared), --depth-step Q (quantisation at 1 m,\n"
-      "                             likewise), --drop-edges (no return next to a depth edge),\n"
-      "                             --holes F (that fraction of the pixels lost in small holes)\n"
-      "Models: human (1.75 m, +z up, volume [-1.2,-1.2,0]..[1.2,1.2,2.2]), hand (fingers\n"
-      "towards +z, the forearm leaves the volume through its bottom face), quadruped.\n"
-      "Poses: seeded random plausible poses (default), a preset (--pose), or the frames\n"
-      "of a BVH file (--bvh; human or hand; units and Y-up axes of the file are converted).\n\n"
-      "BVH joints: each role below is the first joint whose name is one of its aliases,\n"
-      "ignoring case, a \"prefix:\" (mixamorig:) and the separators _ . - (so Hand_L,\n"
-      "hand.L and HandL are one name); else the shortest name with the role's word and a\n"
-      "left/right mark; --joint-map FILE names them instead. Extremities (head, hand_*,\n"
-      "foot_*) are scored at the farthest end site below their joint.\n" +
-      synth::bvhJointAliasHelp() +
-      "Joint map file: a JSON object from roles (keys: head, neck, pelvis, hand_l, hand_r,\n"
-      "foot_l, foot_r; any subset, the others by alias) to joint names of the file, e.g.\n"
-      "  {\"hand_l\": \"LHand\", \"hand_r\": \"RHand\", \"head\": \"Head\"}\n"
-      "BVH humans are centred per frame: each frame is moved horizontally so that its\n"
-      "pelvis is at x = y = 0 (heights kept; the truth moves with it), because a walk\n"
-      "travels metres and a volume fixed over the take would be mostly empty. The volume\n"
-      "is then the box of the subject over all kept frames plus 0.10 m on every side\n"
-      "(a 1.75 m walker: about 2 m high, voxels of about 2 cm at --grid 100).\n\n"
-      "Examples:\n"
-      "  topopose synth --model human --poses 10 --out capture\n"
-      "  topopose synth --model human --pose arms_raised --poses 5 --seed 3 --out raised\n"
-      "  topopose synth --model hand --side left --cameras 6 --image-size 800x600 --out hand\n"
-      "  topopose synth --model human --bvh walk.bvh --max-frames 50 --out walk\n"
-      "  topopose synth --model human --bvh cmu_131_01.bvh --frame-step 12 --cameras 8 \\\n"
-      "      --overhead --out walk10fps     (120 fps file: 10 frames per second)\n"
-      "  topopose synth --model human --bvh rig.bvh --joint-map rig_joints.json --out rig\n"
-      "  topopose synth --model hand --poses 40 --flexion 0.3:1 --depth-cameras 1 \\\n"
-      "      --depth-noise 0.0015 --depth-step 0.0028 --drop-edges --holes 0.01 --out kinect\n"
-      "      (flexed hands seen by one structured-light sensor)\n"
-      "then: topopose run --rig capture/rig.yaml --model human --out res &&\n"
-      "      topopose eval --results res --truth capture/truth");
   sub.add_option("--model", o->model, "subject: human, hand or quadruped")->required();
   auto* poses = sub.add_option("--poses", o->poses, "number of frames (random poses), default 4");
   auto* bvh = sub.add_option("--bvh", o->bvh, "pose the subject by the frames of this BVH file");

@@ -42,24 +42,6 @@ TOPOPOSE_COMMAND(
         bool keep_stumps = false;
       };
       auto o = std::make_shared<Options>();
-      sub.description(
-          "Builds the edge-weighted data tree of a curvilinear skeleton (ALGORITHMS.md\n"
-          "section 3) and writes it as JSON: one vertex per ending point and per 26-connected\n"
-          "cluster of intersection points (at the cluster mean), one edge per run of linking\n"
-          "points, weight = its length in world units (Euclidean along the voxels, + 1 voxel\n"
-          "per ending end), edges to border anchors infinite.\n"
-          "Cycles (a hand touching the hip makes one): by default each cycle is cut where the\n"
-          "shape is thinnest (smallest distance to the background of --hull; without --hull,\n"
-          "in the middle of the cycle's longest edge) and the tree says how many were cut\n"
-          "(cycles_broken) and where (cycle_cuts); `--on-cycle abort` keeps the paper's\n"
-          "behaviour: the cycle is left in and has_cycle is set (skeleton_has_cycle).\n"
-          "With --hull each ending vertex also gets its limb tip on the hull (\"tip\": where\n"
-          "the branch's last direction leaves the hull), about a limb radius beyond the\n"
-          "skeleton end; without it the tip is the skeleton end.\n"
-          "Volumes are PCD (or PLY) files of voxel centres; those topopose writes carry their\n"
-          "lattice (FORMATS.md section 6). Another tool's need --voxel-size (their lattice\n"
-          "through --origin, default the minimum corner of the hull's points, else of the\n"
-          "skeleton's). The hull and the skeleton must lie on one lattice.");
       sub.add_option("--in", o->in, "skeleton volume (PCD/PLY of voxel centres)")
           ->required()
           ->check(CLI::ExistingFile);

@@ -8,6 +8,7 @@
 #include <CLI/CLI.hpp>
 
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -26,6 +27,14 @@ struct CommandDef {
 };
 
 std::vector<CommandDef>& commandRegistry();
+
+/** \brief Runs `argv[1]`, a command of the tool that this executable does
+ * not hold. The front end `topopose` holds only the commands that need no
+ * heavy library (docs/ARCHITECTURE.md, "The tool: two executables") and
+ * replaces itself with the full tool, which holds them all; the full tool
+ * answers nullopt (the command is not built). Defined once per executable:
+ * front_end.cpp or full_tool.cpp. */
+std::optional<int> runElsewhere(char** argv);
 
 struct CommandRegistrar {
   CommandRegistrar(std::string name, std::string description, CommandSetup setup) {

@@ -1,6 +1,9 @@
 // The topopose command-line tool: one subcommand per stage, plus the
 // pipeline (run), evaluation, synthetic captures, pictures and the demo.
+// Both executables (the front end topopose and the full tool) start here;
+// each holds the commands linked into it (commandRegistry) and lists them all.
 #include "command.h"
+#include "command_list.h"
 
 #include "topopose/common/error.h"
 
@@ -8,6 +11,7 @@
 #include <iostream>
 #include <functional>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -21,23 +25,6 @@ std::vector<CommandDef>& commandRegistry() {
 }  // namespace topopose::app
 
 namespace {
-
-// The subcommands of FORMATS.md section 6, in the order --help lists them.
-const std::vector<std::pair<std::string, std::string>> kAllCommands = {
-    {"demo", "synthesise a human and a hand capture, run, evaluate and draw them"},
-    {"run", "the whole pipeline over every frame of a capture"},
-    {"eval", "score results against ground truth (matching rate, false positives)"},
-    {"track", "keep left and right through a take (the sequence pass)"},
-    {"export", "write a run's labelled parts as trajectories (TRC marker file, CSV)"},
-    {"plot", "draw a take's timeline: status per frame, each part's height (PNG)"},
-    {"synth", "write a synthetic capture (rig.yaml, silhouettes, ground truth)"},
-    {"hull", "stage 1: the voxel hull of one frame (silhouettes, depth images, point clouds)"},
-    {"skeletonize", "stage 2: the curvilinear skeleton of a hull (ACK3a thinning)"},
-    {"tree", "stage 3: the data tree of a skeleton"},
-    {"match", "stage 4: align a data tree with a model tree and label its parts"},
-    {"render", "draw a result (hull, skeleton, tree, labelled parts) into a PNG"},
-    {"models", "list the built-in model trees, or derive one from a BVH skeleton"},
-};
 
 // Edits (insertions, deletions, substitutions, swaps of two neighbours) that
 // turn a into b: the optimal string alignment distance.
@@ -106,6 +93,31 @@ void suggestOptions(const CLI::App& app, int argc, char** argv) {
 
 int main(int argc, char** argv) {
   using topopose::app::commandRegistry;
+  std::map<std::string, const topopose::app::CommandDef*> defs;
+  for (const auto& d : commandRegistry()) defs[d.name] = &d;
+  const std::vector<topopose::app::CommandText>& commands = topopose::app::commandList();
+  const auto listed = [&](const std::string& name) {
+    return std::any_of(commands.begin(), commands.end(),
+                       [&](const auto& c) { return c.name == name; });
+  };
+
+  if (argc > 1 && argv[1][0] != '-' && !defs.count(argv[1])) {
+    // A command of the list that this executable does not hold: the front
+    // end hands it, before any parsing, to the full tool.
+    if (listed(argv[1])) {
+      if (const std::optional<int> status = topopose::app::runElsewhere(argv)) return *status;
+    } else {
+      std::vector<std::string> names;
+      for (const auto& c : commands) names.push_back(c.name);
+      const std::string guess = nearestName(argv[1], names);
+      std::cerr << "topopose: unknown command \"" << argv[1] << "\""
+                << (guess.empty() ? "" : "; did you mean " + guess + "?") << " The commands are:";
+      for (const auto& c : commands) std::cerr << " " << c.name;
+      std::cerr << " (topopose --help tells more)\n";
+      return 1;
+    }
+  }
+
   CLI::App app{
       "topopose: markerless motion-capture initialization from 3D shape.\n"
       "Labels the parts of a subject (head, hands, feet; fingers; legs and tail) in each\n"
@@ -117,11 +129,8 @@ int main(int argc, char** argv) {
   app.footer("Each command has its own --help. Exit status: 0 done, 1 bad usage or input, "
              "2 internal error.");
 
-  std::map<std::string, const topopose::app::CommandDef*> defs;
-  for (const auto& d : commandRegistry()) defs[d.name] = &d;
-
   std::function<int()> action;
-  for (const auto& [name, description] : kAllCommands) {
+  for (const auto& [name, description] : commands) {
     CLI::App* sub = app.add_subcommand(name, description);
     auto it = defs.find(name);
     if (it == defs.end()) {
@@ -138,18 +147,6 @@ int main(int argc, char** argv) {
     sub->callback([&action, run] { action = *run; });
   }
 
-  if (argc > 1 && argv[1][0] != '-' && !defs.count(argv[1]) &&
-      std::none_of(kAllCommands.begin(), kAllCommands.end(),
-                   [&](const auto& c) { return c.first == argv[1]; })) {
-    std::vector<std::string> names;
-    for (const auto& c : kAllCommands) names.push_back(c.first);
-    const std::string guess = nearestName(argv[1], names);
-    std::cerr << "topopose: unknown command \"" << argv[1] << "\""
-              << (guess.empty() ? "" : "; did you mean " + guess + "?") << " The commands are:";
-    for (const auto& c : kAllCommands) std::cerr << " " << c.first;
-    std::cerr << " (topopose --help tells more)\n";
-    return 1;
-  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

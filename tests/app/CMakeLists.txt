@@ -17,3 +17,10 @@ add_dependencies(test_export_cli topopose)
 topopose_add_test(test_help_examples SOURCES test_help_examples.cpp
   DEPS topopose::io opencv_core opencv_imgcodecs LABELS e2e shared_data)
 add_dependencies(test_help_examples topopose)
+
+# The front end and the full tool: what each command loads, and that the
+# front end hands the other commands to the full tool unchanged.
+topopose_add_test(test_startup SOURCES test_startup.cpp
+  DEPS topopose::io LABELS e2e)
+target_compile_definitions(test_startup PRIVATE TOPOPOSE_FULL_BINARY="$<TARGET_FILE:topopose-full>")
+add_dependencies(test_startup topopose)

@@ -4,7 +4,7 @@
 # label_frame on a cloud the staged tool makes (a synthetic person's hull,
 # written as a PCD of points), stages_multiview on that person's capture. Then: the
 # package found from another prefix (relocated), pkg-config's flags, and the
-# staged tool using its own models.
+# staged tool (its front end and full tool) using its own models.
 # Usage: examples_against_install.sh BUILD SOURCE WORK
 set -euo pipefail
 build=$1 source=$2 work=$3
@@ -84,4 +84,13 @@ case "$flags" in *-ltopopose_matching*-ltopopose_common*) ;; *) fail "pkg-config
 echo "-- the staged tool reads its own models"
 "$tool" models | grep -qF "$work/moved/share/topopose/models/human.json" ||
   fail "the staged tool does not use its installed models"
+# The full tool, which the front end runs for the other commands, is found
+# in the moved prefix and uses the same models from libexec/topopose.
+full="$work/moved/libexec/topopose/topopose-full"
+[ -x "$full" ] || fail "no $full"
+help=$("$tool" synth --help) || fail "topopose synth --help from the moved prefix"
+case "$help" in *"topopose synth --model"*) ;; *) fail "the front end does not run the full tool" ;; esac
+models=$("$full" models)
+case "$models" in *"$work/moved/share/topopose/models/human.json"*) ;;
+  *) fail "the staged full tool does not use its installed models" ;; esac
 echo "ok"

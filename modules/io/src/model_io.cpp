@@ -50,9 +50,15 @@ std::vector<std::string> modelSearchDirs(const std::string& data_dir) {
   std::vector<std::string> dirs;
   if (const char* env = std::getenv("TOPOPOSE_MODELS_DIR"); env && *env) dirs.emplace_back(env);
   const std::string exe = executableDir();
-  const fs::path installed = fs::path(exe) / ".." / "share" / "topopose" / "models";
-  std::error_code ec;
-  if (!exe.empty() && fs::is_directory(installed, ec)) dirs.push_back(installed.lexically_normal().string());
+  // The tool's front end is installed in bin/, its full tool in libexec/topopose/.
+  for (const char* up : {"..", "../.."}) {
+    const fs::path installed = fs::path(exe) / up / "share" / "topopose" / "models";
+    std::error_code ec;
+    if (!exe.empty() && fs::is_directory(installed, ec)) {
+      dirs.push_back(installed.lexically_normal().string());
+      break;
+    }
+  }
   if (!data_dir.empty()) dirs.push_back((fs::path(data_dir) / "models").string());
   return dirs;
 }

@@ -20,8 +20,9 @@ const std::vector<std::string>& builtinModelNames();
 
 /** \brief Folders searched for built-in models, in order: $TOPOPOSE_MODELS_DIR
  * (when set), ../share/topopose/models next to the running executable when it
- * exists (an installed tool uses its own models, wherever its source tree
- * is), then `data_dir`/models (when not empty: the source tree's, for a tool
+ * exists (or ../../share/topopose/models: the full tool, installed in
+ * libexec/topopose; an installed tool uses its own models, wherever its
+ * source tree is), then `data_dir`/models (when not empty: the source tree's, for a tool
  * run from its build tree). */
 std::vector<std::string> modelSearchDirs(const std::string& data_dir);
 
