@@ -7,7 +7,8 @@
 #    which the modules' link interfaces name, are not even loaded;
 #  - topopose-full: every command. The front end replaces itself with it
 #    (execv, same argv) for the other commands. It lives next to the front
-#    end in the build tree and in libexec/topopose once installed.
+#    end in the build tree and in libexec/topopose once installed, with the
+#    render plugin topopose-render.so, which it loads to draw a picture.
 # main.cpp and command_list.cpp (every command's name and help) are the
 # front of both; then the light commands and what they use.
 set(LIGHT_SOURCES main.cpp command_list.cpp
@@ -24,7 +25,8 @@ topopose_set_warnings(topopose_app_light)
 
 # The full tool: the light commands plus every other cmd_<name>.cpp.
 file(GLOB APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-list(REMOVE_ITEM APP_SOURCES ${LIGHT_SOURCES} ${CMAKE_CURRENT_SOURCE_DIR}/front_end.cpp)
+list(REMOVE_ITEM APP_SOURCES ${LIGHT_SOURCES} ${CMAKE_CURRENT_SOURCE_DIR}/front_end.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/render_plugin.cpp)
 add_executable(topopose-full ${APP_SOURCES})
 set(APP_MODULES)
 foreach(m common io synth hull thinning graph matching pipeline sequence render)
@@ -32,10 +34,24 @@ foreach(m common io synth hull thinning graph matching pipeline sequence render)
     list(APPEND APP_MODULES topopose::${m})
   endif()
 endforeach()
-target_link_libraries(topopose-full PRIVATE topopose_app_light ${APP_MODULES} CLI11::CLI11 Threads::Threads)
-target_compile_definitions(topopose-full PRIVATE TOPOPOSE_DATA_DIR="${TOPOPOSE_DATA_DIR}")
+target_link_libraries(topopose-full PRIVATE topopose_app_light ${APP_MODULES} CLI11::CLI11 Threads::Threads
+  ${CMAKE_DL_LIBS})
+target_compile_definitions(topopose-full PRIVATE TOPOPOSE_DATA_DIR="${TOPOPOSE_DATA_DIR}"
+  TOPOPOSE_RENDER_PLUGIN_NAME="$<TARGET_FILE_NAME:topopose-render>")
 target_link_options(topopose-full PRIVATE LINKER:--as-needed)
 topopose_set_warnings(topopose-full)
+
+# The render plugin: the full tool draws through it (render_loader.cpp), so
+# that VTK's rendering, Mesa and X11 are loaded only by a command that draws
+# a picture. The static modules inside it keep their symbols to themselves.
+add_library(topopose-render MODULE ${CMAKE_CURRENT_SOURCE_DIR}/render_plugin.cpp)
+set_target_properties(topopose-render PROPERTIES PREFIX "")
+target_include_directories(topopose-render PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(topopose-render PRIVATE topopose::render)
+target_link_options(topopose-render PRIVATE LINKER:--as-needed LINKER:--exclude-libs,ALL
+  LINKER:--no-undefined)
+topopose_set_warnings(topopose-render)
+add_dependencies(topopose-full topopose-render)
 
 # The front end. Where the full tool is installed, seen from bin/.
 set(TOPOPOSE_FULL_TOOL_INSTALL_DIR ${CMAKE_INSTALL_LIBEXECDIR}/topopose)
@@ -51,6 +67,7 @@ add_dependencies(topopose topopose-full)
 
 install(TARGETS topopose RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(TARGETS topopose-full RUNTIME DESTINATION ${TOPOPOSE_FULL_TOOL_INSTALL_DIR})
+install(TARGETS topopose-render LIBRARY DESTINATION ${TOPOPOSE_FULL_TOOL_INSTALL_DIR})
 # The tool finds them at ../share/topopose/models from bin/ (../../share
 # from libexec/topopose).
 install(DIRECTORY ${TOPOPOSE_DATA_DIR}/models DESTINATION ${CMAKE_INSTALL_DATADIR}/topopose)

@@ -2,11 +2,11 @@
 // tree, labelled parts), offscreen, into a PNG.
 #include "cli_util.h"
 #include "command.h"
+#include "render_plugin.h"
 
 #include "topopose/common/error.h"
 #include "topopose/io/result_io.h"
 #include "topopose/io/volume_io.h"
-#include "topopose/render/snapshot.h"
 
 #include <cmath>
 #include <iostream>
@@ -121,7 +121,7 @@ TOPOPOSE_COMMAND(
         if (hull) scene.hull = &*hull;
         if (skeleton) scene.skeleton = &*skeleton;
 
-        tr::renderSnapshot(scene, opt, o->out);
+        topopose::app::drawSnapshot(scene, opt, o->out);
         std::cout << "wrote " << o->out << " (" << opt.width << "x" << opt.height << ", "
                   << o->view << ")\n";
         return 0;

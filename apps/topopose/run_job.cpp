@@ -1,12 +1,12 @@
 #include "run_job.h"
 
+#include "render_plugin.h"
 #include "track_job.h"
 
 #include "topopose/common/error.h"
 #include "topopose/io/result_io.h"
 #include "topopose/io/rig_io.h"
 #include "topopose/io/volume_io.h"
-#include "topopose/render/snapshot.h"
 
 #include <atomic>
 #include <filesystem>
@@ -50,7 +50,7 @@ BatchReport runJob(const PipelineInput& input, const PipelineOptions& options,
       so.height = 700;
       const fs::path png = fs::path(batch.out_dir) / "snapshots" / (std::to_string(r.frame) + ".png");
       try {
-        render::renderSnapshot(scene, so, png.string());
+        drawSnapshot(scene, so, png.string());
       } catch (const InputError& e) {
         if (render_ok.exchange(false)) std::cerr << "topopose run: no snapshots: " << e.what() << "\n";
       }

@@ -31,15 +31,16 @@ std::string slurp(const std::string& path) {
 // Runs `env binary args` with stdout and stderr to files in dir; the exit status.
 int run(const std::string& env, const std::string& binary, const std::string& args,
         const std::string& dir) {
-  const std::string cmd = env + " \"" + binary + "\" " + args + " >\"" + dir + "/stdout.txt\" 2>\"" +
-                          dir + "/stderr.txt\"";
+  const std::string cmd = env + " \"" + binary + "\" " + args + " >\"" + dir +
+                          "/stdout.txt\" 2>\"" + dir + "/stderr.txt\"";
   const int rc = std::system(cmd.c_str());
   return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
 }
 
 // The shared libraries the dynamic loader mapped for `topopose args` (every
 // process image of it: the front end and, after execv, the full tool).
-std::set<std::string> loadedLibraries(const std::string& args, const std::string& dir, int& status) {
+std::set<std::string> loadedLibraries(const std::string& args, const std::string& dir,
+                                      int& status) {
   const std::string log = dir + "/ld";
   for (const auto& e : fs::directory_iterator(dir))
     if (e.path().filename().string().rfind("ld.", 0) == 0) fs::remove(e.path());
@@ -57,7 +58,8 @@ std::set<std::string> loadedLibraries(const std::string& args, const std::string
 
 // The libraries a command that draws nothing must not load.
 std::set<std::string> heavy(const std::set<std::string>& libs) {
-  const std::regex bad(R"(^(libvtk|libGL|libOpenGL|libEGL|libX11|libpcl_io|libopencv_videoio|libopencv_imgcodecs).*)");
+  const std::regex bad(
+      R"(^(libvtk|libGL|libOpenGL|libEGL|libX11|libpcl_io|libopencv_videoio|libopencv_imgcodecs).*)");
   std::set<std::string> found;
   for (const std::string& l : libs)
     if (std::regex_match(l, bad)) found.insert(l);
@@ -155,6 +157,46 @@ TEST(Startup, OtherCommandsRunInTheFullToolAsIfStartedThemselves) {
   const std::set<std::string> libs = loadedLibraries("synth --help", front, status);
   EXPECT_EQ(status, 0);
   EXPECT_FALSE(heavy(libs).empty()) << "the full tool was not loaded: " << joined(libs);
+}
+
+// The full tool draws through its render plugin, loaded on the first picture:
+// its commands that draw nothing load neither the GL library nor VTK's
+// OpenGL rendering. (They do load VTK's common and IO libraries, which
+// Debian's libpcl_io needs, and libX11 and libGLX, which OpenCV's videoio
+// and imgcodecs need: bench/startup/startup.sh counts them.)
+TEST(Startup, OnlyCommandsThatDrawLoadTheGlStack) {
+  const std::string dir = topopose::test::scratchDir("gl");
+  const std::regex drawing(
+      R"(^(libGL\.so|libOpenGL|libEGL|libvtkRenderingOpenGL2|libvtkRenderingFreeType|libvtkInteraction|topopose-render).*)");
+  for (const std::string args : {"synth --help", "hull --help", "run --help", "render --help",
+                                 "eval --help", "plot --help"}) {
+    int status = -1;
+    const std::set<std::string> libs = loadedLibraries(args, dir, status);
+    EXPECT_EQ(status, 0) << args;
+    EXPECT_FALSE(heavy(libs).empty()) << args << ": not the full tool";
+    for (const std::string& l : libs)
+      EXPECT_FALSE(std::regex_match(l, drawing)) << args << " loads " << l;
+  }
+}
+
+// A full tool without its render plugin draws nothing and says which file
+// is missing (exit status 2); what draws nothing still works.
+TEST(Startup, AMissingRenderPluginIsNamed) {
+  const std::string dir = fs::canonical(topopose::test::scratchDir("noplugin")).string();
+  fs::copy_file(TOPOPOSE_FULL_BINARY, dir + "/topopose-full");
+  writeHumanTree(dir + "/tree.json");
+  const std::string full = dir + "/topopose-full";
+  ASSERT_EQ(run("", full,
+                "match --model human --tree " + dir + "/tree.json --out " + dir + "/r.json", dir),
+            0)
+      << slurp(dir + "/stderr.txt");
+  EXPECT_EQ(run("", full, "render --result " + dir + "/r.json --out " + dir + "/r.png", dir), 2);
+  const std::string err = slurp(dir + "/stderr.txt");
+  EXPECT_NE(err.find("topopose: internal error: the render plugin " + dir +
+                     "/topopose-render.so is missing"),
+            std::string::npos)
+      << err;
+  EXPECT_FALSE(fs::exists(dir + "/r.png"));
 }
 
 // A front end without its full tool (a broken install): the light commands

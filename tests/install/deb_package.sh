@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # The Debian package of BUILD (`cpack -G DEB`), made in WORK: its name, its
 # Depends (the tool's shared libraries, found by dpkg-shlibdeps, and the
-# offscreen drawing), and its files (the tool: its front end and its full
-# tool; the models, the libraries, headers and package files, nothing of the
+# offscreen drawing), and its files (the tool: its front end, its full tool
+# and its render plugin; the models, the libraries, headers and package files, nothing of the
 # build or source tree).
 # Usage: deb_package.sh BUILD SOURCE WORK
 set -euo pipefail
@@ -20,7 +20,8 @@ for d in libpcl-io1.13 libopencv-core libvtk9.1 libyaml-0-2 xvfb xauth libgl1-me
 done
 [ "$(dpkg-deb -f "$deb" Package)" = topopose ] || fail "package name"
 dpkg-deb -c "$deb" | awk '{print $NF}' >"$work/files"
-for f in ./usr/bin/topopose ./usr/libexec/topopose/topopose-full ./usr/share/topopose/models/human.json ./usr/share/topopose/models/hand.json \
+for f in ./usr/bin/topopose ./usr/libexec/topopose/topopose-full ./usr/libexec/topopose/topopose-render.so \
+         ./usr/share/topopose/models/human.json ./usr/share/topopose/models/hand.json \
          ./usr/share/topopose/models/quadruped.json ./usr/lib/cmake/topopose/topoposeConfig.cmake \
          ./usr/lib/cmake/topopose/topoposeConfigVersion.cmake ./usr/lib/pkgconfig/topopose.pc \
          ./usr/lib/libtopopose_pipeline.a ./usr/include/topopose/pipeline/frame_pipeline.h; do

@@ -88,6 +88,7 @@ echo "-- the staged tool reads its own models"
 # in the moved prefix and uses the same models from libexec/topopose.
 full="$work/moved/libexec/topopose/topopose-full"
 [ -x "$full" ] || fail "no $full"
+[ -f "$work/moved/libexec/topopose/topopose-render.so" ] || fail "no render plugin next to $full"
 help=$("$tool" synth --help) || fail "topopose synth --help from the moved prefix"
 case "$help" in *"topopose synth --model"*) ;; *) fail "the front end does not run the full tool" ;; esac
 models=$("$full" models)

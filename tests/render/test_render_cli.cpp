@@ -76,6 +76,33 @@ TEST_F(RenderCli, RendersAResultWithItsHullAndSkeleton) {
   }
 }
 
+// Drawing is what loads the full tool's render plugin and with it VTK's
+// OpenGL rendering (the commands that draw nothing do not:
+// tests/app/test_startup.cpp).
+TEST_F(RenderCli, DrawingLoadsTheRenderPlugin) {
+  const std::string dir = test::scratchDir("plugin");
+  const test::CapsuleScene capsule;
+  FrameResult r;
+  r.matched = true;
+  r.parts = capsule.parts;
+  r.tree = capsule.tree;
+  io::writeResult(r, dir + "/0.json");
+  // The loader writes what it maps to ld.<pid>, for every process of the run.
+  ::setenv("LD_DEBUG", "files", 1);
+  ::setenv("LD_DEBUG_OUTPUT", (dir + "/ld").c_str(), 1);
+  const int rc = test::runTopopose(
+      "render --result \"" + dir + "/0.json\" --size 64x64 --out \"" + dir + "/p.png\"", dir);
+  ::unsetenv("LD_DEBUG");
+  ::unsetenv("LD_DEBUG_OUTPUT");
+  ASSERT_EQ(rc, 0) << stderrOf(dir);
+  std::string log;
+  for (const auto& e : std::filesystem::directory_iterator(dir))
+    if (e.path().filename().string().rfind("ld.", 0) == 0)
+      log += io::readTextFile(e.path().string());
+  EXPECT_NE(log.find("topopose-render.so"), std::string::npos);
+  EXPECT_NE(log.find("libvtkRenderingOpenGL2"), std::string::npos);
+}
+
 TEST_F(RenderCli, RefusesBadOptionsWithOneClearLine) {
   const std::string dir = test::scratchDir("cli");
   FrameResult r;
