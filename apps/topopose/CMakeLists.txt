@@ -42,8 +42,9 @@ target_link_options(topopose-full PRIVATE LINKER:--as-needed)
 topopose_set_warnings(topopose-full)
 
 # The render plugin: the full tool draws through it (render_loader.cpp), so
-# that VTK's rendering, Mesa and X11 are loaded only by a command that draws
-# a picture. The static modules inside it keep their symbols to themselves.
+# that VTK's OpenGL rendering and Mesa's libGL are loaded only by a command
+# that draws a picture (libX11 comes with OpenCV's videoio anyway). The
+# static modules inside it keep their symbols to themselves.
 add_library(topopose-render MODULE ${CMAKE_CURRENT_SOURCE_DIR}/render_plugin.cpp)
 set_target_properties(topopose-render PROPERTIES PREFIX "")
 target_include_directories(topopose-render PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

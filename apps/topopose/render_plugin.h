@@ -1,8 +1,8 @@
 /** \file render_plugin.h
  * \brief Pictures of a frame drawn by the render plugin (topopose-render.so),
- * which the full tool loads the first time it draws: VTK's rendering, Mesa
- * and X11 are mapped only by a command that draws a picture, not by every
- * command of the full tool (docs/ARCHITECTURE.md, "The tool: two
+ * which the full tool loads the first time it draws: VTK's OpenGL rendering
+ * and Mesa's libGL are mapped only by a command that draws a picture, not by
+ * every command of the full tool (docs/ARCHITECTURE.md, "The tool: two
  * executables").
  */
 #pragma once
