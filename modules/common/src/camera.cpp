@@ -1,6 +1,7 @@
 #include "topopose/common/camera.h"
 
 #include "topopose/common/error.h"
+#include "topopose/common/lens.h"
 
 #include <Eigen/Geometry>
 #include <Eigen/LU>
@@ -12,22 +13,42 @@
 namespace topopose {
 
 namespace {
+// The tangential terms of the distortion at x (r2 = |x|^2).
+Eigen::Vector2d tangential(const Camera& c, const Eigen::Vector2d& x, double r2) {
+  const double p1 = c.dist[2], p2 = c.dist[3];
+  return Eigen::Vector2d(2.0 * p1 * x.x() * x.y() + p2 * (r2 + 2.0 * x.x() * x.x()),
+                         p1 * (r2 + 2.0 * x.y() * x.y()) + 2.0 * p2 * x.x() * x.y());
+}
+
+double radial(const Camera& c, double r2) {
+  const double k1 = c.dist[0], k2 = c.dist[1], k3 = c.dist[4];
+  return 1.0 + r2 * (k1 + r2 * (k2 + r2 * k3));
+}
+
 Eigen::Vector2d applyIntrinsics(const Camera& c, const Eigen::Vector3d& xc) {
-  double x = xc.x() / xc.z();
-  double y = xc.y() / xc.z();
-  if (c.has_dist) {
-    const double k1 = c.dist[0], k2 = c.dist[1], p1 = c.dist[2], p2 = c.dist[3], k3 = c.dist[4];
-    const double r2 = x * x + y * y;
-    const double radial = 1.0 + r2 * (k1 + r2 * (k2 + r2 * k3));
-    const double xd = x * radial + 2.0 * p1 * x * y + p2 * (r2 + 2.0 * x * x);
-    const double yd = y * radial + p1 * (r2 + 2.0 * y * y) + 2.0 * p2 * x * y;
-    x = xd;
-    y = yd;
-  }
-  const Eigen::Vector3d h = c.K * Eigen::Vector3d(x, y, 1.0);
+  const Eigen::Vector2d x = distortNormalized(c, xc.head<2>() / xc.z());
+  const Eigen::Vector3d h = c.K * Eigen::Vector3d(x.x(), x.y(), 1.0);
   return h.head<2>() / h.z();
 }
 }  // namespace
+
+Eigen::Vector2d distortNormalized(const Camera& c, const Eigen::Vector2d& x) {
+  if (!c.has_dist) return x;
+  const double p1 = c.dist[2], p2 = c.dist[3];
+  const double r2 = x.x() * x.x() + x.y() * x.y(), k = radial(c, r2);
+  return Eigen::Vector2d(x.x() * k + 2.0 * p1 * x.x() * x.y() + p2 * (r2 + 2.0 * x.x() * x.x()),
+                         x.y() * k + p1 * (r2 + 2.0 * x.y() * x.y()) + 2.0 * p2 * x.x() * x.y());
+}
+
+Eigen::Vector2d undistortNormalized(const Camera& c, const Eigen::Vector2d& xd) {
+  if (!c.has_dist) return xd;
+  Eigen::Vector2d x = xd;
+  for (int it = 0; it < 30; ++it) {
+    const double r2 = x.squaredNorm();
+    x = (xd - tangential(c, x, r2)) / radial(c, r2);
+  }
+  return x;
+}
 
 double Camera::depth(const Eigen::Vector3d& X) const {
   if (has_P) {

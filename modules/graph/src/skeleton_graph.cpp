@@ -1,5 +1,7 @@
 #include "topopose/graph/skeleton_graph.h"
 
+#include "topopose/common/components.h"
+
 #include "topopose/common/distance_transform.h"
 
 #include <algorithm>
@@ -215,37 +217,19 @@ class Builder {
 };
 
 void Builder::selectComponent() {
-  const std::size_t n = skel_.size();
-  std::vector<int> label(n, -1);
-  std::vector<std::size_t> best, current, stack;
-  int next = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    if (!skel_[i] || label[i] >= 0) continue;
-    current.clear();
-    stack.assign(1, i);
-    label[i] = next;
-    while (!stack.empty()) {
-      const std::size_t c = stack.back();
-      stack.pop_back();
-      current.push_back(c);
-      const Eigen::Vector3i p = skel_.coords(c);
-      for (const auto& o : offsets26()) {
-        const Eigen::Vector3i q = p + o;
-        if (!skel_.contains(q)) continue;
-        const std::size_t qi = skel_.index(q);
-        if (skel_[qi] && label[qi] < 0) {
-          label[qi] = next;
-          stack.push_back(qi);
-        }
-      }
+  std::vector<int> labels;
+  std::vector<std::size_t> sizes;
+  label26(skel_, labels, sizes);
+  const int best = largestLabel(sizes);
+  comp_.clear();
+  in_comp_.assign(skel_.size(), 0);
+  if (best == 0) return;
+  comp_.reserve(sizes[static_cast<std::size_t>(best)]);
+  for (std::size_t i = 0; i < skel_.size(); ++i)
+    if (labels[i] == best) {
+      comp_.push_back(i);
+      in_comp_[i] = 1;
     }
-    if (current.size() > best.size()) best = current;
-    ++next;
-  }
-  std::sort(best.begin(), best.end());
-  comp_ = std::move(best);
-  in_comp_.assign(n, 0);
-  for (std::size_t v : comp_) in_comp_[v] = 1;
 }
 
 void Builder::makeNodes() {

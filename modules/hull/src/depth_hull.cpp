@@ -1,6 +1,7 @@
 #include "topopose/hull/depth_hull.h"
 
 #include "topopose/common/error.h"
+#include "topopose/common/parallel.h"
 #include "topopose/common/voxel_grid_pcl.h"
 #include "topopose/io/image_io.h"
 
@@ -15,7 +16,6 @@
 #include <numeric>
 #include <sstream>
 #include <stdexcept>
-#include <thread>
 
 namespace topopose::hull {
 
@@ -283,8 +283,7 @@ void DepthHullSource::compute(VoxelGrid& output) {
     return xc.z() >= d - half &&
            xc.z() <= d + (t.thick ? static_cast<double>(t.thick->at<float>(iv, iu)) : t.thickness);
   };
-  int nthreads = threads_ > 0 ? threads_ : static_cast<int>(std::thread::hardware_concurrency());
-  nthreads = std::max(1, nthreads);
+  const int nthreads = threadCount(threads_);
   std::uint8_t* out = output.data().data();
   auto work = [&](int tid) {
     for (int z = tid; z < g.nz(); z += nthreads)
@@ -295,10 +294,7 @@ void DepthHullSource::compute(VoxelGrid& output) {
           out[g.index(x, y, z)] = in ? 1 : 0;
         }
   };
-  std::vector<std::thread> pool;
-  for (int i = 1; i < nthreads; ++i) pool.emplace_back(work, i);
-  work(0);
-  for (auto& th : pool) th.join();
+  runOnThreads(nthreads, work);
 }
 
 void DepthHullSource::compute(pcl::PointCloud<pcl::PointXYZ>& output) {

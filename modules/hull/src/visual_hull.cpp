@@ -1,6 +1,7 @@
 #include "topopose/hull/visual_hull.h"
 
 #include "topopose/common/error.h"
+#include "topopose/common/parallel.h"
 #include "topopose/common/voxel_grid_pcl.h"
 #include "topopose/io/files.h"
 #include "topopose/io/image_io.h"
@@ -14,7 +15,6 @@
 #include <cstdint>
 #include <sstream>
 #include <stdexcept>
-#include <thread>
 
 namespace topopose::hull {
 
@@ -387,8 +387,7 @@ void VisualHullSource::compute(VoxelGrid& output) {
     t.steps[c] = silhouettes_[c].step1();
     t.thresholds[c] = static_cast<std::uint8_t>(std::clamp(thresholds_[c], 0, 255));
   }
-  int nthreads = threads_ > 0 ? threads_ : static_cast<int>(std::thread::hardware_concurrency());
-  nthreads = std::max(1, nthreads);
+  const int nthreads = threadCount(threads_);
 
   if (output.dims() != t.geometry.dims() || output.voxelSize() != t.geometry.voxelSize() ||
       output.origin() != t.geometry.origin())
@@ -403,45 +402,33 @@ void VisualHullSource::compute(VoxelGrid& output) {
 
   if (!accelerated_) {
     const int nz = g.nz();
-    auto work = [&](int tid) {
+    runOnThreads(nthreads, [&](int tid) {
       for (int z = tid; z < nz; z += nthreads) carver.leaf(all, 0, 0, z, g.nx() - 1, g.ny() - 1, z);
-    };
-    std::vector<std::thread> pool;
-    for (int i = 1; i < nthreads; ++i) pool.emplace_back(work, i);
-    work(0);
-    for (auto& th : pool) th.join();
+    });
     return;
   }
 
   // Summed-area tables, one camera per task.
   {
     std::atomic<std::size_t> next{0};
-    auto work = [&]() {
+    runOnThreads(std::min<int>(nthreads, static_cast<int>(nc)), [&](int) {
       for (std::size_t c; (c = next.fetch_add(1)) < nc;)
         buildSat(silhouettes_[c], t.thresholds[c], t.sat[c], t.acc[c]);
-    };
-    std::vector<std::thread> pool;
-    for (int i = 1; i < std::min<int>(nthreads, static_cast<int>(nc)); ++i) pool.emplace_back(work);
-    work();
-    for (auto& th : pool) th.join();
+    });
   }
 
   const int bx = (g.nx() + kTopBlock - 1) / kTopBlock, by = (g.ny() + kTopBlock - 1) / kTopBlock,
             bz = (g.nz() + kTopBlock - 1) / kTopBlock;
   const int nblocks = bx * by * bz;
   std::atomic<int> next{0};
-  auto work = [&]() {
+  runOnThreads(nthreads, [&](int) {
     for (int b; (b = next.fetch_add(1)) < nblocks;) {
       const int i = b % bx, j = (b / bx) % by, k = b / (bx * by);
       const int x0 = i * kTopBlock, y0 = j * kTopBlock, z0 = k * kTopBlock;
       carver.node(all, x0, y0, z0, std::min(x0 + kTopBlock, g.nx()) - 1,
                   std::min(y0 + kTopBlock, g.ny()) - 1, std::min(z0 + kTopBlock, g.nz()) - 1);
     }
-  };
-  std::vector<std::thread> pool;
-  for (int i = 1; i < nthreads; ++i) pool.emplace_back(work);
-  work();
-  for (auto& th : pool) th.join();
+  });
 }
 
 void VisualHullSource::compute(pcl::PointCloud<pcl::PointXYZ>& output) {

@@ -2,6 +2,8 @@
 // restricted to the image rectangle each primitive's bounds project to.
 #include "topopose/synth/render.h"
 
+#include "topopose/common/lens.h"
+
 #include <Eigen/LU>
 
 #include <algorithm>
@@ -11,21 +13,6 @@
 namespace topopose::synth {
 
 namespace {
-
-// Normalised image coordinates (z = 1) of a distorted point, by the usual
-// fixed-point inversion of OpenCV's 5-coefficient model.
-Eigen::Vector2d undistort(const Camera& c, const Eigen::Vector2d& xd) {
-  const double k1 = c.dist[0], k2 = c.dist[1], p1 = c.dist[2], p2 = c.dist[3], k3 = c.dist[4];
-  Eigen::Vector2d x = xd;
-  for (int it = 0; it < 30; ++it) {
-    const double r2 = x.squaredNorm();
-    const double radial = 1.0 + r2 * (k1 + r2 * (k2 + r2 * k3));
-    const double dx = 2.0 * p1 * x.x() * x.y() + p2 * (r2 + 2.0 * x.x() * x.x());
-    const double dy = p1 * (r2 + 2.0 * x.y() * x.y()) + 2.0 * p2 * x.x() * x.y();
-    x = Eigen::Vector2d((xd.x() - dx) / radial, (xd.y() - dy) / radial);
-  }
-  return x;
-}
 
 // The pixel rectangle [u0, u1] x [v0, v1] (inclusive) that can see the box;
 // false when none. For a linear camera with the whole box in front, the
@@ -78,7 +65,7 @@ struct RayGen {
   Eigen::Vector3d dir(double u, double v) const {
     if (cam.has_P || !cam.has_dist) return Minv * Eigen::Vector3d(u, v, 1.0);
     const Eigen::Vector3d xd = Kinv * Eigen::Vector3d(u, v, 1.0);
-    const Eigen::Vector2d x = undistort(cam, xd.head<2>() / xd.z());
+    const Eigen::Vector2d x = undistortNormalized(cam, xd.head<2>() / xd.z());
     return Rt * Eigen::Vector3d(x.x(), x.y(), 1.0);
   }
   const Camera& cam;

@@ -9,13 +9,13 @@
 #include "topopose/thinning/topology_tables.h"
 
 #include "topopose/common/distance_transform.h"
+#include "topopose/common/parallel.h"
 
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <limits>
 #include <numeric>
-#include <thread>
 
 namespace topopose::thinning {
 namespace {
@@ -82,18 +82,7 @@ void parallelChunks(std::size_t n, int threads, F&& f) {
   constexpr std::size_t kMinPerThread = 2048;
   const int t = static_cast<int>(
       std::max<std::size_t>(1, std::min<std::size_t>(threads, n / kMinPerThread)));
-  if (t <= 1) {
-    f(0, std::size_t{0}, n);
-    return;
-  }
-  std::vector<std::thread> pool;
-  const std::size_t chunk = (n + t - 1) / t;
-  for (int k = 1; k < t; ++k) {
-    const std::size_t a = std::min(n, k * chunk), b = std::min(n, a + chunk);
-    pool.emplace_back([&f, k, a, b] { f(k, a, b); });
-  }
-  f(0, std::size_t{0}, std::min(n, chunk));
-  for (auto& th : pool) th.join();
+  runOnChunks(t, n, f);
 }
 
 // --- the thinning engine on a grid padded by one empty voxel ---
@@ -133,8 +122,7 @@ class Engine {
           if (dx || dy || dz) off_[neighbourBit(dx, dy, dz)] = dx + dy * sy_ + dz * sz_;
     if (opts_.selection == SelectionRule::MaxDistance) dist_ = squaredDistanceTransform(obj_.data(), w_, h_, l_);
     if (opts_.persistence > 0) birth_.assign(n, 0);
-    threads_ = opts_.threads > 0 ? opts_.threads
-                                 : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+    threads_ = threadCount(opts_.threads);
   }
 
   /** Working index of grid voxel (x, y, z), which must lie in the box. */
@@ -412,54 +400,6 @@ std::uint32_t neighbourhoodMask(const VoxelGrid& grid, int x, int y, int z) {
         if ((dx || dy || dz) && grid.get(x + dx, y + dy, z + dz))
           m |= 1u << neighbourBit(dx, dy, dz);
   return m;
-}
-
-std::vector<Eigen::Vector3i> borderAnchors(const VoxelGrid& grid) {
-  std::vector<Eigen::Vector3i> anchors;
-  auto onBorder = [&](int x, int y, int z) {
-    return x == 0 || y == 0 || z == 0 || x == grid.nx() - 1 || y == grid.ny() - 1 ||
-           z == grid.nz() - 1;
-  };
-  std::vector<std::uint8_t> seen(grid.size(), 0);
-  for (std::size_t i = 0; i < grid.size(); ++i) {
-    if (!grid[i] || seen[i]) continue;
-    const Eigen::Vector3i s = grid.coords(i);
-    if (!onBorder(s.x(), s.y(), s.z())) continue;
-    // One 26-connected component of the border voxels (connectivity inside
-    // the border set itself).
-    std::vector<Eigen::Vector3i> comp{s};
-    seen[i] = 1;
-    for (std::size_t h = 0; h < comp.size(); ++h) {
-      const Eigen::Vector3i p = comp[h];
-      for (int dz = -1; dz <= 1; ++dz)
-        for (int dy = -1; dy <= 1; ++dy)
-          for (int dx = -1; dx <= 1; ++dx) {
-            const Eigen::Vector3i q = p + Eigen::Vector3i(dx, dy, dz);
-            if (!grid.contains(q) || !grid.at(q) || !onBorder(q.x(), q.y(), q.z())) continue;
-            const std::size_t qi = grid.index(q);
-            if (seen[qi]) continue;
-            seen[qi] = 1;
-            comp.push_back(q);
-          }
-    }
-    Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
-    for (const auto& p : comp) centroid += p.cast<double>();
-    centroid /= static_cast<double>(comp.size());
-    const Eigen::Vector3i* best = nullptr;
-    double best_d = std::numeric_limits<double>::infinity();
-    std::size_t best_i = 0;
-    for (const auto& p : comp) {
-      const double d = (p.cast<double>() - centroid).squaredNorm();
-      const std::size_t pi = grid.index(p);
-      if (d < best_d - 1e-12 || (std::abs(d - best_d) <= 1e-12 && pi < best_i)) {
-        best_d = d;
-        best = &p;
-        best_i = pi;
-      }
-    }
-    anchors.push_back(*best);
-  }
-  return anchors;
 }
 
 ThinningResult thinACK3a(VoxelGrid& grid, const ThinningOptions& opts) {

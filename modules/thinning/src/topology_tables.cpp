@@ -1,5 +1,7 @@
 #include "topopose/thinning/topology_tables.h"
 
+#include "topopose/common/parallel.h"
+
 #include <unistd.h>
 
 #include <algorithm>
@@ -9,7 +11,6 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
-#include <thread>
 
 namespace topopose::thinning {
 namespace {
@@ -118,8 +119,7 @@ TopologyTables TopologyTables::compute(int threads) {
   TopologyTables t;
   t.simple_.assign(kWords, 0);
   t.isthmus_.assign(kWords, 0);
-  if (threads <= 0) threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  threads = std::min(threads, 64);
+  threads = std::min(threadCount(threads), 64);
   // Each thread fills whole 64-bit words: no two threads touch one word.
   auto work = [&t](std::size_t w0, std::size_t w1) {
     for (std::size_t w = w0; w < w1; ++w) {
@@ -137,17 +137,7 @@ TopologyTables TopologyTables::compute(int threads) {
       t.isthmus_[w] = i;
     }
   };
-  if (threads == 1) {
-    work(0, kWords);
-  } else {
-    std::vector<std::thread> pool;
-    const std::size_t chunk = (kWords + threads - 1) / threads;
-    for (int k = 0; k < threads; ++k) {
-      const std::size_t a = std::min(kWords, k * chunk), b = std::min(kWords, a + chunk);
-      pool.emplace_back(work, a, b);
-    }
-    for (auto& th : pool) th.join();
-  }
+  runOnChunks(threads, kWords, [&work](int, std::size_t a, std::size_t b) { work(a, b); });
   t.source_ = "computed";
   t.ms_ = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   return t;

@@ -6,6 +6,8 @@
  */
 #pragma once
 
+#include "topopose/common/border_anchors.h"
+#include "topopose/common/components.h"
 #include "topopose/common/voxel_grid.h"
 
 #include <Eigen/Core>
@@ -65,10 +67,9 @@ std::size_t closeAndFill(VoxelGrid& grid, int k);
 void dilate(VoxelGrid& grid, int k);
 void erode(VoxelGrid& grid, int k);
 
-/** \brief Labels the 26-connected components of the occupied voxels:
- * labels[i] = component id (1..n) or 0 for background; returns n and the
- * size of each component in `sizes` (sizes[0] unused). */
-int label26(const VoxelGrid& grid, std::vector<int>& labels, std::vector<std::size_t>& sizes);
+/** \brief The 26-connected components of the occupied voxels
+ * (common/components.h). */
+using topopose::label26;
 
 /** \brief Keeps the largest 26-connected component (ties: the one with the
  * lowest first voxel index). Returns {components dropped, voxels dropped}. */
@@ -78,9 +79,9 @@ std::pair<std::size_t, std::size_t> keepLargestComponent(VoxelGrid& grid);
  * border. Returns {pockets filled, voxels filled}. */
 std::pair<std::size_t, std::size_t> fillCavities(VoxelGrid& grid);
 
-/** \brief The border anchors: object voxels on the outer layer of the grid,
- * grouped into 26-components (within that layer); per component its voxel
- * nearest the centroid (ties: lowest index). Sorted by index. */
-std::vector<Eigen::Vector3i> borderAnchors(const VoxelGrid& grid);
+/** \brief The border anchors (common/border_anchors.h): per 26-component
+ * of the object voxels on the grid's outer layer, its voxel nearest the
+ * centroid; sorted by index. */
+using topopose::borderAnchors;
 
 }  // namespace topopose::hull

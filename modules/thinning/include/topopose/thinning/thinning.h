@@ -12,6 +12,7 @@
  */
 #pragma once
 
+#include "topopose/common/border_anchors.h"
 #include "topopose/common/voxel_grid.h"
 
 #include <Eigen/Core>
@@ -75,12 +76,10 @@ ThinningResult thinACK3a(VoxelGrid& grid, const ThinningOptions& opts = {});
 VoxelGrid skeletonize(const VoxelGrid& grid, const ThinningOptions& opts = {},
                       ThinningResult* result = nullptr);
 
-/** \brief The border centroids of an incomplete model (ALGORITHMS.md
- * section 1): for each 26-connected component of the occupied voxels on the
- * outer layer of the grid, its voxel nearest to the component's centroid
- * (ties: the first in raster order). Components in raster order of their
- * first voxel. */
-std::vector<Eigen::Vector3i> borderAnchors(const VoxelGrid& grid);
+/** \brief The border centroids of an incomplete model
+ * (common/border_anchors.h): per 26-component of the object voxels on the
+ * grid's outer layer, its voxel nearest the centroid; sorted by index. */
+using topopose::borderAnchors;
 
 /** \brief The 26-bit neighbourhood mask of (x, y, z) (bit layout in
  * topology_tables.h); voxels outside the grid count as empty. */

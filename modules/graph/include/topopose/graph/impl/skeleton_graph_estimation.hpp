@@ -7,10 +7,14 @@
 
 #include "topopose/graph/skeleton_graph_estimation.h"
 
+#include "topopose/common/error.h"
+#include "topopose/common/voxel_grid_pcl.h"
+
 #include <pcl/common/io.h>
 
 #include <cmath>
 #include <limits>
+#include <string>
 
 namespace topopose::graph {
 
@@ -21,28 +25,27 @@ bool finitePoint(const PointT& p) {
   return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z);
 }
 
-// The grid holding the given points snapped to the lattice through `origin`.
+// The grid holding the given points snapped to the lattice through `origin`
+// (topopose::fromPointCloud, with its checks); an empty grid when there is
+// no finite point, or when they span more voxels than a grid may hold
+// (reported with PCL_ERROR, as PCL's own stages report bad input).
 template <typename PointT>
 VoxelGrid gridOfPoints(const pcl::PointCloud<PointT>& cloud, const pcl::Indices* indices,
-                       double s, const Eigen::Vector3d& origin) {
-  Eigen::Vector3i lo = Eigen::Vector3i::Constant(std::numeric_limits<int>::max());
-  Eigen::Vector3i hi = Eigen::Vector3i::Constant(std::numeric_limits<int>::min());
-  std::vector<Eigen::Vector3i> cells;
+                       double s, const Eigen::Vector3d& origin, const std::string& who) {
+  pcl::PointCloud<pcl::PointXYZ> points;
   const std::size_t n = indices ? indices->size() : cloud.size();
+  points.reserve(n);
   for (std::size_t k = 0; k < n; ++k) {
     const PointT& p = cloud[indices ? static_cast<std::size_t>((*indices)[k]) : k];
-    if (!finitePoint(p)) continue;
-    const Eigen::Vector3d q = (Eigen::Vector3d(p.x, p.y, p.z) - origin) / s;
-    const Eigen::Vector3i c(static_cast<int>(std::lround(q.x())), static_cast<int>(std::lround(q.y())),
-                            static_cast<int>(std::lround(q.z())));
-    lo = lo.cwiseMin(c);
-    hi = hi.cwiseMax(c);
-    cells.push_back(c);
+    if (finitePoint(p)) points.push_back(pcl::PointXYZ(p.x, p.y, p.z));
   }
-  if (cells.empty()) return VoxelGrid();
-  VoxelGrid g(hi - lo + Eigen::Vector3i::Ones(), origin + s * lo.cast<double>(), s);
-  for (const auto& c : cells) g.set(c - lo, 1);
-  return g;
+  if (points.empty()) return VoxelGrid();
+  try {
+    return fromPointCloud(points, s, origin);
+  } catch (const InputError& e) {
+    PCL_ERROR("[topopose::%s::compute] %s.\n", who.c_str(), e.what());
+    return VoxelGrid();
+  }
 }
 
 template <typename PointT>
@@ -85,12 +88,12 @@ void SkeletonGraphEstimation<PointInT, PointOutT>::computeFeature(PointCloudOut&
   } else {
     origin = detail::minCornerOf(*input_);
   }
-  skeleton_ = detail::gridOfPoints(*input_, indices_.get(), voxel_size_, origin);
+  skeleton_ = detail::gridOfPoints(*input_, indices_.get(), voxel_size_, origin, this->getClassName());
   TreeOptions o = options_;
   o.hull = nullptr;
   o.anchors.clear();
   if (hull_ && !hull_->empty()) {
-    hull_grid_ = detail::gridOfPoints(*hull_, nullptr, voxel_size_, origin);
+    hull_grid_ = detail::gridOfPoints(*hull_, nullptr, voxel_size_, origin, this->getClassName());
     if (hull_grid_.size() > 0) o.hull = &hull_grid_;
   }
   for (std::size_t k = 0; k < indices_->size(); ++k) {
