@@ -65,7 +65,10 @@ py="${PYTHON:-/usr/bin/python3}"
 [ -x "$py" ] || py="$(command -v python3)"
 
 cd "$root"   # the paths of sets.txt are relative to the repository root
-synth_id="$(sha1sum <"$synth_bin" | cut -c1-16)"
+# The captures are cached by the synth tool's build: the front end and the
+# full tool next to it, which holds synth.
+synth_full="$(dirname "$(readlink -f "$synth_bin")")/topopose-full"
+synth_id="$(cat "$synth_bin" $( [ -e "$synth_full" ] && echo "$synth_full") | sha1sum | cut -c1-16)"
 mkdir -p "$work/captures" "$work/results"
 manifest="$work/manifest.tsv"
 : >"$manifest"
@@ -101,8 +104,23 @@ missing_file() {
 
 # Copies of the binaries: a rebuild during the run must not mix two builds.
 mkdir -p "$work/bin"
-cp "$after" "$work/bin/after-topopose"; after="$work/bin/after-topopose"
-if [ -n "$before" ]; then cp "$before" "$work/bin/before-topopose"; before="$work/bin/before-topopose"; fi
+# A tool is the front end `topopose` and the full tool it runs, found next
+# to it (the build tree) or in ../libexec/topopose (an install), with the
+# render plugin: all are copied together, the full tool next to the copy.
+stage_tool() {  # stage_tool BIN SIDE: prints the copy's path
+  local src dir d f
+  src="$(readlink -f "$1")"; dir="$work/bin/$2"
+  rm -rf "$dir"; mkdir -p "$dir"
+  cp "$src" "$dir/topopose"
+  for d in "$(dirname "$src")" "$(dirname "$src")/../libexec/topopose"; do
+    for f in topopose-full topopose-render.so; do
+      if [ -e "$d/$f" ] && [ ! -e "$dir/$f" ]; then cp "$d/$f" "$dir/"; fi
+    done
+  done
+  echo "$dir/topopose"
+}
+after="$(stage_tool "$after" after)"
+if [ -n "$before" ]; then before="$(stage_tool "$before" before)"; fi
 
 synth_help="$("$synth_bin" synth --help 2>&1 || true)"
 sides=(after)
