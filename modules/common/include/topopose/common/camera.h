@@ -16,16 +16,16 @@ namespace topopose {
 
 /** \brief One calibrated camera. Either K/R/t (+ optional distortion) or P. */
 struct Camera {
-  std::string name;
+  std::string name;  ///< camera name (the rig file key, e.g. "cam00")
   int width = 0;   ///< image width in pixels
   int height = 0;  ///< image height in pixels
 
   bool has_P = false;                                      ///< P given instead of K/R/t
-  Eigen::Matrix<double, 3, 4> P = Eigen::Matrix<double, 3, 4>::Zero();
-  Eigen::Matrix3d K = Eigen::Matrix3d::Identity();
+  Eigen::Matrix<double, 3, 4> P = Eigen::Matrix<double, 3, 4>::Zero();  ///< 3x4 projection matrix, used when has_P
+  Eigen::Matrix3d K = Eigen::Matrix3d::Identity();  ///< intrinsics (pixels), used unless has_P
   Eigen::Matrix3d R = Eigen::Matrix3d::Identity();         ///< world -> camera rotation
   Eigen::Vector3d t = Eigen::Vector3d::Zero();             ///< world -> camera translation
-  bool has_dist = false;
+  bool has_dist = false;  ///< lens distortion `dist` applies
   Eigen::Matrix<double, 5, 1> dist = Eigen::Matrix<double, 5, 1>::Zero();  ///< k1 k2 p1 p2 k3
 
   std::string silhouettes;  ///< printf pattern of the silhouette files, relative to the rig file
@@ -52,15 +52,15 @@ struct Camera {
 
 /** \brief A multi-view capture: cameras, acquisition volume, up direction. */
 struct Rig {
-  Eigen::Vector3d up = Eigen::Vector3d::UnitZ();
+  Eigen::Vector3d up = Eigen::Vector3d::UnitZ();  ///< world up (unit vector; default +z)
   /** \brief Where the subject faces in the first frame (`front`), when the
    * rig says: the side a symmetric part is on (hand_l: the subject's left). */
   std::optional<Eigen::Vector3d> front;
-  Eigen::Vector3d volume_min = Eigen::Vector3d::Zero();
-  Eigen::Vector3d volume_max = Eigen::Vector3d::Ones();
+  Eigen::Vector3d volume_min = Eigen::Vector3d::Zero();  ///< acquisition volume, minimum corner (world units, metres)
+  Eigen::Vector3d volume_max = Eigen::Vector3d::Ones();  ///< acquisition volume, maximum corner (world units, metres)
   int silhouette_threshold = 127;  ///< foreground: gray > threshold
   std::optional<std::pair<int, int>> frames;  ///< inclusive range, when the file gives one
-  std::vector<Camera> cameras;
+  std::vector<Camera> cameras;  ///< the calibrated cameras, in file order
   std::string base_dir;  ///< folder of the rig file: patterns are relative to it
 };
 

@@ -14,6 +14,7 @@ namespace topopose {
  * message names the file, the key and what was expected. */
 class InputError : public std::runtime_error {
  public:
+  /** \brief The exception with message `what` (names the file, key or value). */
   explicit InputError(const std::string& what) : std::runtime_error(what) {}
 };
 

@@ -17,8 +17,8 @@ namespace topopose {
 
 /** \brief One edge of a model tree between two parts (indices into parts). */
 struct ModelEdge {
-  int a = 0;
-  int b = 0;
+  int a = 0;  ///< first part (index into ModelTree::parts)
+  int b = 0;  ///< second part (index into ModelTree::parts)
   double length = 0.0;    ///< relative length (normalised at match time)
   bool infinite = false;  ///< "length": "inf" (an incomplete model's open limb)
   /** \brief Relative thickness of the limb (optional "thickness" key;
@@ -29,10 +29,11 @@ struct ModelEdge {
 
 /** \brief dot(pos(part) - pos(of), d) > 0, d = world up, its opposite, or explicit. */
 struct CoordinateConstraint {
+  /** \brief How d is chosen: world up, its opposite, or explicit_direction. */
   enum class Direction { Up, Down, Explicit };
-  int part = 0;
-  int of = 0;
-  Direction direction = Direction::Up;
+  int part = 0;  ///< the part that must lie along d (index into parts)
+  int of = 0;  ///< the reference part (index into parts)
+  Direction direction = Direction::Up;  ///< how d is chosen
   Eigen::Vector3d explicit_direction = Eigen::Vector3d::UnitZ();  ///< when Explicit
   /** \brief The constraint holds only when the displacement along d exceeds
    * margin x the expected length of the model path between the two parts
@@ -56,16 +57,17 @@ enum class Chirality { None, Left, Right };
 
 /** \brief "left", "right" ("" for None). */
 const char* toString(Chirality c);
+/** \brief Inverse of toString(Chirality); nothing for an unknown name. */
 std::optional<Chirality> chiralityFromString(const std::string& name);
 
 /** \brief A model tree: the parts are its vertices (indices 0..n-1). */
 struct ModelTree {
-  std::string name;
+  std::string name;  ///< model name ("human", "hand", ...)
   std::string description;  ///< one paragraph for a person (optional "description" key)
   bool complete = true;  ///< false: the model has an infinite limb (hand + forearm)
-  std::vector<std::string> parts;
-  std::vector<ModelEdge> edges;
-  std::vector<CoordinateConstraint> coordinate_constraints;
+  std::vector<std::string> parts;  ///< part names; the index is the vertex id
+  std::vector<ModelEdge> edges;  ///< the tree edges between parts
+  std::vector<CoordinateConstraint> coordinate_constraints;  ///< constraints checked on each labelling (ALGORITHMS.md section 4)
   /** \brief Ordered chains m0..mn (part indices): each inner mi lies strictly
    * inside the ball of diameter P(mi-1) P(mi+1). */
   std::vector<std::vector<int>> between_constraints;
@@ -75,14 +77,14 @@ struct ModelTree {
    * others hold the ball rule among themselves, from the end nearest the
    * first (the hand: the thumb, then the fingers from the index). */
   enum class BetweenRule { Ball, Fan };
-  BetweenRule between_rule = BetweenRule::Ball;
+  BetweenRule between_rule = BetweenRule::Ball;  ///< how between_constraints are tested (default Ball)
   /** \brief Groups of parts that shape cannot tell apart (left/right). */
   std::vector<std::vector<int>> symmetric;
   /** \brief Parts whose tip points where the subject faces, seen from the
    * end of their skeleton limb (a person's feet: the toes point forward);
    * the sequence pass reads the subject's left from them. */
   std::vector<int> facing;
-  Chirality chirality = Chirality::None;
+  Chirality chirality = Chirality::None;  ///< which hand a hand model is (None: not a hand)
   std::string source;  ///< file it was read from, or "built-in"/"bvh:<file>"
 
   /** \brief Index of a part by name, -1 when there is none. */

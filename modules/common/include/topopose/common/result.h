@@ -32,11 +32,12 @@ enum class AbortReason {
 
 /** \brief "input_error", "empty_hull", ... ("" for None). */
 const char* toString(AbortReason reason);
+/** \brief Inverse of toString(AbortReason); nothing for an unknown name. */
 std::optional<AbortReason> abortReasonFromString(const std::string& name);
 
 /** \brief A labelled model part. */
 struct LabelledPart {
-  std::string name;
+  std::string name;  ///< model part name ("head", "hand_l", ...)
   Eigen::Vector3d position = Eigen::Vector3d::Zero();           ///< limb tip or junction
   Eigen::Vector3d skeleton_position = Eigen::Vector3d::Zero();  ///< the matched tree vertex
   int vertex = -1;                                              ///< id of the matched tree vertex
@@ -56,7 +57,7 @@ struct Labelling {
 struct HypothesisInfo {
   std::string name;      ///< e.g. "closing 1, cut 0"
   std::string status;    ///< "matched", "partial" or "aborted"
-  std::optional<double> distance;
+  std::optional<double> distance;  ///< its alignment distance, when it was aligned
 };
 
 /** \brief What the sequence pass made of a frame, against the matching's
@@ -74,17 +75,19 @@ struct TrackInfo {
    * "lifted", "ambiguous" (not lifted), "no parts". */
   std::string why;
 
+  /** \brief Field by field equality. */
   bool operator==(const TrackInfo& o) const {
     return labelling == o.labelling && changed == o.changed && lifted == o.lifted &&
            swapped == o.swapped && jumps == o.jumps && why == o.why;
   }
+  /** \brief Not operator==. */
   bool operator!=(const TrackInfo& o) const { return !(*this == o); }
 };
 
 /** \brief The grid a frame was computed on. */
 struct GridInfo {
-  Eigen::Vector3i dims = Eigen::Vector3i::Zero();
-  double voxel_size = 0.0;
+  Eigen::Vector3i dims = Eigen::Vector3i::Zero();  ///< voxels along x, y, z
+  double voxel_size = 0.0;  ///< voxel edge (world units, metres)
   Eigen::Vector3d origin = Eigen::Vector3d::Zero();  ///< centre of voxel (0,0,0)
 };
 
@@ -94,26 +97,29 @@ struct GridInfo {
  * when their settings are equal. */
 using ResultSettings = std::vector<std::pair<std::string, std::string>>;
 
+/** \brief The result of one frame (FORMATS.md section 3): status, labelled
+ * parts, data tree, grid, timings and what made it. Written by
+ * io::resultToJson. */
 struct FrameResult {
-  int frame = 0;
+  int frame = 0;  ///< frame number in the capture
   /** \brief Status "matched" (every extremity of the model labelled, each on
    * an ending of the data tree), "partial" (partial: some labelled, the
    * others in `missing`; reason None) or "aborted" (neither). */
   bool matched = false;
-  bool partial = false;
+  bool partial = false;  ///< status "partial" (see matched)
   /** \brief Partial: the model extremities not found. Ambiguous: those its
    * own labelling could not place (stubs, resting ends), when any. */
   std::vector<std::string> missing;
-  AbortReason reason = AbortReason::None;
+  AbortReason reason = AbortReason::None;  ///< why the frame was aborted (None otherwise)
   std::string message;   ///< the reason, for a person
-  std::optional<double> distance;
-  double threshold = 0.0;
-  std::string model;
-  std::optional<GridInfo> grid;
+  std::optional<double> distance;  ///< normalised alignment distance (unset when not aligned)
+  double threshold = 0.0;  ///< T_d: frames above this distance are aborted
+  std::string model;  ///< name of the model tree
+  std::optional<GridInfo> grid;  ///< the grid of the hull (unset when there was none)
   std::map<std::string, double> timings_ms;  ///< hull, thinning, graph, matching, total
-  std::vector<LabelledPart> parts;
-  std::optional<SkeletonTree> tree;
-  int cycles_broken = 0;
+  std::vector<LabelledPart> parts;  ///< labelled parts (empty when aborted)
+  std::optional<SkeletonTree> tree;  ///< the data tree that was aligned
+  int cycles_broken = 0;  ///< skeleton cycles cut to get a tree
   /** \brief Short branches of the skeleton removed as bumps of the hull
    * (docs/ALGORITHMS.md section 3). */
   int bumps_pruned = 0;
@@ -133,7 +139,7 @@ struct FrameResult {
   /** \brief Shapes of the hull other than the largest (other subjects,
    * clutter), dropped before thinning: how many and their voxels. */
   std::size_t dropped_components = 0;
-  std::size_t dropped_voxels = 0;
+  std::size_t dropped_voxels = 0;  ///< voxels of those shapes
 
   /** \brief "matched", "partial" or "aborted". */
   const char* status() const { return matched ? "matched" : partial ? "partial" : "aborted"; }

@@ -28,10 +28,12 @@ const char* toString(VertexKind kind);
 /** \brief Inverse of toString; nothing for an unknown name. */
 std::optional<VertexKind> vertexKindFromString(const std::string& name);
 
+/** \brief A vertex of the data tree: a skeleton ending or junction, in world
+ * coordinates. */
 struct TreeVertex {
-  int id = 0;
+  int id = 0;  ///< index in SkeletonTree::vertices
   Eigen::Vector3d position = Eigen::Vector3d::Zero();  ///< world position of the skeleton vertex
-  VertexKind kind = VertexKind::Ending;
+  VertexKind kind = VertexKind::Ending;  ///< what the vertex stands for
   bool anchor = false;  ///< a border anchor (incomplete models): its edge is infinite
   /** \brief Limb tip on the hull for an ending vertex (where the extremity
    * really is, about a limb radius beyond the skeleton end). */
@@ -44,9 +46,11 @@ struct TreeVertex {
   bool tip_capped = false;
 };
 
+/** \brief An edge of the data tree: a run of skeleton linking voxels between
+ * two vertices. */
 struct TreeEdge {
-  int a = 0;
-  int b = 0;
+  int a = 0;  ///< first vertex id
+  int b = 0;  ///< second vertex id
   double weight = 0.0;    ///< length in world units (see the graph module for the rule)
   bool infinite = false;  ///< an edge to a border anchor
   /** \brief Hull radius along the edge (distance to the background at its
@@ -66,8 +70,8 @@ bool edgesFormTree(std::size_t vertex_count, const std::vector<std::pair<int, in
 /** \brief An edge-weighted free tree with 3D positions on its vertices.
  * Vertex ids are 0..n-1 and equal to their index in `vertices`. */
 struct SkeletonTree {
-  std::vector<TreeVertex> vertices;
-  std::vector<TreeEdge> edges;
+  std::vector<TreeVertex> vertices;  ///< the vertices, id = index
+  std::vector<TreeEdge> edges;  ///< the edges (vertex index pairs with weights)
   int cycles_broken = 0;                     ///< cycles cut to get a tree
   std::vector<Eigen::Vector3d> cycle_cuts;   ///< where each cycle was cut
   int bumps_pruned = 0;                      ///< short branches removed as bumps of the hull

@@ -15,6 +15,7 @@ namespace topopose {
 
 /** \brief The centres of the occupied voxels, in index order. */
 pcl::PointCloud<pcl::PointXYZ> toPointCloud(const VoxelGrid& grid);
+/** \brief The same into `cloud` (replaced; unorganised, width = size). */
 void toPointCloud(const VoxelGrid& grid, pcl::PointCloud<pcl::PointXYZ>& cloud);
 
 /** \brief Snaps the points (NaNs skipped) to the lattice of the given voxel

@@ -22,18 +22,18 @@ struct BvhJoint {
    * "Xrotation", "Yrotation", "Zrotation" (as spelt in the file). */
   std::vector<std::string> channels;
   int channel_offset = 0;  ///< column of this joint's first channel in Bvh::motion
-  bool end_site = false;
+  bool end_site = false;  ///< an End Site (no channels)
 };
 
 /** \brief A whole BVH file: joints in file order (a parent always comes
  * before its children) and one motion row per frame. */
 struct Bvh {
-  std::vector<BvhJoint> joints;
-  int frame_count = 0;
-  double frame_time = 0.0;
+  std::vector<BvhJoint> joints;  ///< joints in file order
+  int frame_count = 0;  ///< "Frames:" of the MOTION section
+  double frame_time = 0.0;  ///< "Frame Time:" (seconds per frame)
   Eigen::MatrixXd motion;  ///< frame_count x (total number of channels)
 
-  int channelCount() const { return static_cast<int>(motion.cols()); }
+  int channelCount() const { return static_cast<int>(motion.cols()); }  ///< channels of all joints (columns of motion)
   /** \brief Index of the joint with that exact name, -1 when none. */
   int find(const std::string& name) const;
 };

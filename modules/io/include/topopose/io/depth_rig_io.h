@@ -31,14 +31,14 @@ struct DepthCamera {
 
 /** \brief A depth capture: cameras, volume (fixed box or auto), up direction. */
 struct DepthRig {
-  Eigen::Vector3d up = Eigen::Vector3d::UnitZ();
+  Eigen::Vector3d up = Eigen::Vector3d::UnitZ();  ///< world up (unit vector; default +z)
   std::optional<Eigen::Vector3d> front;  ///< where the subject faces at first (Rig::front)
   bool auto_volume = false;  ///< `volume: {auto: nearest, size: S}`
   double auto_size = 0.0;    ///< S, the side of the auto cube
   Eigen::Vector3d volume_min = Eigen::Vector3d::Zero();  ///< fixed box (when !auto_volume)
-  Eigen::Vector3d volume_max = Eigen::Vector3d::Ones();
+  Eigen::Vector3d volume_max = Eigen::Vector3d::Ones();  ///< fixed box, maximum corner
   std::optional<std::pair<int, int>> frames;  ///< inclusive range, when the file gives one
-  std::vector<DepthCamera> cameras;
+  std::vector<DepthCamera> cameras;  ///< the depth cameras, in file order
   std::string base_dir;  ///< folder of the yaml file: patterns are relative to it
 };
 

@@ -40,8 +40,12 @@ void checkCloudSizes(const std::string& path);
  * another format (OpenEXR, JPEG 2000). InputError when
  * the header of a known format is malformed or truncated. */
 struct ImageSize {
+  /** \brief Image width and height in pixels. */
+  ///@{
   int width = 0, height = 0;
+  ///@}
 };
+/** \brief The size of the image at `path` from its header (see ImageSize). */
 std::optional<ImageSize> probeImageSize(const std::string& path);
 
 }  // namespace topopose::io

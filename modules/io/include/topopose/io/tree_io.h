@@ -14,12 +14,14 @@
 
 namespace topopose::io {
 
+/** \brief The JSON of a data tree (the "tree" object above). */
 nlohmann::ordered_json treeToJson(const SkeletonTree& tree);
 /** \brief Throws InputError naming `source` and the key at fault. */
 SkeletonTree treeFromJson(const nlohmann::ordered_json& j, const std::string& source);
 
 /** \brief Reads a tree file: a bare tree object or a result with a "tree" key. */
 SkeletonTree readTree(const std::string& path);
+/** \brief Writes a bare tree file atomically. */
 void writeTree(const SkeletonTree& tree, const std::string& path);
 
 }  // namespace topopose::io

@@ -15,10 +15,11 @@ namespace topopose::io {
 
 /** \brief The true positions of the model parts in one frame (model part names). */
 struct Truth {
-  int frame = 0;
-  std::map<std::string, Eigen::Vector3d> parts;
+  int frame = 0;  ///< frame number
+  std::map<std::string, Eigen::Vector3d> parts;  ///< part name -> world position (metres)
 };
 
+/** \brief The JSON of a truth file. */
 nlohmann::json truthToJson(const Truth& truth);
 /** \brief Throws InputError naming `source` and the key: "frame" must be an
  * integer >= 0, "parts" an object of name -> [x, y, z] finite numbers. */
@@ -29,7 +30,7 @@ Truth readTruth(const std::string& path);
 /** \brief Writes one truth file atomically (temporary name, then rename). */
 void writeTruth(const Truth& truth, const std::string& path);
 
-/** \brief Path of the truth file of a frame in a truth folder: DIR/<frame>.json. */
+/** \brief Path of the truth file of a frame in a truth folder: DIR/\<frame\>.json. */
 std::string truthPath(const std::string& dir, int frame);
 
 /** \brief Every `<number>.json` file of a truth folder, by frame. InputError

@@ -15,9 +15,9 @@ namespace topopose::io {
 
 /** \brief The lattice and grid of a volume file. */
 struct VolumeLattice {
-  double voxel_size = 0.0;
+  double voxel_size = 0.0;  ///< lattice step (world units, metres)
   Eigen::Vector3d origin = Eigen::Vector3d::Zero();  ///< centre of voxel (0,0,0)
-  Eigen::Vector3i dims = Eigen::Vector3i::Zero();
+  Eigen::Vector3i dims = Eigen::Vector3i::Zero();  ///< voxels along x, y, z
 };
 
 /** \brief Writes the centres of the occupied voxels (binary PCD unless

@@ -1,7 +1,7 @@
 /** \file capture.h
  * \brief Whole synthetic captures on disk, in the formats of FORMATS.md:
  * DIR/rig.yaml (section 1), DIR/camNN/%06d.png silhouettes, and the ground
- * truth DIR/truth/<frame>.json (section 4), frames numbered 0..K-1; or,
+ * truth DIR/truth/\<frame\>.json (section 4), frames numbered 0..K-1; or,
  * with depth cameras, DIR/depth_rig.yaml (section 2) and DIR/dNN/%06d.png
  * 16-bit depth images (0.1 mm units) through a sensor model.
  */
@@ -14,22 +14,27 @@
 
 namespace topopose::synth {
 
+/** \brief What writeCapture writes: the subject, its poses, the cameras and
+ * the image size (the options of `topopose synth`). */
 struct CaptureOptions {
-  SubjectKind kind = SubjectKind::Human;
+  SubjectKind kind = SubjectKind::Human;  ///< the subject (default human)
   int poses = 4;            ///< frames to write (ignored with bvh: all frames, up to max_frames)
   std::string bvh;          ///< when set: poses from this BVH file instead of presets
   int max_frames = 0;       ///< bvh: at most this many kept frames (0 = all)
   int frame_step = 1;       ///< bvh: keep every frame_step-th frame of the file (0, K, 2K...)
   std::string joint_map;    ///< bvh: a joint map file (io::readBvhJointMap), empty: none
-  int cameras = 8;
+  int cameras = 8;  ///< silhouette cameras on the ring (default 8)
+  /** \brief Image width and height in pixels (default 640x480). */
+  ///@{
   int width = 640, height = 480;
-  unsigned seed = 1;
+  ///@}
+  unsigned seed = 1;  ///< seed of the random poses (frame k uses frameSeed(seed, k))
   bool overhead = false;    ///< add a camera above the subject
   std::string pose_preset = "random";  ///< see PoseOptions::preset
   std::string side = "right";          ///< hand chirality
   /** \brief Hand, random poses: finger flexion as a fraction of a fist, drawn in [min, max]. */
   double flexion_min = PoseOptions{}.flexion_min;
-  double flexion_max = PoseOptions{}.flexion_max;
+  double flexion_max = PoseOptions{}.flexion_max;  ///< upper end of that range
   /** \brief Depth cameras instead of silhouettes (0: silhouettes): placed
    * as the ring's cameras are, named d00, d01, ... */
   int depth_cameras = 0;

@@ -11,13 +11,15 @@
 
 namespace topopose::synth {
 
+/** \brief The sensor model applyDepthSensor applies; every field 0/false (the
+ * default) gives the exact depth. */
 struct DepthSensorModel {
   double noise = 0.0;   ///< standard deviation at 1 m (metres); sigma(z) = noise * z^2
   double step = 0.0;    ///< quantisation step at 1 m (metres), in disparity: levels step * z^2 apart
   bool drop_edges = false;  ///< no return on pixels next to a depth edge or the background
   double holes = 0.0;   ///< fraction of the measured pixels lost in small holes (radius 1-3 px)
 
-  bool exact() const { return noise <= 0 && step <= 0 && !drop_edges && holes <= 0; }
+  bool exact() const { return noise <= 0 && step <= 0 && !drop_edges && holes <= 0; }  ///< true when the model changes nothing
 };
 
 /** \brief The image `exact` (CV_16U, `scale` metres per unit, 0 = no

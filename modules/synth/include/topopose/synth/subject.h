@@ -30,10 +30,13 @@
 
 namespace topopose::synth {
 
+/** \brief The synthetic subjects, one per shipped model (human, hand,
+ * quadruped). */
 enum class SubjectKind { Human, Hand, Quadruped };
 
 /** \brief "human" | "hand" | "quadruped" (nothing for anything else). */
 std::optional<SubjectKind> subjectKindFromString(const std::string& name);
+/** \brief "human", "hand" or "quadruped". */
 const char* toString(SubjectKind kind);
 /** \brief The truth part names a subject of that kind carries. */
 std::vector<std::string> truthPartNames(SubjectKind kind);
@@ -41,8 +44,9 @@ std::vector<std::string> truthPartNames(SubjectKind kind);
 /** \brief A capsule (segment a-b, radius) or an ellipsoid (centre, rotation
  * whose columns are the axes, radii along them), labelled with a body part. */
 struct Primitive {
+  /** \brief Which of the two shapes the primitive is. */
   enum class Type { Capsule, Ellipsoid };
-  Type type = Type::Capsule;
+  Type type = Type::Capsule;  ///< its shape (default capsule)
   std::string part;  ///< e.g. "forearm_l", "index_2", "torso"
 
   Eigen::Vector3d a = Eigen::Vector3d::Zero();  ///< capsule: segment start
@@ -53,8 +57,11 @@ struct Primitive {
   Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();        ///< ellipsoid axes (columns)
   Eigen::Vector3d radii = Eigen::Vector3d::Ones();               ///< ellipsoid semi-axes
 
+  /** \brief A capsule of `part`: segment a-b, `radius` (metres). */
   static Primitive capsule(const std::string& part, const Eigen::Vector3d& a,
                            const Eigen::Vector3d& b, double radius);
+  /** \brief An ellipsoid of `part`: centre, axes (columns of rotation),
+   * semi-axes radii (metres). */
   static Primitive ellipsoid(const std::string& part, const Eigen::Vector3d& centre,
                              const Eigen::Matrix3d& rotation, const Eigen::Vector3d& radii);
 
@@ -72,8 +79,8 @@ struct Primitive {
 
 /** \brief A posed subject: the union of its primitives, plus ground truth. */
 struct Subject {
-  SubjectKind kind = SubjectKind::Human;
-  std::vector<Primitive> primitives;
+  SubjectKind kind = SubjectKind::Human;  ///< the kind of subject
+  std::vector<Primitive> primitives;  ///< the shapes whose union is the subject
   /** \brief Model part name -> true position (FORMATS.md section 4). */
   std::map<std::string, Eigen::Vector3d> truth;
 
@@ -81,7 +88,7 @@ struct Subject {
   bool contains(const Eigen::Vector3d& p) const;
   /** \brief First hit of a ray (see Primitive::intersect). */
   std::optional<double> intersect(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir) const;
-  Eigen::AlignedBox3d bounds() const;
+  Eigen::AlignedBox3d bounds() const;  ///< tight axis-aligned bounds of the union
   /** \brief The subject (primitives and truth) moved by a rigid transform. */
   Subject transformed(const Eigen::Affine3d& T) const;
 };
@@ -109,7 +116,7 @@ struct PoseOptions {
   std::string side = "right";
   /** \brief Hand, "random": finger flexion as a fraction of a full fist, drawn in [min, max]. */
   double flexion_min = 0.05;
-  double flexion_max = 0.45;
+  double flexion_max = 0.45;  ///< upper end of that range
   /** \brief "random": also turn the whole subject about the up axis. */
   bool random_turn = true;
 };
