@@ -158,11 +158,15 @@ std::vector<VoxelKind> classifySkeleton(const VoxelGrid& skeleton);
 /** \brief Number of occupied 26-neighbours of voxel v (outside the grid: empty). */
 int countNeighbours26(const VoxelGrid& grid, const Eigen::Vector3i& v);
 
+/** \brief What buildTree does with a cycle of the skeleton (a tunnel of the
+ * hull, e.g. a hand on the hip). */
 enum class CyclePolicy {
   Break,  ///< cut each cycle at the thinnest point of the shape (default)
   Abort   ///< keep the cycles and set has_cycle (the paper's behaviour)
 };
 
+/** \brief Options of buildTree and buildTreeAlternatives (lengths in voxels
+ * unless said). */
 struct TreeOptions {
   /** \brief The hull the skeleton was thinned from, on the same lattice
    * (same voxel size; its origin may differ by whole voxels). Optional: it
@@ -171,10 +175,10 @@ struct TreeOptions {
   /** \brief Anchor voxels, lattice coordinates of the skeleton grid (voxels
    * that are not skeleton voxels are ignored). */
   std::vector<Eigen::Vector3i> anchors;
-  CyclePolicy on_cycle = CyclePolicy::Break;
+  CyclePolicy on_cycle = CyclePolicy::Break;  ///< cut cycles (default) or keep them and report has_cycle
   /** \brief Remove the short stump a cut leaves on a thick junction (hull only). */
   bool prune_cut_stumps = true;
-  double stump_factor = 1.5;
+  double stump_factor = 1.5;  ///< a stump is removed when its length is at most this many junction radii plus one voxel (default 1.5)
   /** \brief Remove bumps (see above): branches whose limb is shorter than
    * this many times the radius of the body at their junction; 0 (the
    * default): keep them. 2 is the value measured in docs/ALGORITHMS.md. */

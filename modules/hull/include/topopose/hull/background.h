@@ -20,6 +20,8 @@
 
 namespace topopose::hull {
 
+/** \brief Options of BackgroundSegmenter: when a pixel differs from the empty
+ * scene enough to be foreground, not noise or a shadow (defaults as below). */
 struct SegmentationOptions {
   double noise_sigmas = 4.0;     ///< difference threshold, in background standard deviations
   double min_difference = 20.0;  ///< ... and at least this much (0..255, per channel norm)
@@ -35,10 +37,11 @@ struct SegmentationOptions {
 /** \brief Background subtraction for one camera. */
 class BackgroundSegmenter {
  public:
+  /** \brief A segmenter with these options; setBackground() before segment(). */
   explicit BackgroundSegmenter(const SegmentationOptions& options = {}) : options_(options) {}
   /** \brief One or more 8-bit BGR (or gray) frames of the empty scene. */
   void setBackground(const std::vector<cv::Mat>& frames);
-  bool hasBackground() const { return !mean_.empty(); }
+  bool hasBackground() const { return !mean_.empty(); }  ///< true once setBackground() was given frames
   /** \brief The foreground mask (CV_8U, 0 or 255) of an image of the same size. */
   cv::Mat segment(const cv::Mat& image) const;
 

@@ -25,17 +25,53 @@
 
 namespace topopose::hull {
 
+/** \brief Hull stage for point clouds: one frame's points to a solid volume.
+ *
+ * An unorganized cloud is voxelised at N voxels along its box's longest
+ * side, closed with a radius that bridges the spacing of its samples and
+ * filled inside; an organized cloud (one sensor) is carved as a depth image
+ * from its VIEWPOINT, as DepthHullSource does (docs/ALGORITHMS.md section 1;
+ * `run --cloud` and PCD/PLY input: docs/FORMATS.md section 6).
+ *
+ * Parameters (world units: the cloud's, metres for sensors):
+ * - setInputCloud(): the points (NaNs dropped); required.
+ * - setGridSize(): N voxels along the longest side of the box (default 100).
+ * - setCropBox(): keep the points in [min, max], which is then the volume (default: none).
+ * - setClosing(): closing radius in voxels (default -1: from the sample spacing, at least 1).
+ * - setFillInside(): fill the closed surface (default true).
+ * - setOrganizedAsDepth(): carve organized clouds as depth (default true).
+ * - setThickness(): metres behind the surface for organized clouds (default 0.3).
+ * - setShapedThickness(): per-pixel thickness from the silhouette (default true).
+ * - setDropPlanes(): drop floor, walls and ceiling first (default false).
+ * - setFocusOnSubject(): re-voxelise the largest uncut shape at the full grid (default false).
+ *
+ * \code
+ * #include <pcl/io/pcd_io.h>
+ * #include <topopose/hull/cloud_voxelizer.h>
+ *
+ * pcl::PointCloud<pcl::PointXYZ>::Ptr cloud(new pcl::PointCloud<pcl::PointXYZ>);
+ * pcl::io::loadPCDFile("scan.pcd", *cloud);
+ * topopose::hull::CloudVoxelizer vox;
+ * vox.setInputCloud(cloud);
+ * vox.setGridSize(100);
+ * vox.setDropPlanes(true);  // a room scan: floor and walls away
+ * topopose::VoxelGrid hull;
+ * vox.compute(hull);        // vox.usedClosing(): the radius it chose
+ * \endcode
+ */
 class CloudVoxelizer {
  public:
-  using Ptr = std::shared_ptr<CloudVoxelizer>;
-  using Cloud = pcl::PointCloud<pcl::PointXYZ>;
+  using Ptr = std::shared_ptr<CloudVoxelizer>;  ///< shared pointer, as PCL classes have
+  using Cloud = pcl::PointCloud<pcl::PointXYZ>;  ///< the input and output cloud type
 
+  /** \brief The points of one frame (several files merged beforehand);
+   * required. */
   void setInputCloud(const Cloud::ConstPtr& cloud) { input_ = cloud; }
   /** \brief N, voxels along the longest side of the box (default 100). */
   void setGridSize(int n);
   /** \brief Only points inside [min, max]; the box is then the volume. */
   void setCropBox(const Eigen::Vector3d& min, const Eigen::Vector3d& max);
-  void clearCropBox() { crop_.reset(); }
+  void clearCropBox() { crop_.reset(); }  ///< no crop box (the default)
   /** \brief Closing radius in voxels; -1 (default) = automatic, from the
    * spacing of the samples (at least 1). */
   void setClosing(int k) { closing_ = k; }
@@ -48,10 +84,10 @@ class CloudVoxelizer {
   /** \brief Organized clouds: each pixel's thickness from the silhouette,
    * capped by the thickness (default true; DepthHullSource::setShapedThickness). */
   void setShapedThickness(bool on) { shaped_ = on; }
-  bool getShapedThickness() const { return shaped_; }
+  bool getShapedThickness() const { return shaped_; }  ///< see setShapedThickness()
   /** \brief Drop the room's large planes before voxelising (default false). */
   void setDropPlanes(bool on) { drop_planes_ = on; }
-  bool getDropPlanes() const { return drop_planes_; }
+  bool getDropPlanes() const { return drop_planes_; }  ///< see setDropPlanes()
   /** \brief Scenes (default false): voxelise the scene at the grid, take
    * its largest 26-connected shape that the edge of the view does not cut
    * (an organized cloud: no point of it within 1% of the image size of the
@@ -61,7 +97,7 @@ class CloudVoxelizer {
    * unorganized cloud has no view: its largest shape is taken. Ignored with
    * a crop box (the box is then the volume). */
   void setFocusOnSubject(bool on) { focus_ = on; }
-  bool getFocusOnSubject() const { return focus_; }
+  bool getFocusOnSubject() const { return focus_; }  ///< see setFocusOnSubject()
 
   /** \brief The closing radius used by the last compute (voxels). */
   int usedClosing() const { return used_closing_; }
@@ -69,7 +105,7 @@ class CloudVoxelizer {
   bool usedDepthCarving() const { return used_depth_; }
   /** \brief The planes and their points the last compute dropped. */
   int droppedPlanes() const { return dropped_planes_; }
-  std::size_t droppedPlanePoints() const { return dropped_plane_points_; }
+  std::size_t droppedPlanePoints() const { return dropped_plane_points_; }  ///< points on the dropped planes
   /** \brief Focus on the subject: the shapes the last compute found away
    * from the scene's edge with at least a tenth of the largest one's
    * voxels (0 when none, or without focus). */
@@ -83,9 +119,9 @@ class CloudVoxelizer {
 
   /** \brief The solid volume. InputError when no finite point (in the box). */
   void compute(VoxelGrid& output);
-  void compute(Cloud& output);
+  void compute(Cloud& output);  ///< the solid volume as voxel centres
 
-  const std::string& getClassName() const { return class_name_; }
+  const std::string& getClassName() const { return class_name_; }  ///< "CloudVoxelizer", for messages
 
  private:
   struct Prepared;

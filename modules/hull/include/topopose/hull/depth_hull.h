@@ -28,14 +28,46 @@
 
 namespace topopose::hull {
 
+/** \brief Hull stage for depth cameras: a solid volume carved from depth maps.
+ *
+ * A voxel is occupied when, for every depth camera, its centre projects
+ * onto a foreground depth pixel and lies behind the measured surface by at
+ * most a thickness: the depth analogue of the visual hull
+ * (docs/ALGORITHMS.md section 1, "Voxel hull"; depth_rig.yaml: docs/FORMATS.md
+ * section 2). Output: a VoxelGrid of the rig's volume, or of the auto cube
+ * around the nearest foreground.
+ *
+ * Parameters (world units: metres):
+ * - setDepthRig(): depth cameras (intrinsics, pose, depth scale) and volume; required.
+ * - setGridSize(): N voxels along the volume's longest side (default 100).
+ * - setThickness(): metres behind the surface still inside, for cameras
+ *   whose rig entry gives none (default 0.3, a body; about 0.03-0.05 for a hand).
+ * - setShapedThickness(): each pixel's thickness from the silhouette of its
+ *   surface, capped by the thickness (default true).
+ * - setFilterDepth(): filterDepth() on the depth images as they are set (default true).
+ * - setThreads(): worker threads (default 1; 0 = all).
+ *
+ * \code
+ * #include <topopose/hull/depth_hull.h>
+ * #include <topopose/io/depth_rig_io.h>
+ *
+ * topopose::hull::DepthHullSource src;
+ * src.setDepthRig(topopose::io::readDepthRig("hand/depth_rig.yaml"));
+ * src.setGridSize(64);
+ * src.setThickness(0.04);  // a hand
+ * src.setFrame(0);         // reads d00/000000.png ... (16-bit depth)
+ * topopose::VoxelGrid hull;
+ * src.compute(hull);
+ * \endcode
+ */
 class DepthHullSource {
  public:
-  using Ptr = std::shared_ptr<DepthHullSource>;
-  using ConstPtr = std::shared_ptr<const DepthHullSource>;
+  using Ptr = std::shared_ptr<DepthHullSource>;  ///< shared pointer, as PCL classes have
+  using ConstPtr = std::shared_ptr<const DepthHullSource>;  ///< shared pointer to const
 
   /** \brief The depth cameras and the volume (fixed or auto). */
   void setDepthRig(const DepthRig& rig);
-  const DepthRig& getDepthRig() const { return rig_; }
+  const DepthRig& getDepthRig() const { return rig_; }  ///< the rig set by setDepthRig()
   /** \brief N, voxels along the longest side of the volume (default 100). */
   void setGridSize(int n);
   /** \brief Thickness for the cameras whose rig entry gives none (default
@@ -44,10 +76,10 @@ class DepthHullSource {
   /** \brief Each pixel's thickness from the silhouette of its surface,
    * capped by the thickness (default true); false: the thickness everywhere. */
   void setShapedThickness(bool on) { shaped_ = on; }
-  bool getShapedThickness() const { return shaped_; }
+  bool getShapedThickness() const { return shaped_; }  ///< see setShapedThickness()
   /** \brief Filter the depth images (filterDepth) as they are set (default true). */
   void setFilterDepth(bool on) { filter_ = on; }
-  bool getFilterDepth() const { return filter_; }
+  bool getFilterDepth() const { return filter_; }  ///< see setFilterDepth()
   /** \brief Worker threads (default 1; 0 = one per hardware thread). */
   void setThreads(int n) { threads_ = n; }
 
@@ -65,10 +97,13 @@ class DepthHullSource {
   std::pair<Eigen::Vector3d, Eigen::Vector3d> volume() const;
   /** \brief The empty grid of the current frame's volume. */
   VoxelGrid emptyGrid() const;
+  /** \brief The hull of the current frame (InputError without a rig or depth
+   * images). */
   void compute(VoxelGrid& output);
+  /** \brief The hull as voxel centres. */
   void compute(pcl::PointCloud<pcl::PointXYZ>& output);
 
-  const std::string& getClassName() const { return class_name_; }
+  const std::string& getClassName() const { return class_name_; }  ///< "DepthHullSource", for messages
 
  private:
   DepthRig rig_;

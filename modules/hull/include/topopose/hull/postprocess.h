@@ -61,8 +61,10 @@ std::size_t closeHull(VoxelGrid& grid, int k);
  * Returns the number of voxels added. */
 std::size_t closeAndFill(VoxelGrid& grid, int k);
 
-/** \brief Dilation / erosion by a (2k+1)^3 cube; outside the grid is empty. */
+/** \brief Dilation by a (2k+1)^3 cube; outside the grid is empty. */
 void dilate(VoxelGrid& grid, int k);
+/** \brief Erosion by a (2k+1)^3 cube; outside the grid is empty (so the
+ * border layer erodes). */
 void erode(VoxelGrid& grid, int k);
 
 /** \brief Labels the 26-connected components of the occupied voxels:

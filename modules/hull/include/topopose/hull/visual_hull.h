@@ -38,10 +38,43 @@
 
 namespace topopose::hull {
 
+/** \brief Hull stage for silhouettes: the visual hull of one frame.
+ *
+ * Computes the voxels of the rig's acquisition volume whose centre projects
+ * inside the silhouette of every camera (docs/ALGORITHMS.md section 1,
+ * "Voxel hull"; rig file: docs/FORMATS.md section 1). The output is a dense
+ * VoxelGrid (or its voxel centres as a point cloud) with no post-processing:
+ * postprocessHull() keeps the largest shape and checks the border.
+ *
+ * Parameters (world units are the rig's, metres for the shipped models):
+ * - setRig(): cameras and volume; required.
+ * - setGridSize(): N voxels along the volume's longest side, cubic voxels
+ *   (default 100; range VoxelGrid::kMinGridSize..kMaxGridSize).
+ * - setThreshold(): foreground is gray > t, 0..255 (default: the rig's
+ *   silhouette_threshold, 127 unless the rig says).
+ * - setThreads(): worker threads (default 1; 0 = all); no effect on the result.
+ * - setAccelerated(): block-wise octree test (default true) or the per-voxel
+ *   reference; both give the same grid.
+ * - setSegmentationOptions(): background subtraction for raw footage.
+ *
+ * \code
+ * #include <topopose/hull/postprocess.h>
+ * #include <topopose/hull/visual_hull.h>
+ * #include <topopose/io/rig_io.h>
+ *
+ * topopose::hull::VisualHullSource src;
+ * src.setRig(topopose::io::readRig("capture/rig.yaml"));
+ * src.setGridSize(100);
+ * src.setFrame(0);  // reads cam00/000000.png ... through the rig's patterns
+ * topopose::VoxelGrid hull;
+ * src.compute(hull);
+ * topopose::hull::HullReport report = topopose::hull::postprocessHull(hull);
+ * \endcode
+ */
 class VisualHullSource {
  public:
-  using Ptr = std::shared_ptr<VisualHullSource>;
-  using ConstPtr = std::shared_ptr<const VisualHullSource>;
+  using Ptr = std::shared_ptr<VisualHullSource>;  ///< shared pointer, as PCL classes have
+  using ConstPtr = std::shared_ptr<const VisualHullSource>;  ///< shared pointer to const
 
   VisualHullSource();
   ~VisualHullSource();
@@ -51,10 +84,10 @@ class VisualHullSource {
   /** \brief The cameras and the volume (at most 64 cameras). Throws
    * InputError at the next compute when a camera sees none of the volume. */
   void setRig(const Rig& rig);
-  const Rig& getRig() const { return rig_; }
+  const Rig& getRig() const { return rig_; }  ///< the rig set by setRig()
   /** \brief N, voxels along the longest side of the volume (default 100). */
   void setGridSize(int n);
-  int getGridSize() const { return grid_size_; }
+  int getGridSize() const { return grid_size_; }  ///< N (see setGridSize())
   /** \brief Worker threads (default 1; 0 = one per hardware thread). */
   void setThreads(int n) { threads_ = n; }
   /** \brief Foreground = gray > threshold; default: the rig's silhouette_threshold.
@@ -81,7 +114,7 @@ class VisualHullSource {
   /** \brief The visual hull as voxel centres. */
   void compute(pcl::PointCloud<pcl::PointXYZ>& output);
 
-  const std::string& getClassName() const { return class_name_; }
+  const std::string& getClassName() const { return class_name_; }  ///< "VisualHullSource", for messages
 
  private:
   struct Tables;

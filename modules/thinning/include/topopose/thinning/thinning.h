@@ -42,7 +42,7 @@ struct ThinningOptions {
    * prune short spurious branches, and shorten every branch by about as many
    * voxels. */
   int persistence = 0;
-  SelectionRule selection = SelectionRule::Raster;
+  SelectionRule selection = SelectionRule::Raster;  ///< which voxel a critical clique keeps (default Raster)
   /** Worker threads (0: the hardware concurrency). */
   int threads = 1;
   /** Stop after this many iterations (0: until stable). */

@@ -27,6 +27,43 @@
 
 namespace topopose::thinning {
 
+/** \brief Thinning stage: a pcl::Filter from hull voxel centres to skeleton voxel centres.
+ *
+ * Snaps the input points to their lattice (voxel size, origin), thins the
+ * volume by ACK3a, asymmetric curvilinear thinning on critical kernels, to
+ * a one-voxel-thin curve skeleton with the topology of the hull, and
+ * outputs the centres of the skeleton voxels, with the fields of the input
+ * points they came from (docs/ALGORITHMS.md section 2; skeleton.pcd:
+ * docs/FORMATS.md section 6). The grid API is thinACK3a() / skeletonize()
+ * in thinning.h.
+ *
+ * Parameters (world units: the cloud's, metres for the shipped models):
+ * - setVoxelSize(): lattice step of the input points; required, > 0.
+ * - setOrigin(): a voxel centre of the lattice (default: the points' minimum corner).
+ * - setAnchors() / setBorderAnchors(): voxels never removed (default none / false).
+ * - setPersistence(): ACK3p persistence in iterations (default 0: ACK3a).
+ * - setSelectionRule(): which voxel a critical clique keeps (default SelectionRule::Raster).
+ * - setStrictThinness(): ThinningOptions::strict_thinness (default true).
+ * - setThreads(): worker threads (default 1; 0 = all); no effect on the result.
+ *
+ * \code
+ * #include <topopose/common/voxel_grid_pcl.h>
+ * #include <topopose/thinning/topological_thinning.h>
+ *
+ * // hull: a topopose::VoxelGrid from a hull source
+ * pcl::PointCloud<pcl::PointXYZ>::Ptr cloud(
+ *     new pcl::PointCloud<pcl::PointXYZ>(topopose::toPointCloud(hull)));
+ * topopose::thinning::TopologicalThinning<pcl::PointXYZ> thin;
+ * thin.setInputCloud(cloud);
+ * thin.setVoxelSize(hull.voxelSize());
+ * thin.setOrigin(hull.origin());
+ * thin.setSelectionRule(topopose::thinning::SelectionRule::MaxDistance);
+ * pcl::PointCloud<pcl::PointXYZ> skeleton;
+ * thin.filter(skeleton);
+ * \endcode
+ *
+ * \tparam PointT point type with x, y, z (instantiated for pcl::PointXYZ and pcl::PointXYZL)
+ */
 template <typename PointT>
 class TopologicalThinning : public pcl::Filter<PointT> {
   using pcl::Filter<PointT>::filter_name_;
@@ -34,9 +71,9 @@ class TopologicalThinning : public pcl::Filter<PointT> {
   using pcl::Filter<PointT>::indices_;
 
  public:
-  using PointCloud = typename pcl::Filter<PointT>::PointCloud;
-  using Ptr = std::shared_ptr<TopologicalThinning<PointT>>;
-  using ConstPtr = std::shared_ptr<const TopologicalThinning<PointT>>;
+  using PointCloud = typename pcl::Filter<PointT>::PointCloud;  ///< the input and output cloud type
+  using Ptr = std::shared_ptr<TopologicalThinning<PointT>>;  ///< shared pointer, as PCL classes have
+  using ConstPtr = std::shared_ptr<const TopologicalThinning<PointT>>;  ///< shared pointer to const
 
   TopologicalThinning() { filter_name_ = "TopologicalThinning"; }
   /** \brief "TopologicalThinning" (public here, for messages of callers). */
@@ -44,11 +81,11 @@ class TopologicalThinning : public pcl::Filter<PointT> {
 
   /** \brief Lattice spacing (required, > 0). */
   void setVoxelSize(double voxel_size) { voxel_size_ = voxel_size; }
-  double getVoxelSize() const { return voxel_size_; }
+  double getVoxelSize() const { return voxel_size_; }  ///< see setVoxelSize()
   /** \brief A lattice point (the centre of some voxel); default: the
    * minimum corner of the input points. */
   void setOrigin(const Eigen::Vector3d& origin) { origin_ = origin; }
-  void clearOrigin() { origin_.reset(); }
+  void clearOrigin() { origin_.reset(); }  ///< back to the default origin
   /** \brief World positions of voxels never removed (snapped to the lattice;
    * those on no input voxel are ignored). */
   void setAnchors(const std::vector<Eigen::Vector3d>& anchors) { anchors_ = anchors; }
@@ -57,10 +94,10 @@ class TopologicalThinning : public pcl::Filter<PointT> {
   void setBorderAnchors(bool on) { opts_.border_anchors = on; }
   /** \brief ACK3p persistence (0: ACK3a). Default 0. */
   void setPersistence(int p) { opts_.persistence = p; }
-  int getPersistence() const { return opts_.persistence; }
+  int getPersistence() const { return opts_.persistence; }  ///< see setPersistence()
   /** \brief Which voxel a critical clique keeps. Default Raster. */
   void setSelectionRule(SelectionRule rule) { opts_.selection = rule; }
-  SelectionRule getSelectionRule() const { return opts_.selection; }
+  SelectionRule getSelectionRule() const { return opts_.selection; }  ///< see setSelectionRule()
   /** \brief Worker threads (0: all cores); the result does not depend on it. */
   void setThreads(int threads) { opts_.threads = threads; }
   /** \brief See ThinningOptions::strict_thinness. Default true. */
@@ -70,6 +107,8 @@ class TopologicalThinning : public pcl::Filter<PointT> {
   const ThinningResult& getResult() const { return result_; }
 
  protected:
+  /** \brief Thins the input (called by filter()); output: the skeleton voxel
+   * centres. */
   void applyFilter(PointCloud& output) override;
 
  private:
