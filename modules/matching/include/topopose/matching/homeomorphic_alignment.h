@@ -61,49 +61,50 @@ namespace topopose::matching {
 
 /** \brief An edge-weighted free tree over vertices 0..vertex_count-1. */
 struct WeightedTree {
+  /** \brief One weighted edge. */
   struct Edge {
-    int a = 0;
-    int b = 0;
-    double weight = 0.0;
-    bool infinite = false;
+    int a = 0;  ///< first vertex
+    int b = 0;  ///< second vertex
+    double weight = 0.0;  ///< length (world units for data, relative for a model)
+    bool infinite = false;  ///< an open limb or an edge to a border anchor
     double thickness = 0.0;  ///< 0: unknown
   };
-  int vertex_count = 0;
-  std::vector<Edge> edges;
+  int vertex_count = 0;  ///< vertices 0..vertex_count-1
+  std::vector<Edge> edges;  ///< the edges
 
-  static WeightedTree fromSkeleton(const SkeletonTree& tree);
-  static WeightedTree fromModel(const ModelTree& model);
+  static WeightedTree fromSkeleton(const SkeletonTree& tree);  ///< the data tree (edge radii as thicknesses)
+  static WeightedTree fromModel(const ModelTree& model);  ///< the model tree (ModelEdge::thickness)
   /** \brief Every finite edge has a thickness > 0 (and there is one). */
   bool hasThickness() const;
-  int maxDegree() const;
-  bool isTree() const;
+  int maxDegree() const;  ///< largest number of edges at a vertex
+  bool isTree() const;  ///< connected and without a cycle
 };
 
 /** \brief Largest trees the alignment accepts (see the file comment). */
 struct AlignmentLimits {
-  int max_data_vertices = 40;
-  int max_data_degree = 6;
-  int max_model_vertices = 32;
-  int max_model_degree = 8;
+  int max_data_vertices = 40;  ///< data tree vertices (default 40)
+  int max_data_degree = 6;  ///< data tree vertex degree (default 6)
+  int max_model_vertices = 32;  ///< model tree vertices (default 32)
+  int max_model_degree = 8;  ///< model tree vertex degree (default 8)
 };
 
 /** \brief One matched edge of the alignment: a model path merged into one
  * edge matched to a data path merged into one edge (both end at matched
  * vertices); cost |W(model path) - W(data path)| on normalised weights. */
 struct MergedEdge {
-  std::vector<int> model_path;
-  std::vector<int> data_path;
-  double cost = 0.0;
+  std::vector<int> model_path;  ///< model vertices of the merged path, in order
+  std::vector<int> data_path;  ///< data vertices of the merged path, in order
+  double cost = 0.0;  ///< |W(model path) - W(data path)|, normalised
 };
 
 /** \brief The traced-back optimal alignment. */
 struct Alignment {
-  double distance = std::numeric_limits<double>::infinity();
+  double distance = std::numeric_limits<double>::infinity();  ///< the optimal cost (normalised weights; infinite: no alignment)
   /** \brief (model vertex, data vertex) pairs of the common kernel. */
   std::vector<std::pair<int, int>> matched;
-  std::vector<MergedEdge> merged;
+  std::vector<MergedEdge> merged;  ///< the matched merged edges
   std::vector<int> deleted_model_edges;  ///< edge indices (contracted or in a deleted branch)
-  std::vector<int> deleted_data_edges;
+  std::vector<int> deleted_data_edges;  ///< data edge indices deleted (contracted or in a deleted branch)
   double deletion_cost = 0.0;  ///< normalised weight of the deleted edges of both trees
   double resize_cost = 0.0;    ///< sum of MergedEdge::cost
   /** \brief Per model vertex: the data vertex it is matched to, or merged into
@@ -116,16 +117,18 @@ struct Alignment {
 /** \brief The dynamic programme with sparse memoisation and trace-back. */
 class HomeomorphicAlignment {
  public:
+  /** \brief Outcome of a computation: done, a tree beyond the AlignmentLimits,
+   * or an input that is not a tree. */
   enum class Status { Ok, TooLarge, NotATree };
   /** \brief May a model path from..to be matched to a data path from..to? */
   using PairFilter =
       std::function<bool(int model_from, int model_to, int data_from, int data_to)>;
 
-  void setModel(const WeightedTree& model) { model_ = model; }
-  void setData(const WeightedTree& data) { data_ = data; }
-  void setNormalize(bool on) { normalize_ = on; }
-  void setLimits(const AlignmentLimits& limits) { limits_ = limits; }
-  const AlignmentLimits& limits() const { return limits_; }
+  void setModel(const WeightedTree& model) { model_ = model; }  ///< the model tree
+  void setData(const WeightedTree& data) { data_ = data; }  ///< the data tree
+  void setNormalize(bool on) { normalize_ = on; }  ///< scale each tree's finite weights to total 1 first (default true)
+  void setLimits(const AlignmentLimits& limits) { limits_ = limits; }  ///< largest trees accepted
+  const AlignmentLimits& limits() const { return limits_; }  ///< see setLimits()
   /** \brief Coordinate constraints: a filter on (model path, data path) pairs.
    * A contraction of model edge (u, s) onto data vertex v asks filter(u, s, v, v):
    * a constraint that needs a displacement refuses it. */

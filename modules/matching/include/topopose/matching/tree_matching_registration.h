@@ -82,11 +82,11 @@ constexpr std::size_t kMaxLabellings = 8;
 /** \brief Parameters of the matching stage. */
 struct MatchingParameters {
   double threshold = 2.0;  ///< T_d on the normalised distance (the paper uses 0.4 and 2.0)
-  Eigen::Vector3d up = Eigen::Vector3d::UnitZ();
+  Eigen::Vector3d up = Eigen::Vector3d::UnitZ();  ///< world up for the coordinate constraints (default +z)
   Chirality chirality = Chirality::None;  ///< None: the model's
-  bool coordinate_constraints = true;
-  bool between_constraints = true;
-  bool keep_best_when_unsatisfiable = false;
+  bool coordinate_constraints = true;  ///< apply the model's coordinate constraints (default true)
+  bool between_constraints = true;  ///< apply the model's between constraints (default true)
+  bool keep_best_when_unsatisfiable = false;  ///< constraints unsatisfiable: report the unconstrained optimum instead of aborting (default false)
   double between_tolerance = 0.3;  ///< extra normalised cost a constrained order may have
   double base_fraction = 0.2;      ///< where a branch "leaves the palm", along its first edge
   double palm_side_min = 0.1;      ///< bend of the fingers off the hand axis / their length below which the palm side is unknown
@@ -132,38 +132,75 @@ struct MatchingParameters {
    * cannot be told apart: both are reported missing and the frame partial
    * (0: off). Measured in docs/ALGORITHMS.md section 5. */
   double fan_min_gap = 1.5;
-  AlignmentLimits limits;
+  AlignmentLimits limits;  ///< largest trees aligned (larger: aborted, tree_too_large)
 };
 
 /** \brief How the between constraints were settled (for messages and tests). */
 struct BetweenReport {
-  bool applied = false;
-  int orders_tried = 0;
+  bool applied = false;  ///< the model has between constraints and they were used
+  int orders_tried = 0;  ///< orders of the branches tried
   int orders_kept = 0;       ///< satisfy the chains (and the palm side)
-  int palm_side_rejected = 0;
+  int palm_side_rejected = 0;  ///< orders refused for the palm side
   bool changed = false;      ///< the optimum's order was replaced
-  bool satisfied = true;
+  bool satisfied = true;  ///< the reported labelling satisfies the chains
   /** \brief The fan rule: data branches too close to a neighbour across the
    * palm to be ordered (fan_min_gap). */
   std::vector<int> unclear;
 };
 
+/** \brief Matching stage: aligns a data tree with a model tree and labels the parts.
+ *
+ * Computes the optimal homeomorphic alignment of the data tree (from the
+ * graph stage) with the model tree: the common kernel reached by deleting
+ * and merging edges of both at the least cost, on weights normalised to
+ * total 1, under the model's coordinate constraints, then settles the
+ * order of symmetric branches with the between constraints and labels each
+ * model part with its data vertex (the limb tip for an extremity). A frame
+ * whose distance exceeds the threshold, or that cannot be matched, is a
+ * FrameResult with a reason, not an exception (docs/ALGORITHMS.md sections
+ * 4 and 5; the result: docs/FORMATS.md section 3; models: section 5).
+ *
+ * Parameters (MatchingParameters; setters for the common ones):
+ * - setModel(): the model tree; required (io::readModel).
+ * - setInputTree(): the data tree; required (world units, metres).
+ * - setThreshold(): T_d on the normalised distance (default 2.0).
+ * - setUpDirection(): world up for the coordinate constraints (default +z).
+ * - setChirality(): which hand (default Chirality::None: the model's).
+ * - setUseCoordinateConstraints() / setUseBetweenConstraints(): default true.
+ * - setKeepBestWhenUnsatisfiable(): default false (abort).
+ * - setParameters(): every other field: thickness_weight (default 0.5),
+ *   min_limb_ratio (0.65), min_cut_end_confidence (0.1), limits, ...
+ *
+ * \code
+ * #include <topopose/io/model_io.h>
+ * #include <topopose/matching/tree_matching_registration.h>
+ *
+ * // tree: a topopose::SkeletonTree (SkeletonGraphEstimation::getTree())
+ * topopose::matching::TreeMatchingRegistration reg;
+ * reg.setModel(topopose::io::readModel("human", {"data/models"}));
+ * reg.setInputTree(tree);
+ * reg.setThreshold(2.0);
+ * topopose::FrameResult result;
+ * if (reg.align(result))
+ *   for (const topopose::LabelledPart& p : result.parts) std::cout << p.name << '\n';
+ * \endcode
+ */
 class TreeMatchingRegistration {
  public:
-  using Ptr = std::shared_ptr<TreeMatchingRegistration>;
-  using ConstPtr = std::shared_ptr<const TreeMatchingRegistration>;
+  using Ptr = std::shared_ptr<TreeMatchingRegistration>;  ///< shared pointer, as PCL classes have
+  using ConstPtr = std::shared_ptr<const TreeMatchingRegistration>;  ///< shared pointer to const
 
-  void setModel(const ModelTree& model) { model_ = model; }
-  const ModelTree& getModel() const { return model_; }
-  void setInputTree(const SkeletonTree& tree) { tree_ = tree; }
-  void setParameters(const MatchingParameters& p) { params_ = p; }
-  const MatchingParameters& getParameters() const { return params_; }
-  void setThreshold(double t) { params_.threshold = t; }
-  void setUpDirection(const Eigen::Vector3d& up) { params_.up = up; }
-  void setChirality(Chirality c) { params_.chirality = c; }
-  void setUseCoordinateConstraints(bool on) { params_.coordinate_constraints = on; }
-  void setUseBetweenConstraints(bool on) { params_.between_constraints = on; }
-  void setKeepBestWhenUnsatisfiable(bool on) { params_.keep_best_when_unsatisfiable = on; }
+  void setModel(const ModelTree& model) { model_ = model; }  ///< the model tree (required)
+  const ModelTree& getModel() const { return model_; }  ///< see setModel()
+  void setInputTree(const SkeletonTree& tree) { tree_ = tree; }  ///< the data tree to label (required)
+  void setParameters(const MatchingParameters& p) { params_ = p; }  ///< every parameter at once
+  const MatchingParameters& getParameters() const { return params_; }  ///< the parameters in use
+  void setThreshold(double t) { params_.threshold = t; }  ///< MatchingParameters::threshold (default 2.0)
+  void setUpDirection(const Eigen::Vector3d& up) { params_.up = up; }  ///< MatchingParameters::up (default +z)
+  void setChirality(Chirality c) { params_.chirality = c; }  ///< MatchingParameters::chirality (default None: the model's)
+  void setUseCoordinateConstraints(bool on) { params_.coordinate_constraints = on; }  ///< MatchingParameters::coordinate_constraints (default true)
+  void setUseBetweenConstraints(bool on) { params_.between_constraints = on; }  ///< MatchingParameters::between_constraints (default true)
+  void setKeepBestWhenUnsatisfiable(bool on) { params_.keep_best_when_unsatisfiable = on; }  ///< MatchingParameters::keep_best_when_unsatisfiable (default false)
 
   /** \brief Fills `result` (status, reason, message, distance, threshold,
    * model, parts, tree); returns result.matched. Frames that cannot be
@@ -181,18 +218,18 @@ class TreeMatchingRegistration {
 
   /** \brief The final alignment of the last align() (model / data vertices). */
   const Alignment& getAlignment() const { return alignment_; }
-  const BetweenReport& getBetweenReport() const { return between_; }
-  const std::string& getClassName() const { return name_; }
+  const BetweenReport& getBetweenReport() const { return between_; }  ///< how the last align() settled the between constraints
+  const std::string& getClassName() const { return name_; }  ///< "TreeMatchingRegistration", for messages
 
   /** \brief Where the branch of data vertex `vertex` (a leaf) leaves the rest
    * of the tree: its junction (the first vertex of degree >= 3 on the way in)
    * and the unit direction and length of its first edge from there. */
   struct BranchStart {
-    Eigen::Vector3d junction = Eigen::Vector3d::Zero();
-    Eigen::Vector3d direction = Eigen::Vector3d::Zero();
-    double length = 0.0;
+    Eigen::Vector3d junction = Eigen::Vector3d::Zero();  ///< world position of the junction
+    Eigen::Vector3d direction = Eigen::Vector3d::Zero();  ///< unit direction of the first edge
+    double length = 0.0;  ///< length of the first edge (world units)
   };
-  static BranchStart branchStart(const SkeletonTree& tree, int vertex);
+  static BranchStart branchStart(const SkeletonTree& tree, int vertex);  ///< see BranchStart
 
  private:
   /** \brief The DP with the constraint filter, optional pins and forbidden pairs. */
