@@ -46,8 +46,10 @@ struct Scene {
 
 /** \brief How to draw it. */
 struct SnapshotOptions {
+  ///@{
   int width = 800;   ///< picture size in pixels (the whole mosaic for several views)
-  int height = 800;
+  int height = 800;  ///< picture height in pixels (default 800)
+  ///@}
   /** \brief "front", "side", "top", "back", or "all" (the four in a 2x2
    * mosaic). Several views share the picture (2 side by side, 3-4 in 2x2).
    * "front" looks along a horizontal axis with world x to the right. */

@@ -21,9 +21,11 @@
 
 namespace topopose::render {
 
+/** \brief Options of renderTimeline (`topopose plot`): the picture size and
+ * what to draw. */
 struct TimelineOptions {
-  int width = 1400;
-  int height = 700;
+  int width = 1400;  ///< picture width in pixels (default 1400, at least 400)
+  int height = 700;  ///< picture height in pixels (default 700, at least 300)
   std::string title;              ///< first line (default: the counts)
   std::vector<std::string> parts;  ///< drawn (default: every part of the results)
   std::vector<int> changed_frames;  ///< relabelled by the sequence pass
@@ -31,10 +33,19 @@ struct TimelineOptions {
 
 /** \brief Where the timeline puts things, for a given picture and frame span. */
 struct TimelineLayout {
+  ///@{
   int strip_top = 0, strip_bottom = 0;  ///< the status strip (pixel rows)
+  ///@}
+  ///@{
   int chart_top = 0, chart_bottom = 0;  ///< the chart's plotting area
+  ///@}
+  ///@{
   int left = 0, right = 0;              ///< plotting area's columns
+  ///@}
+  /** \brief The frame span drawn (first and last frame numbers). */
+  ///@{
   int first_frame = 0, last_frame = 0;
+  ///@}
   /** \brief Column of the centre of a frame's cell. */
   int xOf(int frame) const;
 };

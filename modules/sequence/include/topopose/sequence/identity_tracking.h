@@ -1,6 +1,6 @@
 /** \file identity_tracking.h
  * \brief Identities kept through a take, and each frame's labelling chosen
- * with its neighbours' help (docs/ALGORITHMS.md section 8).
+ * with its neighbours' help (docs/ALGORITHMS.md section 7).
  *
  * Shape cannot tell a subject's left hand from its right, so each frame's
  * labelling picks one of the two sides of every symmetric pair of the model
@@ -49,6 +49,8 @@
 
 namespace topopose::sequence {
 
+/** \brief Options of trackIdentities (`topopose track`); distances in body
+ * sizes (the median extent of a segment's frames). */
 struct TrackOptions {
   int max_gap = 5;  ///< frame numbers between two labelled frames still bridged
   /** \brief Where the subject faces at the start of each segment (a rig's
@@ -84,7 +86,7 @@ const std::string& leftOf(const std::string& a, const std::string& b);
 
 /** \brief What the pass did to one frame (also stored in its result). */
 struct FrameTrack : TrackInfo {
-  int frame = 0;
+  int frame = 0;  ///< the frame number
 };
 
 /** \brief What the pass made of the take. A frame's `track` and these
@@ -99,9 +101,30 @@ struct TrackReport {
   int segments = 0;                ///< runs of labelled frames bridged together
 };
 
-/** \brief Chooses each frame's labelling and swaps the symmetric pairs of
+/** \brief Sequence stage: keeps left and right through a take.
+ *
+ * Chooses each frame's labelling and swaps the symmetric pairs of
  * `results` (sorted by frame first) so that identities hold through the
- * take; sets every result's `track` and returns what the pass did. */
+ * take (the dynamic programme of the file comment; docs/ALGORITHMS.md
+ * section 7); sets every result's `track` (docs/FORMATS.md section 3) and
+ * returns what the pass did. Options: TrackOptions (max_gap 5 frames,
+ * velocity 0.5, alignment_weight 4, facing_weight 0.25, lift_margin 0.05
+ * and jump 0.25 body sizes; front unset).
+ *
+ * \code
+ * #include <topopose/io/model_io.h>
+ * #include <topopose/io/result_io.h>
+ * #include <topopose/sequence/identity_tracking.h>
+ *
+ * std::vector<topopose::FrameResult> take;
+ * for (int f = 0; f < 6; ++f)
+ *   take.push_back(topopose::io::readResult("out/frames/" + std::to_string(f) + ".json"));
+ * topopose::sequence::TrackOptions opt;
+ * opt.front = Eigen::Vector3d(0, -1, 0);  // where the subject faces at first
+ * const topopose::sequence::TrackReport report = topopose::sequence::trackIdentities(
+ *     take, topopose::io::readModel("human", {"data/models"}), opt);
+ * \endcode
+ */
 TrackReport trackIdentities(std::vector<FrameResult>& results, const ModelTree& model,
                             const TrackOptions& options = {});
 
