@@ -11,7 +11,6 @@
 #include "topopose/io/rig_io.h"
 #include "topopose/io/volume_io.h"
 #include "topopose/pipeline/frame_pipeline.h"
-#include "topopose/render/snapshot.h"
 
 #include <algorithm>
 #include <chrono>

@@ -36,12 +36,15 @@ std::string resolveModelPath(const std::string& name_or_path,
  * part, the edges are not a tree, negative length, bad direction, bad
  * chirality, bad between or symmetric group. */
 ModelTree modelFromJson(const nlohmann::ordered_json& j, const std::string& source);
+/** \brief The JSON of a model tree, as FORMATS.md section 5 (what
+ * modelFromJson reads back). */
 nlohmann::ordered_json modelToJson(const ModelTree& model);
 
 /** \brief readModel("hand", dirs) or readModel("path/model.json", dirs). */
 ModelTree readModel(const std::string& name_or_path, const std::vector<std::string>& search_dirs);
 /** \brief Reads a model file by path only. */
 ModelTree readModelFile(const std::string& path);
+/** \brief Writes a model file (modelToJson) atomically. */
 void writeModel(const ModelTree& model, const std::string& path);
 
 /** \brief A model tree from a BVH skeleton: every end site becomes a part
