@@ -15,9 +15,10 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <regex>
 #include <set>
+#include <sstream>
 #include <string>
+#include <vector>
 
 namespace fs = std::filesystem;
 
@@ -45,24 +46,37 @@ std::set<std::string> loadedLibraries(const std::string& args, const std::string
   for (const auto& e : fs::directory_iterator(dir))
     if (e.path().filename().string().rfind("ld.", 0) == 0) fs::remove(e.path());
   status = run("LD_DEBUG=files LD_DEBUG_OUTPUT='" + log + "'", TOPOPOSE_BINARY, args, dir);
+  // Lines "file=PATH [N];  generating link map" (std::regex is avoided: GCC
+  // 12 warns inside it under the sanitizers, and warnings are errors).
   std::set<std::string> libs;
-  const std::regex mapped(R"(file=(\S+) +\[\d+\]; +generating link map)");
   for (const auto& e : fs::directory_iterator(dir)) {
     if (e.path().filename().string().rfind("ld.", 0) != 0) continue;
-    const std::string text = slurp(e.path().string());
-    for (std::sregex_iterator m(text.begin(), text.end(), mapped), end; m != end; ++m)
-      libs.insert(fs::path((*m)[1].str()).filename().string());
+    std::istringstream text(slurp(e.path().string()));
+    for (std::string line; std::getline(text, line);) {
+      const std::size_t at = line.find("file=");
+      if (at == std::string::npos || line.find("generating link map") == std::string::npos) continue;
+      const std::size_t end = line.find_first_of(" \t", at);
+      libs.insert(fs::path(line.substr(at + 5, end - at - 5)).filename().string());
+    }
   }
   return libs;
 }
 
+// True when the library's file name begins with one of the prefixes.
+bool startsWithAny(const std::string& lib, const std::vector<std::string>& prefixes) {
+  for (const std::string& p : prefixes)
+    if (lib.rfind(p, 0) == 0) return true;
+  return false;
+}
+
 // The libraries a command that draws nothing must not load.
 std::set<std::string> heavy(const std::set<std::string>& libs) {
-  const std::regex bad(
-      R"(^(libvtk|libGL|libOpenGL|libEGL|libX11|libpcl_io|libopencv_videoio|libopencv_imgcodecs).*)");
+  const std::vector<std::string> bad = {"libvtk",    "libGL",              "libOpenGL",
+                                        "libEGL",    "libX11",             "libpcl_io",
+                                        "libopencv_videoio", "libopencv_imgcodecs"};
   std::set<std::string> found;
   for (const std::string& l : libs)
-    if (std::regex_match(l, bad)) found.insert(l);
+    if (startsWithAny(l, bad)) found.insert(l);
   return found;
 }
 
@@ -166,8 +180,9 @@ TEST(Startup, OtherCommandsRunInTheFullToolAsIfStartedThemselves) {
 // and imgcodecs need: bench/startup/startup.sh counts them.)
 TEST(Startup, OnlyCommandsThatDrawLoadTheGlStack) {
   const std::string dir = topopose::test::scratchDir("gl");
-  const std::regex drawing(
-      R"(^(libGL\.so|libOpenGL|libEGL|libvtkRenderingOpenGL2|libvtkRenderingFreeType|libvtkInteraction|topopose-render).*)");
+  const std::vector<std::string> drawing = {"libGL.so", "libOpenGL", "libEGL",
+                                            "libvtkRenderingOpenGL2", "libvtkRenderingFreeType",
+                                            "libvtkInteraction", "topopose-render"};
   for (const std::string args : {"synth --help", "hull --help", "run --help", "render --help",
                                  "eval --help", "plot --help"}) {
     int status = -1;
@@ -175,7 +190,7 @@ TEST(Startup, OnlyCommandsThatDrawLoadTheGlStack) {
     EXPECT_EQ(status, 0) << args;
     EXPECT_FALSE(heavy(libs).empty()) << args << ": not the full tool";
     for (const std::string& l : libs)
-      EXPECT_FALSE(std::regex_match(l, drawing)) << args << " loads " << l;
+      EXPECT_FALSE(startsWithAny(l, drawing)) << args << " loads " << l;
   }
 }
 
