@@ -136,6 +136,8 @@ class Builder {
   void mergeDegreeTwo();
   void splitLoops();
   void pruneBumps();
+  // The bump rule applies: a hull, a factor, and a tree (no cycle kept).
+  bool bumpsMayGo() const { return hull_ && opt_.bump_factor > 0.0 && !tree_.has_cycle; }
   SkeletonTree output() const;
   void setRadii(const std::vector<std::size_t>& path, TreeEdge& e) const;
   void computeTips();
@@ -532,7 +534,7 @@ void Builder::splitLoops() {
 // against its junction first, since removing a branch may merge its
 // junction away and change what its neighbours leave.
 void Builder::pruneBumps() {
-  if (!hull_ || !(opt_.bump_factor > 0.0) || tree_.has_cycle) return;
+  if (!bumpsMayGo()) return;
   for (;;) {
     int best_arc = -1, best_end = -1;
     double best_ratio = 1.0;
@@ -888,8 +890,7 @@ SkeletonTree Builder::run(SkeletonTree* with_bumps) {
   // its branch is pruned, so both trees put every limb's tip in one place.
   computeTips();
   SkeletonTree before;
-  const bool pruning = hull_ && opt_.bump_factor > 0.0 && !tree_.has_cycle;
-  if (with_bumps && pruning) before = output();
+  if (with_bumps && bumpsMayGo()) before = output();
   pruneBumps();
   SkeletonTree out = output();
   if (with_bumps) *with_bumps = tree_.bumps_pruned > 0 ? std::move(before) : out;

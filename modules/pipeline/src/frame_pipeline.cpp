@@ -118,7 +118,8 @@ FrameResult FramePipeline::process(VoxelGrid raw, FrameStages* stages) const {
     tree_options.on_cycle = params_.abort_on_cycle ? graph::CyclePolicy::Abort : graph::CyclePolicy::Break;
     std::vector<SkeletonTree> with_bumps;
     std::vector<SkeletonTree> trees =
-        graph::buildTreeAlternatives(skeleton, tree_options, 9, &with_bumps);
+        graph::buildTreeAlternatives(skeleton, tree_options, 9,
+                                     params_.bump_factor > 0 ? &with_bumps : nullptr);
     t_graph += msSince(t0);
     if (stages) kept.push_back({std::move(hull), std::move(skeleton)});
     if (trees.front().has_cycle) {
@@ -138,7 +139,7 @@ FrameResult FramePipeline::process(VoxelGrid raw, FrameStages* stages) const {
       h.closing = closing;
       h.hull_voxels = hull_voxels;
       h.voxel_size = hull.voxelSize();
-      if (trees[i].bumps_pruned > 0) h.with_bumps = std::move(with_bumps[i]);
+      if (trees[i].bumps_pruned > 0 && i < with_bumps.size()) h.with_bumps = std::move(with_bumps[i]);
       h.entry = tried.size();
       h.stage = kept.empty() ? 0 : kept.size() - 1;
       tried.push_back({trees.size() > 1 ? name + ", cut " + std::to_string(i) : name,
