@@ -139,7 +139,7 @@ TEST(JsonReaders, AFileFarLargerThanAnyWeWriteIsRefusedUnread) {
 
 // PCD headers on which PCL's reader crashed (SEGV, found by fuzz_pcd): a field
 // of COUNT 0, and a line PCL does not know before FIELDS (the fuzzer's had
-// NUL bytes; any word will do). Refused by our header check before PCL
+// NUL bytes, refused as such now; any word will do). Refused by our header check before PCL
 // reads them, as is the rest of what the format does not allow.
 TEST(CloudReaders, HeadersThatCrashedPclAreInputErrors) {
   const std::string dir = topopose::test::scratchDir("pcd_crash");
@@ -149,7 +149,7 @@ TEST(CloudReaders, HeadersThatCrashedPclAreInputErrors) {
   const std::vector<PcdCase> cases = {
       {"count0.pcd", "VERSION 0.7\n" + fields + "COUNT 0 1 1\n" + rest, "COUNT 0 for field x"},
       {"nul.pcd", std::string(kNulLine, sizeof kNulLine - 1) + fields + "COUNT 1 1 1\n" + rest,
-       "unknown line"},
+       "line 1 holds the control character 0x00"},
       {"word.pcd", "VERSION 0.7\nFOO 1\n" + fields + "COUNT 1 1 1\n" + rest, "unknown line \"FOO\""},
       {"order.pcd", "VERSION 0.7\nSIZE 4 4 4\nFIELDS x y z\nTYPE F F F\nCOUNT 1 1 1\n" + rest,
        "SIZE before FIELDS"},
@@ -242,4 +242,39 @@ TEST(CloudReaders, AHeaderLineAfterDataIsAnInputError) {
   // Points after DATA, however they begin, are data.
   write(dir + "/ok.pcd", header + "1 2 3\nnan 5 6\n7 8 9\n");
   EXPECT_EQ(io::readCloud(dir + "/ok.pcd").size(), 3u);
+}
+
+// PCL's reader takes a header other than as the format (and our check) reads
+// it: a second FIELDS line (COLUMNS is its old name) resets the fields' types
+// and sizes; POINTS sizes the data from the fields described before it; a
+// blank line ends the header; a control character other than tab splits the
+// first word of a line but not the rest. Each is refused, with its line
+// (fuzz_volume: COLUMNS then FIELDS, and PCL parsed the data on into
+// gigabytes; CI found a SEGV in the same reader).
+TEST(CloudReaders, HeadersPclReadsOtherwiseAreInputErrors) {
+  const std::string dir = topopose::test::scratchDir("pcd_other_reading");
+  const std::string fields = "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\n";
+  const std::string size = "WIDTH 2\nHEIGHT 1\nPOINTS 2\n";
+  const std::string data = "DATA ascii\n0 0 0\n1 1 1\n";
+  const std::vector<PcdCase> cases = {
+      {"columns.pcd", "COLUMNS x y w\n" + fields + size + data, "COLUMNS and FIELDS"},
+      {"columns2.pcd", fields + "COLUMNS x y z\n" + size + data, "FIELDS and COLUMNS"},
+      {"points.pcd", "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nPOINTS 2\nCOUNT 1 1 1\nWIDTH 2\n" + data,
+       "POINTS before COUNT (the format's order is VERSION, FIELDS, SIZE, TYPE, COUNT, WIDTH, "
+       "HEIGHT, VIEWPOINT, POINTS, DATA)"},
+      {"width.pcd", "WIDTH 2\n" + fields + "HEIGHT 1\nPOINTS 2\n" + data, "WIDTH before FIELDS"},
+      {"type.pcd", "FIELDS x y z\nTYPE F F F\nSIZE 4 4 4\n" + size + data, "TYPE before SIZE"},
+      {"blank.pcd", fields + size + " \n" + data, "line 8 is blank"},
+      {"cr.pcd", fields + "\r\n" + size + data, "line 5 is blank"},
+      {"vtab.pcd", "FIELDS\vw x y z\nSIZE 4 4 4 4\nTYPE F F F F\nCOUNT 1 1 1 1\n" + size + data,
+       "line 1 holds the control character 0x0B"},
+      {"nul.pcd", fields + std::string("WIDTH 2\0\n", 9) + "HEIGHT 1\nPOINTS 2\n" + data,
+       "line 5 holds the control character 0x00"},
+  };
+  expectPcdsRefused(dir, cases, "corrupt PCD header: ");
+  // The format's order with its optional lines left out, CRLF line ends, tabs
+  // and empty lines are read.
+  write(dir + "/ok.pcd", "# made by hand\r\nVERSION 0.7\r\n\nFIELDS\tx y z\r\nSIZE 4 4 4\r\n"
+                         "TYPE F F F\r\nWIDTH 2\r\nPOINTS 2\r\nDATA ascii\r\n0 0 0\r\n1 1 1\r\n");
+  EXPECT_EQ(io::readCloud(dir + "/ok.pcd").size(), 2u);
 }

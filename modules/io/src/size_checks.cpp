@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <array>
 #include <cctype>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -136,6 +137,34 @@ void checkNoPcdHeaderAfterData(const std::string& path, const std::string& head,
   }
 }
 
+// PCL's PCD reader splits a header line on space, tab and CR but finds its
+// first word with a stream that also splits on the other control characters,
+// and it ends the header at a line of blanks: on such lines the two readings
+// (PCL's and ours) of a header differ. The header's lines before DATA are
+// therefore printable ASCII, tabs and CRs only, and none is blank but empty.
+void checkPcdHeaderText(const std::string& path, const std::string& head,
+                        std::uintmax_t data_offset) {
+  const std::size_t end = static_cast<std::size_t>(std::min<std::uintmax_t>(data_offset, head.size()));
+  std::size_t line = 1, start = 0;
+  for (std::size_t i = 0; i < end; ++i) {
+    const auto c = static_cast<unsigned char>(head[i]);
+    if (c == '\n') {
+      const std::string text = head.substr(start, i - start);
+      if (!text.empty() && text.find_first_not_of(" \t\r") == std::string::npos)
+        throw InputError(path + ": corrupt PCD header: line " + std::to_string(line) +
+                         " is blank (PCL's reader ends the header there, before DATA)");
+      ++line;
+      start = i + 1;
+    } else if ((c < 0x20 && c != '\t' && c != '\r') || c == 0x7f) {
+      char hex[8];
+      std::snprintf(hex, sizeof hex, "0x%02X", c);
+      throw InputError(path + ": corrupt PCD header: line " + std::to_string(line) +
+                       " holds the control character " + hex +
+                       " (a header is printable text, spaces and tabs)");
+    }
+  }
+}
+
 }  // namespace
 
 void checkPcdSizes(const std::string& path) {
@@ -143,28 +172,47 @@ void checkPcdSizes(const std::string& path) {
   std::uintmax_t data_offset = 0;
   const std::string head = readPrefix(path, kMaxHeaderBytes);
   const auto lines = headerLines(path, head, "PCD", "DATA", data_offset);
+  checkPcdHeaderText(path, head, data_offset);
   const std::string kind = "PCD";
   std::vector<std::uintmax_t> sizes, counts;
   std::vector<std::string> types, names;
   std::size_t fields = 0;
   std::optional<std::uintmax_t> width, height, points;
   std::string data;
-  // Only the header lines of the format, each once, FIELDS before the lines
-  // that describe the fields: PCL's reader crashes on an unknown line before
-  // FIELDS (found by fuzz_pcd).
+  // Only the header lines of the format, each once, in the format's order
+  // (COLUMNS is FIELDS' old name): PCL's reader crashes on an unknown line
+  // before FIELDS (found by fuzz_pcd), and it sizes the data when it reads
+  // POINTS, from the fields described so far, then reads on past that size
+  // when more are described after it (found by fuzz_volume: a SEGV reading
+  // a cloud of no data). The PCD format gives this order:
+  // https://pointclouds.org/documentation/tutorials/pcd_file_format.html
   static const std::vector<std::string> kKeys = {"VERSION", "FIELDS", "COLUMNS", "SIZE", "TYPE",
                                                  "COUNT", "WIDTH", "HEIGHT", "VIEWPOINT", "POINTS",
                                                  "DATA"};
+  static const std::string kOrder =
+      "VERSION, FIELDS, SIZE, TYPE, COUNT, WIDTH, HEIGHT, VIEWPOINT, POINTS, DATA";
+  auto rank = [&](const std::string& key) {
+    const auto r = std::find(kKeys.begin(), kKeys.end(), key) - kKeys.begin();
+    return key == "COLUMNS" ? r - 1 : r;  // FIELDS' rank
+  };
   std::vector<std::string> seen;
   for (const auto& l : lines) {
     const std::string& key = l[0];
     if (key[0] == '#') continue;
     if (std::find(kKeys.begin(), kKeys.end(), key) == kKeys.end())
       throw InputError(path + ": corrupt PCD header: unknown line \"" + key.substr(0, 40) +
-                       "\" (expected VERSION, FIELDS, SIZE, TYPE, COUNT, WIDTH, HEIGHT, "
-                       "VIEWPOINT, POINTS, DATA)");
-    if (std::find(seen.begin(), seen.end(), key) != seen.end())
-      throw InputError(path + ": corrupt PCD header: " + key + " twice");
+                       "\" (expected " + kOrder + ")");
+    for (const auto& before : seen) {
+      if (rank(before) == rank(key))
+        throw InputError(path + ": corrupt PCD header: " +
+                         (before == key ? key + " twice"
+                                        : before + " and " + key +
+                                              " (two lines naming the fields; COLUMNS is "
+                                              "FIELDS' old name)"));
+      if (rank(before) > rank(key))
+        throw InputError(path + ": corrupt PCD header: " + before + " before " + key +
+                         " (the format's order is " + kOrder + ")");
+    }
     seen.push_back(key);
     if ((key == "SIZE" || key == "TYPE" || key == "COUNT") && fields == 0)
       throw InputError(path + ": corrupt PCD header: " + key + " before FIELDS");
