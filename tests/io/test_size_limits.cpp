@@ -117,6 +117,23 @@ TEST(SizeLimits, APlyDeclaringBillionsOfVerticesIsRefusedFromItsHeader) {
   }
 }
 
+// fuzz_volume: three points up to 1515 apart read as a volume on voxels of
+// 0.05 asked for 1.5e9 voxels (1.5 GB, and a timeout counting them); here
+// two points 50 apart on each axis ask for 1e9. A volume
+// read on a voxel size given spans at most 2^28 voxels, as a lattice its
+// header declares; the bound is checked before the grid is allocated.
+TEST(SizeLimits, AVolumeSpanningBillionsOfVoxelsIsRefusedUnallocated) {
+  const std::string dir = topopose::test::scratchDir("volume_span");
+  write(dir + "/far.pcd",
+        "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 2\nHEIGHT 1\n"
+        "POINTS 2\nDATA ascii\n0 0 0\n50 50 50\n");
+  expectRefusedInBoundedMemory([&] { io::readVolume(dir + "/far.pcd", 0.05); },
+                               {dir + "/far.pcd: the point cloud spans 1001 x 1001 x 1001 voxels",
+                                "more than the 268435456 allowed"});
+  // The same points on voxels of 5 are a small volume.
+  EXPECT_EQ(io::readVolume(dir + "/far.pcd", 5.0).count(), 2u);
+}
+
 // Clouds that fit their header are read as before.
 TEST(SizeLimits, CloudsThatFitTheirHeaderAreRead) {
   const std::string dir = topopose::test::scratchDir("fit");

@@ -3,6 +3,7 @@
 #include "topopose/common/error.h"
 
 #include <cmath>
+#include <iomanip>
 #include <limits>
 #include <sstream>
 
@@ -29,7 +30,8 @@ pcl::PointCloud<pcl::PointXYZ> toPointCloud(const VoxelGrid& grid) {
 }
 
 VoxelGrid fromPointCloud(const pcl::PointCloud<pcl::PointXYZ>& cloud, double voxel_size,
-                         const std::optional<Eigen::Vector3d>& origin, int pad) {
+                         const std::optional<Eigen::Vector3d>& origin, int pad,
+                         double max_voxels) {
   if (!(voxel_size > 0.0) || !std::isfinite(voxel_size)) {
     std::ostringstream msg;
     msg << "voxel size must be a positive number, got " << voxel_size;
@@ -60,8 +62,14 @@ VoxelGrid fromPointCloud(const pcl::PointCloud<pcl::PointXYZ>& cloud, double vox
     idx.push_back(v);
   }
   const Eigen::Vector3i dims = imax - imin + Eigen::Vector3i::Constant(1 + 2 * pad);
-  if (static_cast<double>(dims.x()) * dims.y() * dims.z() > 2e9)
-    throw InputError("the point cloud spans too many voxels for the voxel size");
+  if (static_cast<double>(dims.x()) * dims.y() * dims.z() > max_voxels) {
+    std::ostringstream msg;
+    msg << "the point cloud spans " << dims.x() << " x " << dims.y() << " x " << dims.z()
+        << " voxels of size " << voxel_size << ", more than the " << std::fixed
+        << std::setprecision(0) << max_voxels
+        << " allowed (a wrong voxel size, or points far from the others)";
+    throw InputError(msg.str());
+  }
   const Eigen::Vector3i start = imin - Eigen::Vector3i::Constant(pad);
   VoxelGrid grid(dims, o + voxel_size * start.cast<double>(), voxel_size);
   for (const auto& v : idx) grid.set(v - start, 1);

@@ -27,7 +27,9 @@ constexpr int kMaxHeaderLines = 200;
 constexpr std::size_t kMaxHeaderBytes = 64 * 1024;
 // The grid a header may declare (allocated before any point is read): a
 // side of at most 2048 voxels, 2^28 voxels (256 MB) in all; topopose's own
-// grids have at most 512 along their longest side.
+// grids have at most 512 along their longest side. A volume read on a voxel
+// size given has the same bound in all (fuzz_volume: three points 1500 apart
+// on voxels of 0.05 asked for 1.5e9 voxels).
 constexpr int kMaxLatticeSide = 2048;
 constexpr double kMaxLatticeVoxels = 268435456.0;
 // How far from a lattice node a voxel centre may be, in voxels: PCD stores
@@ -148,7 +150,7 @@ VoxelGrid readVolume(const std::string& path, std::optional<double> voxel_size,
   VoxelGrid grid;
   try {
     grid = lattice ? VoxelGrid(lattice->dims, lattice->origin, lattice->voxel_size)
-                   : fromPointCloud(cloud, *voxel_size, origin, pad);
+                   : fromPointCloud(cloud, *voxel_size, origin, pad, kMaxLatticeVoxels);
   } catch (const InputError& e) {
     throw InputError(path + ": " + e.what());
   }

@@ -22,9 +22,11 @@ void toPointCloud(const VoxelGrid& grid, pcl::PointCloud<pcl::PointXYZ>& cloud);
  * size through `origin` (default: the minimum corner of the points, i.e. the
  * centre of the lowest voxel), and returns the grid that just holds them,
  * with `pad` empty voxels on every side. Throws InputError when the cloud has
- * no finite point or the voxel size is not positive. */
+ * no finite point, the voxel size is not positive, or the grid would have
+ * more than `max_voxels` voxels (checked before it is allocated: a reader
+ * passes its own bound, so that a few far points cannot ask for gigabytes). */
 VoxelGrid fromPointCloud(const pcl::PointCloud<pcl::PointXYZ>& cloud, double voxel_size,
                          const std::optional<Eigen::Vector3d>& origin = std::nullopt,
-                         int pad = 0);
+                         int pad = 0, double max_voxels = 2e9);
 
 }  // namespace topopose
