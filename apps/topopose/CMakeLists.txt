@@ -29,7 +29,7 @@ list(REMOVE_ITEM APP_SOURCES ${LIGHT_SOURCES} ${CMAKE_CURRENT_SOURCE_DIR}/front_
   ${CMAKE_CURRENT_SOURCE_DIR}/render_plugin.cpp)
 add_executable(topopose-full ${APP_SOURCES})
 set(APP_MODULES)
-foreach(m common io synth hull thinning graph matching pipeline sequence render)
+foreach(m common common_pcl io synth hull thinning graph matching pipeline sequence render)
   if(TARGET topopose_${m})
     list(APPEND APP_MODULES topopose::${m})
   endif()

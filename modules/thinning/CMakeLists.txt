@@ -4,4 +4,4 @@
 file(GLOB THINNING_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 topopose_add_module(thinning
   SOURCES ${THINNING_SOURCES}
-  DEPS topopose::common ${PCL_FILTERS_LIBRARIES} Threads::Threads)
+  DEPS topopose::common_pcl ${PCL_FILTERS_LIBRARIES} Threads::Threads)

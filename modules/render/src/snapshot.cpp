@@ -5,7 +5,7 @@
 #include "topopose/render/snapshot.h"
 
 #include "topopose/common/error.h"
-#include "topopose/io/files.h"
+#include "topopose/common/atomic_file.h"
 #include "topopose/render/display.h"
 
 #include <Eigen/Geometry>
@@ -618,7 +618,7 @@ void renderSnapshot(const Scene& scene, const SnapshotOptions& options,
   grab->ReadFrontBufferOff();
   grab->Update();
 
-  io::writeAtomicWith(png_path, [&](const std::string& tmp) {
+  writeAtomicWith(png_path, [&](const std::string& tmp) {
     auto writer = make<vtkPNGWriter>();
     writer->SetInputConnection(grab->GetOutputPort());
     writer->SetFileName(tmp.c_str());

@@ -1,7 +1,7 @@
 #include "topopose/render/timeline.h"
 
 #include "topopose/common/error.h"
-#include "topopose/io/files.h"
+#include "topopose/common/atomic_file.h"
 #include "topopose/render/snapshot.h"
 
 #include <opencv2/imgcodecs.hpp>
@@ -186,7 +186,7 @@ void renderTimeline(std::vector<FrameResult> results, const Eigen::Vector3d& up,
 
   std::vector<unsigned char> bytes;
   if (!cv::imencode(".png", img, bytes)) throw InputError(png + ": cannot encode the PNG");
-  io::writeFileAtomic(png, std::string(bytes.begin(), bytes.end()));
+  writeFileAtomic(png, std::string(bytes.begin(), bytes.end()));
 }
 
 }  // namespace topopose::render

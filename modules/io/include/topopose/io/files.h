@@ -1,12 +1,13 @@
 /** \file files.h
  * \brief Small file helpers shared by every reader and writer: whole-file
- * reads with clear errors, and atomic writes (temporary name, then rename)
- * so that a file is written whole or not at all.
+ * reads with clear errors, sizes, paths, and (from common/atomic_file.h) the
+ * atomic writes.
  */
 #pragma once
 
+#include "topopose/common/atomic_file.h"
+
 #include <cstdint>
-#include <functional>
 #include <string>
 
 namespace topopose::io {
@@ -24,13 +25,10 @@ std::string readTextFile(const std::string& path, std::uintmax_t max_bytes = UIN
  * header declares is compared with the file's before anything is allocated. */
 std::uintmax_t fileSize(const std::string& path);
 
-/** \brief Writes `content` to `path` atomically, creating parent folders. */
-void writeFileAtomic(const std::string& path, const std::string& content);
-
-/** \brief Calls `write(tmp_path)` to produce the file under a temporary name
- * in the same folder, then renames it to `path`; the temporary is removed if
- * `write` throws. For writers that only take a file name (PCL, OpenCV). */
-void writeAtomicWith(const std::string& path, const std::function<void(const std::string&)>& write);
+// The atomic writers live in common (every module writes files); io's
+// readers and writers call them by these names.
+using topopose::writeAtomicWith;
+using topopose::writeFileAtomic;
 
 /** \brief The folder part of a path ("." when there is none). */
 std::string parentDir(const std::string& path);
