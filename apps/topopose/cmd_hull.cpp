@@ -13,6 +13,7 @@
 #include "topopose/hull/visual_hull.h"
 #include "topopose/io/cloud_io.h"
 #include "topopose/io/depth_rig_io.h"
+#include "topopose/io/frame_io.h"
 #include "topopose/io/rig_io.h"
 #include "topopose/io/volume_io.h"
 
@@ -97,7 +98,8 @@ std::function<int()> setupHull(CLI::App& sub) {
       src.setRig(rig);
       src.setGridSize(o->grid);
       src.setThreads(o->threads);
-      src.setFrame(frame);
+      src.setBackgrounds(io::readBackgrounds(rig));
+      src.setFrameImages(io::readFrameImages(rig, frame));
       src.compute(grid);
       closing = o->close >= 0 ? o->close : 1;
       what = "visual hull of frame " + std::to_string(frame) + " (" +
@@ -116,7 +118,7 @@ std::function<int()> setupHull(CLI::App& sub) {
       src.setGridSize(o->grid);
       src.setThreads(o->threads);
       src.setThickness(thickness());
-      src.setFrame(frame);
+      src.setDepthImages(io::readDepthFrame(rig, frame));
       src.compute(grid);
       closing = o->close >= 0 ? o->close : 1;
       what = "depth hull of frame " + std::to_string(frame);

@@ -8,6 +8,7 @@
 #include "topopose/hull/visual_hull.h"
 #include "topopose/io/cloud_io.h"
 #include "topopose/io/depth_rig_io.h"
+#include "topopose/io/frame_io.h"
 #include "topopose/io/rig_io.h"
 #include "topopose/io/volume_io.h"
 #include "topopose/pipeline/frame_pipeline.h"
@@ -139,14 +140,14 @@ struct Pipeline::Impl {
   VoxelGrid computeHull(int frame, std::string& note) {
     if (visual) {
       Lease<hull::VisualHullSource> src(*visual);
-      src->setFrame(frame);
+      src->setFrameImages(io::readFrameImages(src->getRig(), frame));
       VoxelGrid g;
       src->compute(g);
       return g;
     }
     if (depth) {
       Lease<hull::DepthHullSource> src(*depth);
-      src->setFrame(frame);
+      src->setDepthImages(io::readDepthFrame(src->getDepthRig(), frame));
       VoxelGrid g;
       src->compute(g);
       return g;
@@ -202,6 +203,9 @@ Pipeline::Pipeline(const PipelineInput& input, const PipelineOptions& options)
       auto s = std::make_unique<hull::VisualHullSource>();
       s->setRig(rig);
       s->setGridSize(grid);
+      // Each source segments raw footage with its own model of the
+      // backgrounds (none for silhouettes).
+      s->setBackgrounds(io::readBackgrounds(rig));
       return s;
     });
   } else if (!input.depth_rig.empty()) {

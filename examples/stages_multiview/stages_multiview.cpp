@@ -8,6 +8,7 @@
 #include <topopose/graph/skeleton_graph.h>
 #include <topopose/hull/postprocess.h>
 #include <topopose/hull/visual_hull.h>
+#include <topopose/io/frame_io.h>
 #include <topopose/io/model_io.h>
 #include <topopose/io/rig_io.h>
 #include <topopose/io/volume_io.h>
@@ -31,7 +32,8 @@ int main(int argc, char** argv) try {
   topopose::hull::VisualHullSource source;
   source.setRig(rig);
   source.setGridSize(100);
-  source.setFrame(std::stoi(argv[2]));
+  source.setBackgrounds(topopose::io::readBackgrounds(rig));  // a rig of raw footage
+  source.setFrameImages(topopose::io::readFrameImages(rig, std::stoi(argv[2])));
   topopose::VoxelGrid hull;
   source.compute(hull);
   topopose::hull::PostprocessOptions post;

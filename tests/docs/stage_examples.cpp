@@ -12,6 +12,7 @@
 #include <topopose/io/depth_rig_io.h>
 #include <topopose/io/model_io.h>
 #include <topopose/io/result_io.h>
+#include <topopose/io/frame_io.h>
 #include <topopose/io/rig_io.h>
 #include <topopose/matching/tree_matching_registration.h>
 #include <topopose/pipeline/frame_pipeline.h>
@@ -22,9 +23,11 @@
 
 void visual() {
  topopose::hull::VisualHullSource src;
- src.setRig(topopose::io::readRig("capture/rig.yaml"));
+ const topopose::Rig rig = topopose::io::readRig("capture/rig.yaml");
+ src.setRig(rig);
  src.setGridSize(100);
- src.setFrame(0);
+ src.setBackgrounds(topopose::io::readBackgrounds(rig));
+ src.setFrameImages(topopose::io::readFrameImages(rig, 0));
  topopose::VoxelGrid hull;
  src.compute(hull);
  topopose::hull::HullReport report = topopose::hull::postprocessHull(hull);
@@ -32,10 +35,11 @@ void visual() {
 }
 void depth() {
  topopose::hull::DepthHullSource src;
- src.setDepthRig(topopose::io::readDepthRig("hand/depth_rig.yaml"));
+ const topopose::DepthRig rig = topopose::io::readDepthRig("hand/depth_rig.yaml");
+ src.setDepthRig(rig);
  src.setGridSize(64);
  src.setThickness(0.04);
- src.setFrame(0);
+ src.setDepthImages(topopose::io::readDepthFrame(rig, 0));
  topopose::VoxelGrid hull;
  src.compute(hull);
 }

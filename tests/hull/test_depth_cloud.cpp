@@ -7,6 +7,7 @@
 #include "topopose/hull/postprocess.h"
 #include "topopose/io/cloud_io.h"
 #include "topopose/io/depth_rig_io.h"
+#include "topopose/io/frame_io.h"
 
 #include <opencv2/imgcodecs.hpp>
 #include <pcl/io/pcd_io.h>
@@ -339,7 +340,7 @@ TEST(DepthRigIo, RoundTripAndErrors) {
   hull::DepthHullSource src;
   src.setDepthRig(back);
   try {
-    src.setFrame(3);
+    src.setDepthImages(io::readDepthFrame(back, 3));
     FAIL();
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("front/3.png"), std::string::npos) << e.what();
@@ -347,7 +348,7 @@ TEST(DepthRigIo, RoundTripAndErrors) {
   std::filesystem::create_directories(dir + "/front");
   cv::imwrite(dir + "/front/3.png", boxDepth(back.cameras[0].camera));
   src.setGridSize(40);
-  src.setFrame(3);
+  src.setDepthImages(io::readDepthFrame(back, 3));
   VoxelGrid g;
   src.compute(g);
   EXPECT_GT(g.count(), 1000u);

@@ -8,6 +8,7 @@
 #include "topopose/hull/visual_hull.h"
 #include "topopose/io/cloud_io.h"
 #include "topopose/io/depth_rig_io.h"
+#include "topopose/io/frame_io.h"
 #include "topopose/io/rig_io.h"
 
 #include <opencv2/imgcodecs.hpp>
@@ -118,7 +119,7 @@ TEST(RealData, HandDepthFramesGiveAHandWhoseForearmTouchesTheBorder) {
   const std::string pictures = test::scratchDir("pictures");
   int clean = 0;
   for (int f : frames) {
-    src.setFrame(f);
+    src.setDepthImages(io::readDepthFrame(rig, f));
     VoxelGrid g;
     src.compute(g);
     const double s = g.voxelSize();
@@ -151,7 +152,7 @@ TEST(RealData, DavidEighteenViewsGiveOneStatue) {
   src.setRig(rig);
   src.setGridSize(100);
   src.setThreads(2);
-  src.setFrame(0);
+  src.setFrameImages(io::readFrameImages(rig, 0));
   VoxelGrid g;
   src.compute(g);
   const std::size_t raw = g.count();

@@ -3,6 +3,7 @@
 
 #include "topopose/common/error.h"
 #include "topopose/hull/visual_hull.h"
+#include "topopose/io/frame_io.h"
 #include "topopose/io/rig_io.h"
 
 #include <opencv2/imgcodecs.hpp>
@@ -296,14 +297,14 @@ TEST(VisualHullInput, MissingOrUnreadableSilhouetteNamesTheFile) {
   src.setRig(rig);
   src.setGridSize(20);
   try {
-    src.setFrame(0);
+    src.setFrameImages(io::readFrameImages(rig, 0));
     FAIL() << "expected an InputError";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("cam01/000000.png"), std::string::npos) << e.what();
   }
   { std::ofstream(dir + "/cam01/000000.png") << "not a png"; }
   try {
-    src.setFrame(0);
+    src.setFrameImages(io::readFrameImages(rig, 0));
     FAIL() << "expected an InputError";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("cam01/000000.png"), std::string::npos) << e.what();
@@ -311,9 +312,9 @@ TEST(VisualHullInput, MissingOrUnreadableSilhouetteNamesTheFile) {
   cv::Mat small;
   cv::resize(sil[1], small, cv::Size(100, 80));
   cv::imwrite(dir + "/cam01/000000.png", small);
-  EXPECT_THROW(src.setFrame(0), InputError);
+  EXPECT_THROW(src.setFrameImages(io::readFrameImages(rig, 0)), InputError);
   cv::imwrite(dir + "/cam01/000000.png", sil[1]);
-  src.setFrame(0);
+  src.setFrameImages(io::readFrameImages(rig, 0));
   VoxelGrid g;
   src.compute(g);
   EXPECT_GT(g.count(), 100u);
@@ -348,11 +349,25 @@ TEST(VisualHull, RawFootageIsSegmentedAgainstTheBackground) {
   }
   io::writeRig(rig, dir + "/rig.yaml");
   VisualHullSource raw, ref;
-  raw.setRig(io::readRig(dir + "/rig.yaml"));
+  const Rig read = io::readRig(dir + "/rig.yaml");
+  raw.setRig(read);
   ref.setRig(sphereRig(4));
   raw.setGridSize(40);
   ref.setGridSize(40);
-  raw.setFrame(0);
+  // The images alone: raw footage needs the backgrounds first.
+  const std::vector<cv::Mat> images = io::readFrameImages(read, 0);
+  try {
+    raw.setFrameImages(images);
+    ADD_FAILURE() << "expected an InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("camera cam00: raw footage (images:) is segmented against "
+                                         "its background: setBackgrounds() first"),
+              std::string::npos)
+        << e.what();
+  }
+  EXPECT_THROW(raw.setFrameImages({images[0]}), InputError);  // one image for four cameras
+  raw.setBackgrounds(io::readBackgrounds(read));
+  raw.setFrameImages(images);
   ref.setSilhouettes(sil);
   for (std::size_t i = 0; i < sil.size(); ++i) {
     const cv::Mat& m = raw.getSilhouettes()[i];

@@ -3,7 +3,6 @@
 #include "topopose/common/error.h"
 #include "topopose/common/parallel.h"
 #include "topopose/common/voxel_grid_pcl.h"
-#include "topopose/io/image_io.h"
 
 #include <Eigen/Geometry>
 #include <Eigen/LU>
@@ -195,15 +194,6 @@ void DepthHullSource::setDepthImages(const std::vector<cv::Mat>& raw) {
     raw[i].convertTo(maps[i], CV_32F, rig_.cameras[i].depth_scale);
   }
   setDepthMaps(maps);
-}
-
-void DepthHullSource::setFrame(int frame) {
-  if (!has_rig_) throw std::logic_error("DepthHullSource: setDepthRig first");
-  std::vector<cv::Mat> raw;
-  for (const DepthCamera& dc : rig_.cameras)
-    raw.push_back(io::readDepthImage(io::depthFramePath(rig_, dc, frame), dc.camera.width,
-                                     dc.camera.height, "depth camera " + dc.camera.name));
-  setDepthImages(raw);
 }
 
 std::pair<Eigen::Vector3d, Eigen::Vector3d> DepthHullSource::volume() const {

@@ -3,9 +3,6 @@
 #include "topopose/common/error.h"
 #include "topopose/common/parallel.h"
 #include "topopose/common/voxel_grid_pcl.h"
-#include "topopose/io/files.h"
-#include "topopose/io/image_io.h"
-#include "topopose/io/rig_io.h"
 
 #include <opencv2/imgproc.hpp>
 
@@ -70,6 +67,7 @@ void VisualHullSource::setRig(const Rig& rig) {
   rig_ = rig;
   has_rig_ = true;
   silhouettes_.clear();
+  backgrounds_.clear();
   segmenters_.clear();
   segmenters_.resize(rig_.cameras.size());
   dirty_ = true;
@@ -111,30 +109,45 @@ void VisualHullSource::setSilhouettes(const std::vector<cv::Mat>& images) {
   thresholds_.assign(silhouettes_.size(), thr);
 }
 
-void VisualHullSource::setFrame(int frame) {
-  if (!has_rig_) throw std::logic_error("VisualHullSource: setRig before setFrame");
-  std::vector<cv::Mat> images(rig_.cameras.size());
-  std::vector<bool> segmented(rig_.cameras.size(), false);
-  for (std::size_t i = 0; i < rig_.cameras.size(); ++i) {
+void VisualHullSource::setBackgrounds(const std::vector<std::vector<cv::Mat>>& frames) {
+  if (!has_rig_) throw std::logic_error("VisualHullSource: setRig before setBackgrounds");
+  if (frames.size() != rig_.cameras.size())
+    throw InputError("VisualHullSource: " + std::to_string(frames.size()) +
+                     " background lists for " + std::to_string(rig_.cameras.size()) + " cameras");
+  backgrounds_ = frames;
+  segmenters_.clear();
+  segmenters_.resize(rig_.cameras.size());
+}
+
+void VisualHullSource::setFrameImages(const std::vector<cv::Mat>& images) {
+  if (!has_rig_) throw std::logic_error("VisualHullSource: setRig before setFrameImages");
+  if (images.size() != rig_.cameras.size())
+    throw InputError("VisualHullSource: " + std::to_string(images.size()) + " images for " +
+                     std::to_string(rig_.cameras.size()) + " cameras");
+  std::vector<cv::Mat> silhouettes(images.size());
+  std::vector<bool> segmented(images.size(), false);
+  for (std::size_t i = 0; i < images.size(); ++i) {
     const Camera& c = rig_.cameras[i];
-    const std::string who = "camera " + c.name;
     if (!c.silhouettes.empty()) {
-      images[i] = io::readGrayImage(io::framePath(rig_, c.silhouettes, frame), c.width, c.height,
-                                    who);
+      silhouettes[i] = images[i];
       continue;
     }
+    // The segmenter is made at the first frame, so that setSegmentationOptions
+    // may come after setBackgrounds; the frames are not kept past it.
     if (!segmenters_[i]) {
+      if (i >= backgrounds_.size() || backgrounds_[i].empty())
+        throw InputError("camera " + c.name +
+                         ": raw footage (images:) is segmented against its background: "
+                         "setBackgrounds() first (io::readBackgrounds)");
       auto seg = std::make_unique<BackgroundSegmenter>(seg_options_);
-      seg->setBackground(io::readBackgroundFrames(io::resolvePath(rig_.base_dir, c.background),
-                                                  c.width, c.height, who + " (background)"));
+      seg->setBackground(backgrounds_[i]);
       segmenters_[i] = std::move(seg);
+      backgrounds_[i] = {};
     }
-    const cv::Mat img =
-        io::readColorImage(io::framePath(rig_, c.images, frame), c.width, c.height, who);
-    images[i] = segmenters_[i]->segment(img);
+    silhouettes[i] = segmenters_[i]->segment(images[i]);
     segmented[i] = true;
   }
-  setSilhouettes(images);
+  setSilhouettes(silhouettes);
   for (std::size_t i = 0; i < segmented.size(); ++i)
     if (segmented[i]) thresholds_[i] = 127;
 }

@@ -15,7 +15,7 @@
 #pragma once
 
 #include "topopose/common/voxel_grid.h"
-#include "topopose/io/depth_rig_io.h"
+#include "topopose/common/depth_rig.h"
 
 #include <opencv2/core.hpp>
 #include <pcl/point_cloud.h>
@@ -50,12 +50,15 @@ namespace topopose::hull {
  * \code
  * #include <topopose/hull/depth_hull.h>
  * #include <topopose/io/depth_rig_io.h>
+ * #include <topopose/io/frame_io.h>
  *
  * topopose::hull::DepthHullSource src;
- * src.setDepthRig(topopose::io::readDepthRig("hand/depth_rig.yaml"));
+ * const topopose::DepthRig rig = topopose::io::readDepthRig("hand/depth_rig.yaml");
+ * src.setDepthRig(rig);
  * src.setGridSize(64);
  * src.setThickness(0.04);  // a hand
- * src.setFrame(0);         // reads d00/000000.png ... (16-bit depth)
+ * // d00/000000.png ... (16-bit depth), read by io
+ * src.setDepthImages(topopose::io::readDepthFrame(rig, 0));
  * topopose::VoxelGrid hull;
  * src.compute(hull);
  * \endcode
@@ -89,8 +92,6 @@ class DepthHullSource {
   /** \brief Depth maps in world units along the optical axis (CV_32F; 0 or
    * NaN = no return), one per camera. */
   void setDepthMaps(const std::vector<cv::Mat>& depth);
-  /** \brief Loads the depth frames of a frame through io. */
-  void setFrame(int frame);
 
   /** \brief The box of the current frame (the rig's box, or the auto cube
    * of the current depth maps). InputError when auto finds no foreground. */

@@ -14,9 +14,10 @@
  *
  * \code
  * topopose::hull::VisualHullSource src;
- * src.setRig(topopose::io::readRig("rig.yaml"));
+ * const topopose::Rig rig = topopose::io::readRig("rig.yaml");
+ * src.setRig(rig);
  * src.setGridSize(100);
- * src.setFrame(0);            // silhouettes (or raw footage) through io
+ * src.setFrameImages(topopose::io::readFrameImages(rig, 0));  // io/frame_io.h
  * topopose::VoxelGrid hull;
  * src.compute(hull);
  * auto report = topopose::hull::postprocessHull(hull);
@@ -60,12 +61,16 @@ namespace topopose::hull {
  * \code
  * #include <topopose/hull/postprocess.h>
  * #include <topopose/hull/visual_hull.h>
+ * #include <topopose/io/frame_io.h>
  * #include <topopose/io/rig_io.h>
  *
  * topopose::hull::VisualHullSource src;
- * src.setRig(topopose::io::readRig("capture/rig.yaml"));
+ * const topopose::Rig rig = topopose::io::readRig("capture/rig.yaml");
+ * src.setRig(rig);
  * src.setGridSize(100);
- * src.setFrame(0);  // reads cam00/000000.png ... through the rig's patterns
+ * src.setBackgrounds(topopose::io::readBackgrounds(rig));  // raw footage only
+ * // cam00/000000.png ... through the rig's patterns
+ * src.setFrameImages(topopose::io::readFrameImages(rig, 0));
  * topopose::VoxelGrid hull;
  * src.compute(hull);
  * topopose::hull::HullReport report = topopose::hull::postprocessHull(hull);
@@ -101,9 +106,15 @@ class VisualHullSource {
   /** \brief One 8-bit gray (or colour: converted) image per camera, in rig
    * order. InputError when the count or a size disagrees with the rig. */
   void setSilhouettes(const std::vector<cv::Mat>& images);
-  /** \brief Loads the silhouettes of a frame through io; a camera with raw
-   * `images:` and `background:` is segmented against its background. */
-  void setFrame(int frame);
+  /** \brief Per camera, in rig order, the background frames of a camera with
+   * raw `images:` (empty for a camera with silhouettes), before its first
+   * frame: io::readBackgrounds() reads them. */
+  void setBackgrounds(const std::vector<std::vector<cv::Mat>>& frames);
+  /** \brief One frame's images, per camera in rig order: a silhouette for a
+   * camera with `silhouettes:`, a raw image for one with `images:`, which is
+   * segmented against its background (setBackgrounds(); InputError without
+   * it). io::readFrameImages() reads them through the rig's patterns. */
+  void setFrameImages(const std::vector<cv::Mat>& images);
   /** \brief The silhouettes in use (8-bit gray), for inspection. */
   const std::vector<cv::Mat>& getSilhouettes() const { return silhouettes_; }
 
@@ -129,6 +140,7 @@ class VisualHullSource {
   SegmentationOptions seg_options_;
   std::vector<cv::Mat> silhouettes_;
   std::vector<int> thresholds_;  ///< per camera (segmented cameras use a 0/255 mask)
+  std::vector<std::vector<cv::Mat>> backgrounds_;  ///< until each segmenter is made
   std::vector<std::unique_ptr<BackgroundSegmenter>> segmenters_;  ///< raw-footage cameras
   std::unique_ptr<Tables> tables_;
   bool dirty_ = true;
