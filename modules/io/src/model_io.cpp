@@ -82,19 +82,13 @@ std::string resolveModelPath(const std::string& name_or_path,
                    (where.empty() ? "nowhere" : where) + ")");
 }
 
-ModelTree modelFromJson(const json& j, const std::string& source) {
-  if (!j.is_object()) throw InputError(source + ": a model file must hold a JSON object");
-  ModelTree m;
-  m.source = source;
-  const json& name = detail::need(j, "name", source, "");
-  if (!name.is_string()) throw jsonError(source, "name", "expected a string");
-  m.name = name.get<std::string>();
-  if (j.contains("description") && j["description"].is_string())
-    m.description = j["description"].get<std::string>();
-  if (j.contains("complete")) {
-    if (!j["complete"].is_boolean()) throw jsonError(source, "complete", "expected true or false");
-    m.complete = j["complete"].get<bool>();
-  }
+namespace {
+
+// The phases of modelFromJson, each on the keys FORMATS.md section 5 gives
+// it, each throwing InputError naming the file and key.
+
+// "parts": the names, each once.
+void readParts(const json& j, const std::string& source, ModelTree& m) {
   const json& parts = detail::need(j, "parts", source, "");
   if (!parts.is_array() || parts.empty())
     throw jsonError(source, "parts", "expected a non-empty array of part names");
@@ -106,6 +100,11 @@ ModelTree modelFromJson(const json& j, const std::string& source) {
     if (m.partIndex(p) >= 0) throw jsonError(source, key, "part \"" + p + "\" is listed twice");
     m.parts.push_back(p);
   }
+}
+
+// "edges" between the parts, with lengths ("inf" for an infinite limb) and
+// thicknesses; true when one is infinite.
+bool readEdges(const json& j, const std::string& source, ModelTree& m) {
   const json& edges = detail::need(j, "edges", source, "");
   if (!edges.is_array()) throw jsonError(source, "edges", "expected an array");
   bool any_infinite = false;
@@ -136,59 +135,71 @@ ModelTree modelFromJson(const json& j, const std::string& source) {
     }
     m.edges.push_back(e);
   }
-  if (!m.isTree()) {
-    // Say which way it fails: too few/many edges, or a cycle / a part left out.
-    const std::size_t n = m.parts.size();
-    std::string why = "the edges do not form a tree over the parts: ";
-    if (m.edges.size() != n - 1)
-      why += std::to_string(m.edges.size()) + " edges for " + std::to_string(n) +
-             " parts (a tree needs " + std::to_string(n - 1) + ")";
-    else
-      why += "they make a cycle and leave a part unconnected";
-    throw jsonError(source, "edges", why);
-  }
-  if (j.contains("coordinate_constraints")) {
-    const json& cs = j["coordinate_constraints"];
-    if (!cs.is_array()) throw jsonError(source, "coordinate_constraints", "expected an array");
-    for (std::size_t i = 0; i < cs.size(); ++i) {
-      const std::string where = "coordinate_constraints[" + std::to_string(i) + "]";
-      CoordinateConstraint c;
-      c.part = partOf(m, detail::need(cs[i], "part", source, where), source, where + ".part");
-      c.of = partOf(m, detail::need(cs[i], "of", source, where), source, where + ".of");
-      if (c.part == c.of) throw jsonError(source, where, "\"part\" and \"of\" must differ");
-      const json& d = detail::need(cs[i], "direction", source, where);
-      if (d.is_string() && d.get<std::string>() == "up") {
-        c.direction = CoordinateConstraint::Direction::Up;
-      } else if (d.is_string() && d.get<std::string>() == "down") {
-        c.direction = CoordinateConstraint::Direction::Down;
-      } else if (d.is_array()) {
-        c.direction = CoordinateConstraint::Direction::Explicit;
-        c.explicit_direction = detail::vec3(d, source, where + ".direction");
-        if (c.explicit_direction.norm() == 0)
-          throw jsonError(source, where + ".direction", "a zero vector is not a direction");
-      } else {
-        throw jsonError(source, where + ".direction",
-                        "bad direction " + d.dump() + " (expected \"up\", \"down\" or [x, y, z])");
-      }
-      if (cs[i].contains("margin")) {
-        c.margin = detail::number(cs[i]["margin"], source, where + ".margin");
-        if (!(c.margin >= 0 && c.margin < 1))
-          throw jsonError(source, where + ".margin",
-                          "expected a fraction of the edge's length in [0, 1), got " +
-                              cs[i]["margin"].dump());
-      }
-      bool adjacent = false;
-      for (const ModelEdge& e : m.edges)
-        adjacent |= (e.a == c.part && e.b == c.of) || (e.a == c.of && e.b == c.part);
-      if (!adjacent)
-        throw jsonError(source, where,
-                        "parts \"" + m.parts[static_cast<std::size_t>(c.part)] + "\" and \"" +
-                            m.parts[static_cast<std::size_t>(c.of)] +
-                            "\" are not joined by an edge (a coordinate constraint applies to a "
-                            "model edge)");
-      m.coordinate_constraints.push_back(c);
+  return any_infinite;
+}
+
+// The edges must make a tree over the parts: say which way they fail.
+void requireTree(const ModelTree& m, const std::string& source) {
+  if (m.isTree()) return;
+  // Too few or too many edges, or a cycle and a part left out.
+  const std::size_t n = m.parts.size();
+  std::string why = "the edges do not form a tree over the parts: ";
+  if (m.edges.size() != n - 1)
+    why += std::to_string(m.edges.size()) + " edges for " + std::to_string(n) +
+           " parts (a tree needs " + std::to_string(n - 1) + ")";
+  else
+    why += "they make a cycle and leave a part unconnected";
+  throw jsonError(source, "edges", why);
+}
+
+// "coordinate_constraints": a part above, below or along a direction from
+// the part it joins.
+void readCoordinateConstraints(const json& j, const std::string& source, ModelTree& m) {
+  if (!j.contains("coordinate_constraints")) return;
+  const json& cs = j["coordinate_constraints"];
+  if (!cs.is_array()) throw jsonError(source, "coordinate_constraints", "expected an array");
+  for (std::size_t i = 0; i < cs.size(); ++i) {
+    const std::string where = "coordinate_constraints[" + std::to_string(i) + "]";
+    CoordinateConstraint c;
+    c.part = partOf(m, detail::need(cs[i], "part", source, where), source, where + ".part");
+    c.of = partOf(m, detail::need(cs[i], "of", source, where), source, where + ".of");
+    if (c.part == c.of) throw jsonError(source, where, "\"part\" and \"of\" must differ");
+    const json& d = detail::need(cs[i], "direction", source, where);
+    if (d.is_string() && d.get<std::string>() == "up") {
+      c.direction = CoordinateConstraint::Direction::Up;
+    } else if (d.is_string() && d.get<std::string>() == "down") {
+      c.direction = CoordinateConstraint::Direction::Down;
+    } else if (d.is_array()) {
+      c.direction = CoordinateConstraint::Direction::Explicit;
+      c.explicit_direction = detail::vec3(d, source, where + ".direction");
+      if (c.explicit_direction.norm() == 0)
+        throw jsonError(source, where + ".direction", "a zero vector is not a direction");
+    } else {
+      throw jsonError(source, where + ".direction",
+                      "bad direction " + d.dump() + " (expected \"up\", \"down\" or [x, y, z])");
     }
+    if (cs[i].contains("margin")) {
+      c.margin = detail::number(cs[i]["margin"], source, where + ".margin");
+      if (!(c.margin >= 0 && c.margin < 1))
+        throw jsonError(source, where + ".margin",
+                        "expected a fraction of the edge's length in [0, 1), got " +
+                            cs[i]["margin"].dump());
+    }
+    bool adjacent = false;
+    for (const ModelEdge& e : m.edges)
+      adjacent |= (e.a == c.part && e.b == c.of) || (e.a == c.of && e.b == c.part);
+    if (!adjacent)
+      throw jsonError(source, where,
+                      "parts \"" + m.parts[static_cast<std::size_t>(c.part)] + "\" and \"" +
+                          m.parts[static_cast<std::size_t>(c.of)] +
+                          "\" are not joined by an edge (a coordinate constraint applies to a "
+                          "model edge)");
+    m.coordinate_constraints.push_back(c);
   }
+}
+
+// "between_constraints" (chains of 3 or more parts) and "between_rule".
+void readBetween(const json& j, const std::string& source, ModelTree& m) {
   if (j.contains("between_constraints")) {
     const json& bs = j["between_constraints"];
     if (!bs.is_array()) throw jsonError(source, "between_constraints", "expected an array");
@@ -215,6 +226,10 @@ ModelTree modelFromJson(const json& j, const std::string& source) {
                       "\"fan\" needs an incomplete model (its infinite limb is the root the fan is "
                       "measured from)");
   }
+}
+
+// "symmetric" groups, "facing" and "chirality".
+void readSymmetry(const json& j, const std::string& source, ModelTree& m) {
   if (j.contains("symmetric")) {
     const json& ss = j["symmetric"];
     if (!ss.is_array()) throw jsonError(source, "symmetric", "expected an array of part groups");
@@ -240,6 +255,29 @@ ModelTree modelFromJson(const json& j, const std::string& source) {
     if (!ch) throw jsonError(source, "chirality", "expected \"left\" or \"right\", got " + c.dump());
     m.chirality = *ch;
   }
+}
+
+}  // namespace
+
+ModelTree modelFromJson(const json& j, const std::string& source) {
+  if (!j.is_object()) throw InputError(source + ": a model file must hold a JSON object");
+  ModelTree m;
+  m.source = source;
+  const json& name = detail::need(j, "name", source, "");
+  if (!name.is_string()) throw jsonError(source, "name", "expected a string");
+  m.name = name.get<std::string>();
+  if (j.contains("description") && j["description"].is_string())
+    m.description = j["description"].get<std::string>();
+  if (j.contains("complete")) {
+    if (!j["complete"].is_boolean()) throw jsonError(source, "complete", "expected true or false");
+    m.complete = j["complete"].get<bool>();
+  }
+  readParts(j, source, m);
+  const bool any_infinite = readEdges(j, source, m);
+  requireTree(m, source);
+  readCoordinateConstraints(j, source, m);
+  readBetween(j, source, m);
+  readSymmetry(j, source, m);
   if (m.complete && any_infinite)
     throw jsonError(source, "complete",
                     "a complete model cannot have an infinite edge (set \"complete\": false)");

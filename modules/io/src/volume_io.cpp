@@ -27,7 +27,8 @@ constexpr int kMaxHeaderLines = 200;
 constexpr std::size_t kMaxHeaderBytes = 64 * 1024;
 // The grid a header may declare (allocated before any point is read): a
 // side of at most 2048 voxels, 2^28 voxels (256 MB) in all; topopose's own
-// grids have at most 512 along their longest side. A volume read on a voxel
+// grids have at most VoxelGrid::kMaxGridSize (1024) along their longest
+// side. A volume read on a voxel
 // size given has the same bound in all (fuzz_volume: three points 1500 apart
 // on voxels of 0.05 asked for 1.5e9 voxels).
 constexpr int kMaxLatticeSide = 2048;
