@@ -132,6 +132,15 @@ class Builder {
   void walkRun(int n, std::size_t v, std::size_t u);
   void makeClosedCurves();
   void breakCycles();
+  // The phases of breakCycles: the arcs to cut, the halves a cut leaves.
+  struct Half {
+    int arc;       ///< the half's arc
+    int root;      ///< the node it keeps of the cut arc
+    int end_node;  ///< its new cut ending
+  };
+  std::vector<int> arcsClosingCycles() const;
+  void cutArc(int e, std::vector<Half>& halves);
+  void pruneCutStumps(const std::vector<Half>& halves);
   std::size_t thinnestCut(const std::vector<std::size_t>& path, int variant) const;
   void mergeDegreeTwo();
   void splitLoops();
@@ -141,6 +150,19 @@ class Builder {
   SkeletonTree output() const;
   void setRadii(const std::vector<std::size_t>& path, TreeEdge& e) const;
   void computeTips();
+  // The phases of computeTips: the free endings with their runs, the hull
+  // region each owns, the tip of one.
+  struct EndInfo {
+    int node;
+    std::size_t root;                 // hull voxel of the branch point k voxels back
+    Eigen::Vector3d back;             // that point, or the far vertex (hull lattice coordinates)
+    std::vector<std::size_t> region;  // hull voxels owned by this end
+  };
+  std::vector<EndInfo> freeEnds(std::unordered_map<std::size_t, int>& skel_owner) const;
+  void growRegions(std::vector<EndInfo>& ends,
+                   const std::unordered_map<std::size_t, int>& skel_owner) const;
+  void placeTip(const EndInfo& end);
+  std::optional<std::size_t> hullIndexOf(std::size_t skel_index) const;
   // Distances through the region (same order as region; infinite where unreached).
   std::vector<double> geodesic(const std::vector<std::size_t>& region, std::size_t root) const;
   std::optional<Eigen::Vector3d> capTip(const Eigen::Vector3d& from,
@@ -409,6 +431,13 @@ void Builder::breakCycles() {
     tree_.has_cycle = true;
     return;
   }
+  std::vector<Half> halves;
+  for (int e : arcsClosingCycles()) cutArc(e, halves);
+  if (hull_ && opt_.prune_cut_stumps) pruneCutStumps(halves);
+}
+
+// The arcs left out of a maximum spanning tree of the arcs, in index order.
+std::vector<int> Builder::arcsClosingCycles() const {
   // Keys: the thickness of an arc (smallest distance to the background of its
   // inner voxels), or minus its length without a hull.
   const std::size_t narcs = arcs_.size();
@@ -454,49 +483,50 @@ void Builder::breakCycles() {
     }
   }
   std::sort(cuts.begin(), cuts.end());
+  return cuts;
+}
 
-  struct Half {
-    int arc;
-    int root;
-    int end_node;
-  };
-  std::vector<Half> halves;
-  for (int e : cuts) {
-    const Arc arc = arcs_[static_cast<std::size_t>(e)];  // copy: arcs_ grows below
-    killArc(e);
-    ++tree_.cycles_broken;
-    const std::vector<std::size_t>& p = arc.path;
-    const std::size_t last = p.size() - 1;
-    if (p.size() <= 2) {
-      tree_.cycle_cuts.push_back(0.5 * (skel_.toWorld(p.front()) + skel_.toWorld(p.back())));
-      continue;
-    }
-    const std::size_t k = static_cast<std::size_t>(tree_.cycles_broken - 1);
-    const std::size_t m = hull_ ? thinnestCut(p, k < variants_.size() ? variants_[k] : kCutDefault)
-                                : p.size() / 2;
-    tree_.cycle_cuts.push_back(skel_.toWorld(p[m]));
-    if (m >= 2) {
-      Node end;
-      end.kind = VertexKind::Ending;
-      end.cut = true;
-      end.voxels = {p[m - 1]};
-      const int id = addNode(std::move(end));
-      const int h = addArc(arc.a, id, std::vector<std::size_t>(p.begin(), p.begin() + static_cast<long>(m)));
-      halves.push_back({h, arc.a, id});
-    }
-    if (m + 2 <= last) {
-      Node end;
-      end.kind = VertexKind::Ending;
-      end.cut = true;
-      end.voxels = {p[m + 1]};
-      const int id = addNode(std::move(end));
-      std::vector<std::size_t> q(p.begin() + static_cast<long>(m) + 1, p.end());
-      std::reverse(q.begin(), q.end());
-      const int h = addArc(arc.b, id, std::move(q));
-      halves.push_back({h, arc.b, id});
-    }
+// Cuts arc `e` at its thinnest voxel into two halves ending in cut endings
+// (none on a side of fewer than two voxels), and counts the cycle broken.
+void Builder::cutArc(int e, std::vector<Half>& halves) {
+  const Arc arc = arcs_[static_cast<std::size_t>(e)];  // copy: arcs_ grows below
+  killArc(e);
+  ++tree_.cycles_broken;
+  const std::vector<std::size_t>& p = arc.path;
+  const std::size_t last = p.size() - 1;
+  if (p.size() <= 2) {
+    tree_.cycle_cuts.push_back(0.5 * (skel_.toWorld(p.front()) + skel_.toWorld(p.back())));
+    return;
   }
-  if (!hull_ || !opt_.prune_cut_stumps) return;
+  const std::size_t k = static_cast<std::size_t>(tree_.cycles_broken - 1);
+  const std::size_t m = hull_ ? thinnestCut(p, k < variants_.size() ? variants_[k] : kCutDefault)
+                              : p.size() / 2;
+  tree_.cycle_cuts.push_back(skel_.toWorld(p[m]));
+  if (m >= 2) {
+    Node end;
+    end.kind = VertexKind::Ending;
+    end.cut = true;
+    end.voxels = {p[m - 1]};
+    const int id = addNode(std::move(end));
+    const int h = addArc(arc.a, id, std::vector<std::size_t>(p.begin(), p.begin() + static_cast<long>(m)));
+    halves.push_back({h, arc.a, id});
+  }
+  if (m + 2 <= last) {
+    Node end;
+    end.kind = VertexKind::Ending;
+    end.cut = true;
+    end.voxels = {p[m + 1]};
+    const int id = addNode(std::move(end));
+    std::vector<std::size_t> q(p.begin() + static_cast<long>(m) + 1, p.end());
+    std::reverse(q.begin(), q.end());
+    const int h = addArc(arc.b, id, std::move(q));
+    halves.push_back({h, arc.b, id});
+  }
+}
+
+// A half shorter than the radius of the junction it hangs from (times
+// stump_factor) is a stump of the cut, not a limb: removed.
+void Builder::pruneCutStumps(const std::vector<Half>& halves) {
   for (const Half& h : halves) {
     const Node& root = nodes_[static_cast<std::size_t>(h.root)];
     if (root.kind != VertexKind::Junction || root.anchor) continue;
@@ -607,21 +637,27 @@ void Builder::computeTips() {
   tips_.assign(nodes_.size(), std::nullopt);
   capped_.assign(nodes_.size(), false);
   if (!hull_) return;
-  struct EndInfo {
-    int node;
-    std::size_t root;                 // hull voxel of the branch point k voxels back
-    Eigen::Vector3d back;             // that point, or the far vertex (hull lattice coordinates)
-    std::vector<std::size_t> region;  // hull voxels owned by this end
-  };
+  std::unordered_map<std::size_t, int> skel_owner;
+  std::vector<EndInfo> ends = freeEnds(skel_owner);
+  if (ends.empty()) return;
+  growRegions(ends, skel_owner);
+  for (const EndInfo& end : ends) placeTip(end);
+}
+
+// The hull voxel under a skeleton voxel, if the hull has one there.
+std::optional<std::size_t> Builder::hullIndexOf(std::size_t skel_index) const {
+  const Eigen::Vector3i h = skel_.coords(skel_index) + offset_;
+  if (!hull_->contains(h) || !hull_->at(h)) return std::nullopt;
+  return hull_->index(h);
+}
+
+// Every free ending (not an anchor, one arc) with a hull voxel under its
+// run; `skel_owner` gets, for the voxels of each run, the ending's index.
+std::vector<Builder::EndInfo> Builder::freeEnds(
+    std::unordered_map<std::size_t, int>& skel_owner) const {
   std::vector<EndInfo> ends;
-  auto hullIndex = [&](std::size_t skel_index) -> std::optional<std::size_t> {
-    const Eigen::Vector3i h = skel_.coords(skel_index) + offset_;
-    if (!hull_->contains(h) || !hull_->at(h)) return std::nullopt;
-    return hull_->index(h);
-  };
   // Owners: the last voxels of each free ending's branch; every other
   // skeleton voxel is a source too, owned by nobody (-1).
-  std::unordered_map<std::size_t, int> skel_owner;
   for (std::size_t n = 0; n < nodes_.size(); ++n) {
     const Node& node = nodes_[n];
     if (!node.alive || node.kind != VertexKind::Ending || node.anchor) continue;
@@ -646,20 +682,26 @@ void Builder::computeTips() {
     for (std::size_t i = 0; i < p.size() && i <= k; ++i)
       if (i == 0 || node_of_[p[i]] < 0) {
         skel_owner[p[i]] = static_cast<int>(ends.size());
-        if (const auto h = hullIndex(p[i])) root = *h;
+        if (const auto h = hullIndexOf(p[i])) root = *h;
       }
     if (!root) continue;  // a skeleton off its hull: no tip
     info.root = *root;
     ends.push_back(std::move(info));
   }
-  if (ends.empty()) return;
+  return ends;
+}
+
+// Each end's region: the hull voxels nearer (breadth-first) to its run than
+// to any other skeleton voxel.
+void Builder::growRegions(std::vector<EndInfo>& ends,
+                          const std::unordered_map<std::size_t, int>& skel_owner) const {
   // Breadth-first through the hull from every skeleton voxel at once, in
   // index order within a layer, so that the result is deterministic.
   // (buildTree works on the box of the hull: an array per hull voxel is cheap.)
   std::vector<int> owner(hull_->size(), -2);  // end; -1 nobody's; -2 unreached
   std::vector<std::size_t> frontier, next;
   for (std::size_t v : comp_) {
-    const auto h = hullIndex(v);
+    const auto h = hullIndexOf(v);
     if (!h || owner[*h] != -2) continue;
     const auto it = skel_owner.find(v);
     owner[*h] = it == skel_owner.end() ? -1 : it->second;
@@ -682,48 +724,50 @@ void Builder::computeTips() {
     }
     frontier.swap(next);
   }
-  for (const EndInfo& end : ends) {
-    // The cross-section `tip_direction_voxels` geodesic voxels before the
-    // farthest voxel, and the region's voxels within `tip_band_geodesic` of
-    // that farthest distance (the cap).
-    const std::vector<double> geo = geodesic(end.region, end.root);
-    double gmax = 0.0;
-    for (double d : geo)
-      if (std::isfinite(d)) gmax = std::max(gmax, d);
-    const double cut = gmax - opt_.tip_direction_voxels;
-    Eigen::Vector3d centre = Eigen::Vector3d::Zero();
-    int n = 0;
-    std::vector<std::size_t> cap;
-    for (std::size_t k = 0; k < end.region.size(); ++k) {  // region order: deterministic sums
-      if (!std::isfinite(geo[k])) continue;
-      if (geo[k] >= gmax - opt_.tip_band_geodesic) cap.push_back(end.region[k]);
-      if (std::abs(geo[k] - cut) <= 0.5) {
-        centre += hull_->coords(end.region[k]).cast<double>();
-        ++n;
-      }
+}
+
+// The tip of one end: the apex of its cap (a cut end's kept near it).
+void Builder::placeTip(const EndInfo& end) {
+  // The cross-section `tip_direction_voxels` geodesic voxels before the
+  // farthest voxel, and the region's voxels within `tip_band_geodesic` of
+  // that farthest distance (the cap).
+  const std::vector<double> geo = geodesic(end.region, end.root);
+  double gmax = 0.0;
+  for (double d : geo)
+    if (std::isfinite(d)) gmax = std::max(gmax, d);
+  const double cut = gmax - opt_.tip_direction_voxels;
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+  int n = 0;
+  std::vector<std::size_t> cap;
+  for (std::size_t k = 0; k < end.region.size(); ++k) {  // region order: deterministic sums
+    if (!std::isfinite(geo[k])) continue;
+    if (geo[k] >= gmax - opt_.tip_band_geodesic) cap.push_back(end.region[k]);
+    if (std::abs(geo[k] - cut) <= 0.5) {
+      centre += hull_->coords(end.region[k]).cast<double>();
+      ++n;
     }
-    std::optional<Eigen::Vector3d> tip;
-    if (cut > 0.0 && n > 0) tip = capTip(centre / n, cap);
-    // A limb end too short for a cross-section: seen from the branch point.
-    if (!tip) tip = capTip(end.back, end.region);
-    if (!tip) continue;
-    Eigen::Vector3d world = hull_->origin() + hull_->voxelSize() * *tip;
-    const Node& node = nodes_[static_cast<std::size_t>(end.node)];
-    if (node.cut) {
-      // A cut end is where a limb touched the body: the hull beyond it may
-      // be the body, through which the cap is found far away. A free limb
-      // end's tip is 1-2 of its radii beyond the skeleton's end (measured on
-      // hands, feet and heads): a cut end's is kept within 2.
-      const Eigen::Vector3d from = nodePosition(node);
-      const double reach = kCutTipRadii * skel_.voxelSize() * std::sqrt(dt2(node.voxels.front()));
-      const double d = (world - from).norm();
-      if (d > reach) {
-        world = from + (world - from) * (reach / d);
-        capped_[static_cast<std::size_t>(end.node)] = true;
-      }
-    }
-    tips_[static_cast<std::size_t>(end.node)] = world;
   }
+  std::optional<Eigen::Vector3d> tip;
+  if (cut > 0.0 && n > 0) tip = capTip(centre / n, cap);
+  // A limb end too short for a cross-section: seen from the branch point.
+  if (!tip) tip = capTip(end.back, end.region);
+  if (!tip) return;
+  Eigen::Vector3d world = hull_->origin() + hull_->voxelSize() * *tip;
+  const Node& node = nodes_[static_cast<std::size_t>(end.node)];
+  if (node.cut) {
+    // A cut end is where a limb touched the body: the hull beyond it may
+    // be the body, through which the cap is found far away. A free limb
+    // end's tip is 1-2 of its radii beyond the skeleton's end (measured on
+    // hands, feet and heads): a cut end's is kept within 2.
+    const Eigen::Vector3d from = nodePosition(node);
+    const double reach = kCutTipRadii * skel_.voxelSize() * std::sqrt(dt2(node.voxels.front()));
+    const double d = (world - from).norm();
+    if (d > reach) {
+      world = from + (world - from) * (reach / d);
+      capped_[static_cast<std::size_t>(end.node)] = true;
+    }
+  }
+  tips_[static_cast<std::size_t>(end.node)] = world;
 }
 
 // Dijkstra through `region` (hull voxels) from `root`, in steps to the 98
