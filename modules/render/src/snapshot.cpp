@@ -467,10 +467,8 @@ std::mutex& renderMutex() {
   return m;
 }
 
-}  // namespace
-
-void renderSnapshot(const Scene& scene, const SnapshotOptions& options,
-                    const std::string& png_path) {
+// The views a picture asks for (at most 4), its size checked.
+std::vector<std::string> requestedViews(const SnapshotOptions& options) {
   if (options.width < 16 || options.height < 16 || options.width > 8192 || options.height > 8192)
     throw InputError("picture size " + std::to_string(options.width) + "x" +
                      std::to_string(options.height) + " is out of range (16 to 8192 pixels a side)");
@@ -480,14 +478,12 @@ void renderSnapshot(const Scene& scene, const SnapshotOptions& options,
     views.insert(views.end(), some.begin(), some.end());
   }
   if (views.size() > 4) throw InputError("at most 4 views in one picture");
+  return views;
+}
 
-  std::lock_guard<std::mutex> lock(renderMutex());
-  DisplayGuard display;  // before any render window: VTK aborts without a display
-
-  const Box box = sceneBox(scene);
-  const double scale = detailScale(scene, box);
-  const Props props = buildProps(scene, options, scale);
-
+// An offscreen window on the process's display.
+vtkSmartPointer<vtkRenderWindow> offscreenWindow(const DisplayGuard& display,
+                                                 const SnapshotOptions& options) {
   auto window = make<vtkRenderWindow>();
   // The process's shared connection: VTK would otherwise open and close
   // its own, loading and unloading the GL driver for every picture.
@@ -501,117 +497,118 @@ void renderSnapshot(const Scene& scene, const SnapshotOptions& options,
     throw InputError("cannot render: display " + display.display() +
                      " has no usable OpenGL; install Mesa's software GL: apt-get install "
                      "libgl1-mesa-dri libglx-mesa0");
+  return window;
+}
 
-  const auto ports = layout(views.size());
-  const Colour& bg = options.background;
-  int title_font =
+// The title's lines and font size.
+struct TitleLayout {
+  int font = 0;
+  int lines = 0;
+};
+
+TitleLayout titleLayout(const std::string& title, const SnapshotOptions& options) {
+  TitleLayout t;
+  t.font =
       std::clamp(static_cast<int>(std::lround(std::min(options.width, options.height) * 0.026)),
                  11, 48);
   // The title's longest line must fit the width (about 0.6 em per character
   // of bold Arial): shrink the font rather than cut the text.
-  int title_lines = 0;
   std::size_t longest = 0;
-  {
-    std::stringstream lines(scene.title);
-    for (std::string line; std::getline(lines, line);) {
-      ++title_lines;
-      longest = std::max(longest, line.size());
-    }
+  std::stringstream lines(title);
+  for (std::string line; std::getline(lines, line);) {
+    ++t.lines;
+    longest = std::max(longest, line.size());
   }
   if (longest > 0)
-    title_font = std::clamp(
-        static_cast<int>((options.width - 24) / (0.62 * static_cast<double>(longest))), 8,
-        title_font);
-  for (std::size_t i = 0; i < views.size(); ++i) {
-    const View view = makeView(views[i], scene.up);
-    const Viewport& vp = ports[i];
-    const Eigen::Vector2d origin(vp.x0 * options.width, vp.y0 * options.height);
-    const Eigen::Vector2d size((vp.x1 - vp.x0) * options.width, (vp.y1 - vp.y0) * options.height);
+    t.font = std::clamp(
+        static_cast<int>((options.width - 24) / (0.62 * static_cast<double>(longest))), 8, t.font);
+  return t;
+}
 
-    auto renderer = make<vtkRenderer>();
-    renderer->SetViewport(vp.x0, vp.y0, vp.x1, vp.y1);
-    renderer->SetBackground(bg.x(), bg.y(), bg.z());
-    renderer->SetUseDepthPeeling(1);
-    renderer->SetMaximumNumberOfPeels(4);
-    renderer->SetOcclusionRatio(0.02);
-    renderer->SetUseFXAA(true);
-    for (const auto& a : props.actors) renderer->AddActor(a);
-    auto lights = make<vtkLightKit>();
-    lights->AddLightsToRenderer(renderer);
+// One view of the picture in its viewport: the subject's renderer, fitted
+// to the scene's box, and the overlay of its labels and name.
+void addView(vtkRenderWindow* window, const Scene& scene, const SnapshotOptions& options,
+             const Props& props, const Box& box, double scale, const TitleLayout& title,
+             const View& view, const Viewport& vp, bool first) {
+  const Eigen::Vector2d origin(vp.x0 * options.width, vp.y0 * options.height);
+  const Eigen::Vector2d size((vp.x1 - vp.x0) * options.width, (vp.y1 - vp.y0) * options.height);
 
-    const int font = std::clamp(static_cast<int>(std::lround(std::min(size.x(), size.y()) * 0.03)),
-                                10, 40);
-    const int name_font = std::max(10, font * 4 / 5);
-    // Bands kept free of the subject: the title on top (views of the top
-    // row), the view's name at the bottom.
-    const double top_band = vp.y1 >= 1.0 && title_lines ? title_lines * 1.3 * title_font + 10 : 0.0;
-    const double bottom_band = 1.4 * name_font + 6;
-    const double content_h = std::max(0.3 * size.y(), size.y() - top_band - bottom_band);
+  auto renderer = make<vtkRenderer>();
+  renderer->SetViewport(vp.x0, vp.y0, vp.x1, vp.y1);
+  renderer->SetBackground(options.background.x(), options.background.y(),
+                          options.background.z());
+  renderer->SetUseDepthPeeling(1);
+  renderer->SetMaximumNumberOfPeels(4);
+  renderer->SetOcclusionRatio(0.02);
+  renderer->SetUseFXAA(true);
+  for (const auto& a : props.actors) renderer->AddActor(a);
+  auto lights = make<vtkLightKit>();
+  lights->AddLightsToRenderer(renderer);
 
-    // Orthographic, fitted to the box as this view sees it, with room for
-    // the labels around the subject.
-    const Eigen::Vector3d centre = box.centre();
-    const Eigen::Vector3d right = view.right();
-    double half_w = 0.0, half_h = 0.0;
-    for (int k = 0; k < 8; ++k) {
-      const Eigen::Vector3d corner((k & 1) ? box.max.x() : box.min.x(),
-                                   (k & 2) ? box.max.y() : box.min.y(),
-                                   (k & 4) ? box.max.z() : box.min.z());
-      half_w = std::max(half_w, std::abs((corner - centre).dot(right)));
-      half_h = std::max(half_h, std::abs((corner - centre).dot(view.up)));
-    }
-    // Parallel scale = half the viewport's height in world units; the box
-    // must fit the content band's height and the viewport's width.
-    const double parallel_scale = std::max(
-        {half_h * 1.1 * size.y() / content_h, half_w * 1.3 * size.y() / size.x(), 1e-9});
-    // Shift the camera so that the box's centre is the content band's centre.
-    const double px_per_unit = 0.5 * size.y() / parallel_scale;
-    const Eigen::Vector3d focal = centre - view.up * (0.5 * (bottom_band - top_band) / px_per_unit);
-    vtkCamera* cam = renderer->GetActiveCamera();
-    cam->ParallelProjectionOn();
-    const double dist = 3.0 * box.diagonal() + 1.0;
-    const Eigen::Vector3d eye = focal - dist * view.dir;
-    cam->SetFocalPoint(focal.x(), focal.y(), focal.z());
-    cam->SetPosition(eye.x(), eye.y(), eye.z());
-    cam->SetViewUp(view.up.x(), view.up.y(), view.up.z());
-    cam->SetParallelScale(parallel_scale);
-    renderer->ResetCameraClippingRange();
-    window->AddRenderer(renderer);
+  const int font = std::clamp(static_cast<int>(std::lround(std::min(size.x(), size.y()) * 0.03)),
+                              10, 40);
+  const int name_font = std::max(10, font * 4 / 5);
+  // Bands kept free of the subject: the title on top (views of the top
+  // row), the view's name at the bottom.
+  const double top_band = vp.y1 >= 1.0 && title.lines ? title.lines * 1.3 * title.font + 10 : 0.0;
+  const double bottom_band = 1.4 * name_font + 6;
+  const double content_h = std::max(0.3 * size.y(), size.y() - top_band - bottom_band);
 
-    auto overlay = make<vtkRenderer>();
-    overlay->SetLayer(1);
-    overlay->SetViewport(vp.x0, vp.y0, vp.x1, vp.y1);
-    overlay->InteractiveOff();
-    if (options.labels)
-      addLabels(overlay, scene, view, focal, centre, parallel_scale, origin, size, scale, font);
-    // The view's name at the bottom centre, clear of the corners.
-    overlay->AddActor2D(textAt(view.name + " view", origin.x() + 0.5 * size.x(), origin.y() + 4,
-                               name_font, Colour(0.45, 0.45, 0.5), false,
-                               VTK_TEXT_CENTERED, VTK_TEXT_BOTTOM));
-    if (i > 0) {
-      // A thin rule between the views of a mosaic: the left and top edges of
-      // the views after the first.
-      const double x0 = origin.x() + 0.5, y1 = origin.y() + size.y() - 0.5;
-      if (vp.x0 > 0.0)
-        overlay->AddActor2D(polyline2D({{x0, origin.y()}, {x0, y1}}, Colour(0.8, 0.8, 0.8), 1.0));
-      if (vp.y1 < 1.0)
-        overlay->AddActor2D(polyline2D({{origin.x(), y1}, {origin.x() + size.x(), y1}},
-                                       Colour(0.8, 0.8, 0.8), 1.0));
-    }
-    window->AddRenderer(overlay);
+  // Orthographic, fitted to the box as this view sees it, with room for
+  // the labels around the subject.
+  const Eigen::Vector3d centre = box.centre();
+  const Eigen::Vector3d right = view.right();
+  double half_w = 0.0, half_h = 0.0;
+  for (int k = 0; k < 8; ++k) {
+    const Eigen::Vector3d corner((k & 1) ? box.max.x() : box.min.x(),
+                                 (k & 2) ? box.max.y() : box.min.y(),
+                                 (k & 4) ? box.max.z() : box.min.z());
+    half_w = std::max(half_w, std::abs((corner - centre).dot(right)));
+    half_h = std::max(half_h, std::abs((corner - centre).dot(view.up)));
   }
+  // Parallel scale = half the viewport's height in world units; the box
+  // must fit the content band's height and the viewport's width.
+  const double parallel_scale = std::max(
+      {half_h * 1.1 * size.y() / content_h, half_w * 1.3 * size.y() / size.x(), 1e-9});
+  // Shift the camera so that the box's centre is the content band's centre.
+  const double px_per_unit = 0.5 * size.y() / parallel_scale;
+  const Eigen::Vector3d focal = centre - view.up * (0.5 * (bottom_band - top_band) / px_per_unit);
+  vtkCamera* cam = renderer->GetActiveCamera();
+  cam->ParallelProjectionOn();
+  const double dist = 3.0 * box.diagonal() + 1.0;
+  const Eigen::Vector3d eye = focal - dist * view.dir;
+  cam->SetFocalPoint(focal.x(), focal.y(), focal.z());
+  cam->SetPosition(eye.x(), eye.y(), eye.z());
+  cam->SetViewUp(view.up.x(), view.up.y(), view.up.z());
+  cam->SetParallelScale(parallel_scale);
+  renderer->ResetCameraClippingRange();
+  window->AddRenderer(renderer);
 
-  auto title_layer = make<vtkRenderer>();
-  title_layer->SetLayer(1);
-  title_layer->InteractiveOff();
-  if (!scene.title.empty()) {
-    title_layer->AddActor2D(textAt(scene.title, 10, options.height - 8, title_font, kTextColour,
-                                   true, VTK_TEXT_LEFT, VTK_TEXT_TOP));
+  auto overlay = make<vtkRenderer>();
+  overlay->SetLayer(1);
+  overlay->SetViewport(vp.x0, vp.y0, vp.x1, vp.y1);
+  overlay->InteractiveOff();
+  if (options.labels)
+    addLabels(overlay, scene, view, focal, centre, parallel_scale, origin, size, scale, font);
+  // The view's name at the bottom centre, clear of the corners.
+  overlay->AddActor2D(textAt(view.name + " view", origin.x() + 0.5 * size.x(), origin.y() + 4,
+                             name_font, Colour(0.45, 0.45, 0.5), false,
+                             VTK_TEXT_CENTERED, VTK_TEXT_BOTTOM));
+  if (!first) {
+    // A thin rule between the views of a mosaic: the left and top edges of
+    // the views after the first.
+    const double x0 = origin.x() + 0.5, y1 = origin.y() + size.y() - 0.5;
+    if (vp.x0 > 0.0)
+      overlay->AddActor2D(polyline2D({{x0, origin.y()}, {x0, y1}}, Colour(0.8, 0.8, 0.8), 1.0));
+    if (vp.y1 < 1.0)
+      overlay->AddActor2D(polyline2D({{origin.x(), y1}, {origin.x() + size.x(), y1}},
+                                     Colour(0.8, 0.8, 0.8), 1.0));
   }
-  window->AddRenderer(title_layer);
+  window->AddRenderer(overlay);
+}
 
-  window->Render();
-
+// The window's pixels as a PNG, written atomically.
+void writePng(vtkRenderWindow* window, const std::string& png_path) {
   auto grab = make<vtkWindowToImageFilter>();
   grab->SetInput(window);
   grab->SetInputBufferTypeToRGB();
@@ -627,6 +624,38 @@ void renderSnapshot(const Scene& scene, const SnapshotOptions& options,
       throw InputError(png_path + ": cannot write the picture (VTK error code " +
                        std::to_string(writer->GetErrorCode()) + ")");
   });
+}
+
+}  // namespace
+
+void renderSnapshot(const Scene& scene, const SnapshotOptions& options,
+                    const std::string& png_path) {
+  const std::vector<std::string> views = requestedViews(options);
+
+  std::lock_guard<std::mutex> lock(renderMutex());
+  DisplayGuard display;  // before any render window: VTK aborts without a display
+
+  const Box box = sceneBox(scene);
+  const double scale = detailScale(scene, box);
+  const Props props = buildProps(scene, options, scale);
+  auto window = offscreenWindow(display, options);
+  const auto ports = layout(views.size());
+  const TitleLayout title = titleLayout(scene.title, options);
+  for (std::size_t i = 0; i < views.size(); ++i)
+    addView(window, scene, options, props, box, scale, title, makeView(views[i], scene.up),
+            ports[i], i == 0);
+
+  auto title_layer = make<vtkRenderer>();
+  title_layer->SetLayer(1);
+  title_layer->InteractiveOff();
+  if (!scene.title.empty()) {
+    title_layer->AddActor2D(textAt(scene.title, 10, options.height - 8, title.font, kTextColour,
+                                   true, VTK_TEXT_LEFT, VTK_TEXT_TOP));
+  }
+  window->AddRenderer(title_layer);
+
+  window->Render();
+  writePng(window, png_path);
 }
 
 }  // namespace topopose::render
