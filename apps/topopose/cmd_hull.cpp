@@ -38,16 +38,134 @@ std::vector<std::string> splitCommas(const std::vector<std::string>& items) {
   return out;
 }
 
+struct HullOptions {
+  std::string rig, depth_rig, box, out, model;
+  std::vector<std::string> clouds;
+  int frame = -1, grid = kDefaultGrid, threads = 1, close = -1;
+  double thickness = 0.0;
+  bool drop_planes = false;
+  bool incomplete = false, raw = false, ascii = false;
+};
+
+// A hull before post-processing: the grid, the closing it gets by default,
+// and what it is, for the message.
+struct SourcedHull {
+  VoxelGrid grid;
+  int closing = 0;
+  std::string what;
+};
+
+// --frame, or the first frame a rig has every file for.
+int frameToRead(int frame, const std::vector<int>& frames, const std::string& rig_path) {
+  if (frame >= 0) return frame;
+  if (frames.empty())
+    throw InputError(rig_path + ": no frame with a file for every camera (give --frame)");
+  return frames.front();
+}
+
+SourcedHull visualHull(const HullOptions& o) {
+  const Rig rig = io::readRig(o.rig);
+  const int frame = frameToRead(o.frame, io::rigFrames(rig), o.rig);
+  hull::VisualHullSource src;
+  src.setRig(rig);
+  src.setGridSize(o.grid);
+  src.setThreads(o.threads);
+  src.setBackgrounds(io::readBackgrounds(rig));
+  src.setFrameImages(io::readFrameImages(rig, frame));
+  SourcedHull h;
+  src.compute(h.grid);
+  h.closing = o.close >= 0 ? o.close : 1;
+  h.what = "visual hull of frame " + std::to_string(frame) + " (" +
+           std::to_string(rig.cameras.size()) + " cameras)";
+  return h;
+}
+
+SourcedHull depthHull(const HullOptions& o, double thickness) {
+  const DepthRig rig = io::readDepthRig(o.depth_rig);
+  const int frame = frameToRead(o.frame, io::depthRigFrames(rig), o.depth_rig);
+  hull::DepthHullSource src;
+  src.setDepthRig(rig);
+  src.setGridSize(o.grid);
+  src.setThreads(o.threads);
+  src.setThickness(thickness);
+  src.setDepthImages(io::readDepthFrame(rig, frame));
+  SourcedHull h;
+  src.compute(h.grid);
+  h.closing = o.close >= 0 ? o.close : 1;
+  h.what = "depth hull of frame " + std::to_string(frame);
+  return h;
+}
+
+SourcedHull cloudsHull(const HullOptions& o, double thickness) {
+  CloudChoices c;
+  c.grid = o.grid;
+  c.thickness = thickness;
+  if (!o.box.empty()) {
+    const auto b = parseNumbers(o.box, 6, "--box");
+    c.box = std::make_pair(Eigen::Vector3d(b[0], b[1], b[2]), Eigen::Vector3d(b[3], b[4], b[5]));
+  }
+  c.drop_planes = o.drop_planes;
+  const CloudHull ch = cloudHull(splitCommas(o.clouds), c);
+  SourcedHull h;
+  h.grid = ch.grid;
+  h.closing = o.close >= 0 ? o.close : 0;
+  h.what = "cloud of " + std::to_string(ch.points) + " points" +
+           (ch.depth ? " (organized: carved as a depth image)"
+                     : " (closing radius " + std::to_string(ch.closing) + ")") +
+           (ch.note.empty() ? std::string() : "; " + ch.note);
+  return h;
+}
+
+// Post-processes the hull in place; what it did, for the message.
+std::string postprocess(VoxelGrid& grid, int closing, bool incomplete) {
+  hull::PostprocessOptions post;
+  post.closing = closing;
+  post.incomplete = incomplete;
+  post.pad = 0;  // a PCD of centres has no grid to pad
+  const hull::HullReport r = hull::postprocessHull(grid, post);
+  std::ostringstream msg;
+  msg << "; after post-processing " << grid.count() << " voxels (closing +" << r.closing_voxels
+      << ", dropped " << r.dropped_components << " components / " << r.dropped_voxels
+      << " voxels, filled " << r.cavities_filled << " cavities / " << r.cavity_voxels
+      << " voxels)";
+  if (r.empty) msg << "; the hull is EMPTY";
+  if (r.touches_border)
+    msg << (incomplete ? "; leaves the volume at " + std::to_string(r.anchors.size()) +
+                             " border patches (anchors)"
+                       : std::string("; the hull TOUCHES THE BORDER of the volume"));
+  return msg.str();
+}
+
+int runHull(const HullOptions& o) {
+  // A model given is read (and checked) whatever the input.
+  const double default_thickness =
+      defaultThickness(o.model.empty() ? ModelTree{} : loadModel(o.model));
+  const double thickness = o.thickness > 0 ? o.thickness : default_thickness;
+  const int sources = !o.rig.empty() + !o.depth_rig.empty() + !o.clouds.empty();
+  if (sources != 1) throw InputError("give exactly one input: --rig, --depth-rig or --cloud");
+  if (!o.box.empty() && o.clouds.empty())
+    throw InputError("--box: only with --cloud (rigs give their own volume)");
+  if (o.drop_planes && o.clouds.empty())
+    throw InputError("--drop-planes: only with --cloud (a rig's volume holds only the subject)");
+  const auto t0 = std::chrono::steady_clock::now();
+  SourcedHull h = !o.rig.empty()         ? visualHull(o)
+                  : !o.depth_rig.empty() ? depthHull(o, thickness)
+                                         : cloudsHull(o, thickness);
+  VoxelGrid& grid = h.grid;
+  std::ostringstream msg;
+  msg << h.what << ": grid " << grid.nx() << "x" << grid.ny() << "x" << grid.nz()
+      << ", voxel size " << grid.voxelSize() << ", origin " << grid.origin().x() << ","
+      << grid.origin().y() << "," << grid.origin().z() << ", " << grid.count() << " voxels";
+  if (!o.raw) msg << postprocess(grid, h.closing, o.incomplete);
+  io::writeVolume(grid, o.out, o.ascii);
+  const double ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  std::cout << msg.str() << "\nwrote " << o.out << " (" << ms << " ms)\n";
+  return 0;
+}
+
 std::function<int()> setupHull(CLI::App& sub) {
-  struct Opts {
-    std::string rig, depth_rig, box, out, model;
-    std::vector<std::string> clouds;
-    int frame = -1, grid = kDefaultGrid, threads = 1, close = -1;
-    double thickness = 0.0;
-    bool drop_planes = false;
-    bool incomplete = false, raw = false, ascii = false;
-  };
-  auto o = std::make_shared<Opts>();
+  auto o = std::make_shared<HullOptions>();
   sub.add_option("--rig", o->rig, "rig.yaml: multi-view silhouettes (FORMATS.md 1)");
   sub.add_option("--depth-rig", o->depth_rig, "depth_rig.yaml: depth images (FORMATS.md 2)");
   sub.add_option("--cloud", o->clouds, "point cloud file(s) of the frame (.pcd, .ply)");
@@ -69,102 +187,7 @@ std::function<int()> setupHull(CLI::App& sub) {
       ->check(CLI::Range(0, 256));
   sub.add_flag("--ascii", o->ascii, "write an ASCII PCD (default: binary)");
   sub.add_option("--out", o->out, "output: PCD of the voxel centres")->required();
-
-  return [o]() {
-    // A model given is read (and checked) whatever the input.
-    const double default_thickness =
-        defaultThickness(o->model.empty() ? ModelTree{} : loadModel(o->model));
-    auto thickness = [&] { return o->thickness > 0 ? o->thickness : default_thickness; };
-    const int sources = !o->rig.empty() + !o->depth_rig.empty() + !o->clouds.empty();
-    if (sources != 1) throw InputError("give exactly one input: --rig, --depth-rig or --cloud");
-    if (!o->box.empty() && o->clouds.empty())
-      throw InputError("--box: only with --cloud (rigs give their own volume)");
-    if (o->drop_planes && o->clouds.empty())
-      throw InputError("--drop-planes: only with --cloud (a rig's volume holds only the subject)");
-    const auto t0 = std::chrono::steady_clock::now();
-    VoxelGrid grid;
-    int closing = 0;
-    std::string what;
-    if (!o->rig.empty()) {
-      const Rig rig = io::readRig(o->rig);
-      int frame = o->frame;
-      if (frame < 0) {
-        const auto frames = io::rigFrames(rig);
-        if (frames.empty())
-          throw InputError(o->rig + ": no frame with a file for every camera (give --frame)");
-        frame = frames.front();
-      }
-      hull::VisualHullSource src;
-      src.setRig(rig);
-      src.setGridSize(o->grid);
-      src.setThreads(o->threads);
-      src.setBackgrounds(io::readBackgrounds(rig));
-      src.setFrameImages(io::readFrameImages(rig, frame));
-      src.compute(grid);
-      closing = o->close >= 0 ? o->close : 1;
-      what = "visual hull of frame " + std::to_string(frame) + " (" +
-             std::to_string(rig.cameras.size()) + " cameras)";
-    } else if (!o->depth_rig.empty()) {
-      const DepthRig rig = io::readDepthRig(o->depth_rig);
-      int frame = o->frame;
-      if (frame < 0) {
-        const auto frames = io::depthRigFrames(rig);
-        if (frames.empty())
-          throw InputError(o->depth_rig + ": no frame with a file for every camera (give --frame)");
-        frame = frames.front();
-      }
-      hull::DepthHullSource src;
-      src.setDepthRig(rig);
-      src.setGridSize(o->grid);
-      src.setThreads(o->threads);
-      src.setThickness(thickness());
-      src.setDepthImages(io::readDepthFrame(rig, frame));
-      src.compute(grid);
-      closing = o->close >= 0 ? o->close : 1;
-      what = "depth hull of frame " + std::to_string(frame);
-    } else {
-      CloudChoices c;
-      c.grid = o->grid;
-      c.thickness = thickness();
-      if (!o->box.empty()) {
-        const auto b = parseNumbers(o->box, 6, "--box");
-        c.box = std::make_pair(Eigen::Vector3d(b[0], b[1], b[2]), Eigen::Vector3d(b[3], b[4], b[5]));
-      }
-      c.drop_planes = o->drop_planes;
-      const CloudHull h = cloudHull(splitCommas(o->clouds), c);
-      grid = h.grid;
-      closing = o->close >= 0 ? o->close : 0;
-      what = "cloud of " + std::to_string(h.points) + " points" +
-             (h.depth ? " (organized: carved as a depth image)"
-                      : " (closing radius " + std::to_string(h.closing) + ")") +
-             (h.note.empty() ? std::string() : "; " + h.note);
-    }
-    std::ostringstream msg;
-    msg << what << ": grid " << grid.nx() << "x" << grid.ny() << "x" << grid.nz() << ", voxel size "
-        << grid.voxelSize() << ", origin " << grid.origin().x() << "," << grid.origin().y() << ","
-        << grid.origin().z() << ", " << grid.count() << " voxels";
-    if (!o->raw) {
-      hull::PostprocessOptions post;
-      post.closing = closing;
-      post.incomplete = o->incomplete;
-      post.pad = 0;  // a PCD of centres has no grid to pad
-      const hull::HullReport r = hull::postprocessHull(grid, post);
-      msg << "; after post-processing " << grid.count() << " voxels (closing +" << r.closing_voxels
-          << ", dropped " << r.dropped_components << " components / " << r.dropped_voxels
-          << " voxels, filled " << r.cavities_filled << " cavities / " << r.cavity_voxels
-          << " voxels)";
-      if (r.empty) msg << "; the hull is EMPTY";
-      if (r.touches_border)
-        msg << (o->incomplete ? "; leaves the volume at " + std::to_string(r.anchors.size()) +
-                                    " border patches (anchors)"
-                              : std::string("; the hull TOUCHES THE BORDER of the volume"));
-    }
-    io::writeVolume(grid, o->out, o->ascii);
-    const double ms =
-        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-    std::cout << msg.str() << "\nwrote " << o->out << " (" << ms << " ms)\n";
-    return 0;
-  };
+  return [o]() { return runHull(*o); };
 }
 
 }  // namespace
