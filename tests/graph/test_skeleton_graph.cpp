@@ -934,3 +934,28 @@ TEST(Bumps, AnchorsTreesWithoutAHullAndTheLastTwoBranchesStay) {
 }
 
 }  // namespace
+
+// Every parameter a setter takes is what its getter returns.
+TEST(SkeletonGraphEstimationParameters, GettersReturnWhatTheSettersTook) {
+  SkeletonGraphEstimation<pcl::PointXYZ, pcl::PointXYZL> est;
+  EXPECT_FALSE(est.getOrigin());
+  EXPECT_FALSE(est.getHullCloud());
+  pcl::PointCloud<pcl::PointXYZ>::Ptr hull(new pcl::PointCloud<pcl::PointXYZ>);
+  est.setVoxelSize(0.05);
+  est.setOrigin(Eigen::Vector3d(1, 2, 3));
+  est.setHullCloud(hull);
+  est.setAnchors({Eigen::Vector3d(0, 0, 1)});
+  TreeOptions o;
+  o.bump_factor = 2.0;
+  o.on_cycle = CyclePolicy::Abort;
+  est.setTreeOptions(o);
+  EXPECT_EQ(est.getVoxelSize(), 0.05);
+  ASSERT_TRUE(est.getOrigin());
+  EXPECT_EQ(*est.getOrigin(), Eigen::Vector3d(1, 2, 3));
+  EXPECT_EQ(est.getHullCloud(), hull);
+  ASSERT_EQ(est.getAnchors().size(), 1u);
+  EXPECT_EQ(est.getTreeOptions().bump_factor, 2.0);
+  EXPECT_EQ(est.getCyclePolicy(), CyclePolicy::Abort);
+  est.setCyclePolicy(CyclePolicy::Break);
+  EXPECT_EQ(est.getTreeOptions().on_cycle, CyclePolicy::Break);
+}

@@ -635,3 +635,55 @@ TEST(CloudIo, AsciiWithBadNumbersIsAnInputError) {
     EXPECT_NE(std::string(e.what()).find("words.pcd"), std::string::npos) << e.what();
   }
 }
+
+// Every parameter a setter takes is what its getter returns, for both
+// depth-driven stages.
+TEST(DepthHullParameters, GettersReturnWhatTheSettersTook) {
+  hull::DepthHullSource src;
+  EXPECT_EQ(src.getGridSize(), 100);
+  EXPECT_EQ(src.getThickness(), 0.3);
+  EXPECT_EQ(src.getThreads(), 1);
+  src.setGridSize(64);
+  src.setThickness(0.04);
+  src.setThreads(2);
+  src.setShapedThickness(false);
+  src.setFilterDepth(false);
+  EXPECT_EQ(src.getGridSize(), 64);
+  EXPECT_EQ(src.getThickness(), 0.04);
+  EXPECT_EQ(src.getThreads(), 2);
+  EXPECT_FALSE(src.getShapedThickness());
+  EXPECT_FALSE(src.getFilterDepth());
+  EXPECT_THROW(src.setThickness(-1.0), InputError);
+  EXPECT_EQ(src.getThickness(), 0.04);
+}
+
+TEST(CloudVoxelizerParameters, GettersReturnWhatTheSettersTook) {
+  hull::CloudVoxelizer vox;
+  EXPECT_FALSE(vox.getInputCloud());
+  EXPECT_EQ(vox.getGridSize(), 100);
+  EXPECT_FALSE(vox.getCropBox());
+  EXPECT_EQ(vox.getClosing(), -1);
+  pcl::PointCloud<pcl::PointXYZ>::Ptr cloud(new pcl::PointCloud<pcl::PointXYZ>);
+  vox.setInputCloud(cloud);
+  vox.setGridSize(80);
+  vox.setCropBox(Eigen::Vector3d(-1, -1, 0), Eigen::Vector3d(1, 1, 2));
+  vox.setClosing(2);
+  vox.setFillInside(false);
+  vox.setOrganizedAsDepth(false);
+  vox.setThickness(0.05);
+  vox.setDropPlanes(true);
+  vox.setFocusOnSubject(true);
+  EXPECT_EQ(vox.getInputCloud(), cloud);
+  EXPECT_EQ(vox.getGridSize(), 80);
+  ASSERT_TRUE(vox.getCropBox());
+  EXPECT_EQ(vox.getCropBox()->first, Eigen::Vector3d(-1, -1, 0));
+  EXPECT_EQ(vox.getCropBox()->second, Eigen::Vector3d(1, 1, 2));
+  EXPECT_EQ(vox.getClosing(), 2);
+  EXPECT_FALSE(vox.getFillInside());
+  EXPECT_FALSE(vox.getOrganizedAsDepth());
+  EXPECT_EQ(vox.getThickness(), 0.05);
+  EXPECT_TRUE(vox.getDropPlanes());
+  EXPECT_TRUE(vox.getFocusOnSubject());
+  EXPECT_THROW(vox.setCropBox(Eigen::Vector3d(1, 0, 0), Eigen::Vector3d(0, 1, 1)), InputError);
+  EXPECT_EQ(vox.getCropBox()->first, Eigen::Vector3d(-1, -1, 0));
+}

@@ -381,3 +381,28 @@ TEST(VisualHull, RawFootageIsSegmentedAgainstTheBackground) {
   for (std::size_t i = 0; i < a.size(); ++i) diff += (a[i] != 0) != (b[i] != 0);
   EXPECT_LT(static_cast<double>(diff), 0.05 * static_cast<double>(b.count()));
 }
+
+// Every parameter a setter takes is what its getter returns.
+TEST(VisualHullParameters, GettersReturnWhatTheSettersTook) {
+  VisualHullSource src;
+  EXPECT_EQ(src.getGridSize(), 100);
+  EXPECT_EQ(src.getThreads(), 1);
+  EXPECT_EQ(src.getThreshold(), -1);
+  EXPECT_TRUE(src.getAccelerated());
+  src.setRig(sphereRig(2));
+  src.setGridSize(40);
+  src.setThreads(3);
+  src.setThreshold(90);
+  src.setAccelerated(false);
+  hull::SegmentationOptions seg;
+  seg.shadow_min = 0.25;
+  src.setSegmentationOptions(seg);
+  EXPECT_EQ(src.getRig().cameras.size(), 2u);
+  EXPECT_EQ(src.getGridSize(), 40);
+  EXPECT_EQ(src.getThreads(), 3);
+  EXPECT_EQ(src.getThreshold(), 90);
+  EXPECT_FALSE(src.getAccelerated());
+  EXPECT_EQ(src.getSegmentationOptions().shadow_min, 0.25);
+  EXPECT_THROW(src.setGridSize(2), InputError);
+  EXPECT_EQ(src.getGridSize(), 40);  // a refused value leaves the parameter
+}

@@ -667,3 +667,28 @@ TEST(TreeMatchingRegistration, ExtremitiesTwoTreesDisagreeOnAreMissing) {
   EXPECT_TRUE(untouched.matched);
   EXPECT_EQ(untouched.parts.size(), 7u);
 }
+
+// Every parameter a setter takes is what its getter returns (the single
+// setters write into the parameters getParameters() returns).
+TEST(TreeMatchingRegistrationParameters, GettersReturnWhatTheSettersTook) {
+  TreeMatchingRegistration reg;
+  SkeletonTree t;
+  t.vertices.resize(3);
+  reg.setInputTree(t);
+  reg.setThreshold(1.5);
+  reg.setUpDirection(Eigen::Vector3d(0, 1, 0));
+  reg.setChirality(Chirality::Left);
+  reg.setUseCoordinateConstraints(false);
+  reg.setUseBetweenConstraints(false);
+  reg.setKeepBestWhenUnsatisfiable(true);
+  EXPECT_EQ(reg.getInputTree().vertices.size(), 3u);
+  EXPECT_EQ(reg.getThreshold(), 1.5);
+  EXPECT_EQ(reg.getUpDirection(), Eigen::Vector3d(0, 1, 0));
+  EXPECT_EQ(reg.getChirality(), Chirality::Left);
+  EXPECT_FALSE(reg.getUseCoordinateConstraints());
+  EXPECT_FALSE(reg.getUseBetweenConstraints());
+  EXPECT_TRUE(reg.getKeepBestWhenUnsatisfiable());
+  EXPECT_EQ(reg.getParameters().threshold, 1.5);
+  EXPECT_EQ(reg.getParameters().chirality, Chirality::Left);
+  EXPECT_FALSE(reg.getParameters().between_constraints);
+}

@@ -126,3 +126,53 @@ TEST(TopologicalThinningFilter, BadVoxelSizeGivesEmptyOutput) {
 }
 
 }  // namespace
+
+// Every parameter a setter takes is what its getter returns.
+TEST(TopologicalThinningParameters, GettersReturnWhatTheSettersTook) {
+  topopose::thinning::TopologicalThinning<pcl::PointXYZ> f;
+  EXPECT_FALSE(f.getOrigin());
+  EXPECT_TRUE(f.getAnchors().empty());
+  EXPECT_FALSE(f.getBorderAnchors());
+  f.setVoxelSize(0.02);
+  f.setOrigin(Eigen::Vector3d(0.01, 0.01, 0.01));
+  f.setAnchors({Eigen::Vector3d(0.1, 0.2, 0.3)});
+  f.setBorderAnchors(true);
+  f.setPersistence(3);
+  f.setSelectionRule(topopose::thinning::SelectionRule::MaxDistance);
+  f.setThreads(2);
+  f.setStrictThinness(false);
+  EXPECT_EQ(f.getVoxelSize(), 0.02);
+  ASSERT_TRUE(f.getOrigin());
+  EXPECT_EQ(*f.getOrigin(), Eigen::Vector3d(0.01, 0.01, 0.01));
+  ASSERT_EQ(f.getAnchors().size(), 1u);
+  EXPECT_EQ(f.getAnchors()[0], Eigen::Vector3d(0.1, 0.2, 0.3));
+  EXPECT_TRUE(f.getBorderAnchors());
+  EXPECT_EQ(f.getPersistence(), 3);
+  EXPECT_EQ(f.getSelectionRule(), topopose::thinning::SelectionRule::MaxDistance);
+  EXPECT_EQ(f.getThreads(), 2);
+  EXPECT_FALSE(f.getStrictThinness());
+  f.clearOrigin();
+  EXPECT_FALSE(f.getOrigin());
+}
+
+// The filter's error contract is PCL's: bad input is reported with
+// PCL_ERROR and gives an empty output, never an exception (two points 1000
+// apart on voxels of 1 mm would need 1e18 voxels).
+TEST(TopologicalThinningParameters, BadInputGivesAnEmptyOutputNotAnException) {
+  pcl::PointCloud<pcl::PointXYZ>::Ptr cloud(new pcl::PointCloud<pcl::PointXYZ>);
+  cloud->push_back(pcl::PointXYZ(0, 0, 0));
+  cloud->push_back(pcl::PointXYZ(1000, 1000, 1000));
+  topopose::thinning::TopologicalThinning<pcl::PointXYZ> f;
+  f.setInputCloud(cloud);
+  pcl::PointCloud<pcl::PointXYZ> out;
+  f.setVoxelSize(0.001);
+  EXPECT_NO_THROW(f.filter(out));
+  EXPECT_TRUE(out.empty());
+  f.setVoxelSize(0.0);
+  EXPECT_NO_THROW(f.filter(out));
+  EXPECT_TRUE(out.empty());
+  // The same two points on voxels of 100 m: two isolated voxels, kept.
+  f.setVoxelSize(100.0);
+  f.filter(out);
+  EXPECT_EQ(out.size(), 2u);
+}

@@ -52,6 +52,11 @@ namespace topopose::graph {
  * - setCyclePolicy(): CyclePolicy::Break (default) or CyclePolicy::Abort.
  * - setTreeOptions(): the other TreeOptions (bump_factor default 0: off, ...).
  *
+ * Errors, as PCL's features report them: compute() never throws for bad
+ * input; no voxel size, or points spanning more voxels than a grid may hold,
+ * are reported with PCL_ERROR, and the output is empty (or every point
+ * VoxelKind::Empty) with an empty getTree().
+ *
  * \code
  * #include <topopose/graph/skeleton_graph_estimation.h>
  *
@@ -85,17 +90,21 @@ class SkeletonGraphEstimation : public pcl::Feature<PointInT, PointOutT> {
   /** \brief A point of the lattice (default: the hull's minimum corner when a
    * hull is set, else the skeleton's). */
   void setOrigin(const Eigen::Vector3d& o) { origin_ = o; }
+  const std::optional<Eigen::Vector3d>& getOrigin() const { return origin_; }  ///< see setOrigin() (none: from the cloud)
   /** \brief The hull the skeleton was thinned from (same lattice): limb tips
    * and the thinnest point of each cycle. */
   void setHullCloud(const PointCloudInConstPtr& hull) { hull_ = hull; }
+  const PointCloudInConstPtr& getHullCloud() const { return hull_; }  ///< see setHullCloud()
   /** \brief Anchor points (world; snapped to the lattice). */
   void setAnchors(const std::vector<Eigen::Vector3d>& anchors) { anchors_ = anchors; }
+  const std::vector<Eigen::Vector3d>& getAnchors() const { return anchors_; }  ///< see setAnchors()
   /** \brief Cut the skeleton's cycles (Break, default) or keep them (Abort:
    * has_cycle set). */
   void setCyclePolicy(CyclePolicy p) { options_.on_cycle = p; }
   CyclePolicy getCyclePolicy() const { return options_.on_cycle; }  ///< see setCyclePolicy()
   /** \brief Other tree options (hull and anchors are set above). */
   void setTreeOptions(const TreeOptions& o) { options_ = o; }
+  const TreeOptions& getTreeOptions() const { return options_; }  ///< see setTreeOptions()
 
   /** \brief The tree of the last compute() (empty before). */
   const SkeletonTree& getTree() const { return tree_; }

@@ -67,20 +67,27 @@ class CloudVoxelizer {
   /** \brief The points of one frame (several files merged beforehand);
    * required. */
   void setInputCloud(const Cloud::ConstPtr& cloud) { input_ = cloud; }
+  const Cloud::ConstPtr& getInputCloud() const { return input_; }  ///< see setInputCloud()
   /** \brief N, voxels along the longest side of the box (default 100). */
   void setGridSize(int n);
+  int getGridSize() const { return grid_size_; }  ///< N (see setGridSize())
   /** \brief Only points inside [min, max]; the box is then the volume. */
   void setCropBox(const Eigen::Vector3d& min, const Eigen::Vector3d& max);
+  const std::optional<std::pair<Eigen::Vector3d, Eigen::Vector3d>>& getCropBox() const { return crop_; }  ///< see setCropBox() (none: no crop)
   void clearCropBox() { crop_.reset(); }  ///< no crop box (the default)
   /** \brief Closing radius in voxels; -1 (default) = automatic, from the
    * spacing of the samples (at least 1). */
   void setClosing(int k) { closing_ = k; }
+  int getClosing() const { return closing_; }  ///< see setClosing() (-1: automatic)
   /** \brief Fill the inside of the closed surface (default true). */
   void setFillInside(bool on) { fill_ = on; }
+  bool getFillInside() const { return fill_; }  ///< see setFillInside()
   /** \brief Carve an organized cloud as a depth image (default true). */
   void setOrganizedAsDepth(bool on) { organized_as_depth_ = on; }
+  bool getOrganizedAsDepth() const { return organized_as_depth_; }  ///< see setOrganizedAsDepth()
   /** \brief Thickness behind the surface for organized clouds (default 0.3). */
   void setThickness(double t) { thickness_ = t; }
+  double getThickness() const { return thickness_; }  ///< see setThickness()
   /** \brief Organized clouds: each pixel's thickness from the silhouette,
    * capped by the thickness (default true; DepthHullSource::setShapedThickness). */
   void setShapedThickness(bool on) { shaped_ = on; }

@@ -73,9 +73,11 @@ class DepthHullSource {
   const DepthRig& getDepthRig() const { return rig_; }  ///< the rig set by setDepthRig()
   /** \brief N, voxels along the longest side of the volume (default 100). */
   void setGridSize(int n);
+  int getGridSize() const { return grid_size_; }  ///< N (see setGridSize())
   /** \brief Thickness for the cameras whose rig entry gives none (default
    * 0.3, a body; ~0.03-0.05 for a hand). World units. */
   void setThickness(double t);
+  double getThickness() const { return thickness_; }  ///< see setThickness()
   /** \brief Each pixel's thickness from the silhouette of its surface,
    * capped by the thickness (default true); false: the thickness everywhere. */
   void setShapedThickness(bool on) { shaped_ = on; }
@@ -85,6 +87,7 @@ class DepthHullSource {
   bool getFilterDepth() const { return filter_; }  ///< see setFilterDepth()
   /** \brief Worker threads (default 1; 0 = one per hardware thread). */
   void setThreads(int n) { threads_ = n; }
+  int getThreads() const { return threads_; }  ///< see setThreads()
 
   /** \brief Raw 16-bit depth frames (CV_16U), one per camera, in rig order;
    * InputError when the count or a size disagrees with the rig. */

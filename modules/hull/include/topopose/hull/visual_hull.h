@@ -95,13 +95,17 @@ class VisualHullSource {
   int getGridSize() const { return grid_size_; }  ///< N (see setGridSize())
   /** \brief Worker threads (default 1; 0 = one per hardware thread). */
   void setThreads(int n) { threads_ = n; }
+  int getThreads() const { return threads_; }  ///< see setThreads()
   /** \brief Foreground = gray > threshold; default: the rig's silhouette_threshold.
    * Applies from the next setSilhouettes / setFrame. */
   void setThreshold(int t) { threshold_override_ = t; }
+  int getThreshold() const { return threshold_override_; }  ///< see setThreshold() (-1: the rig's)
   /** \brief false: test every voxel against every camera (the slow reference). */
   void setAccelerated(bool on) { accelerated_ = on; }
+  bool getAccelerated() const { return accelerated_; }  ///< see setAccelerated()
   /** \brief Options of the background segmentation of raw footage. */
   void setSegmentationOptions(const SegmentationOptions& o) { seg_options_ = o; }
+  const SegmentationOptions& getSegmentationOptions() const { return seg_options_; }  ///< see setSegmentationOptions()
 
   /** \brief One 8-bit gray (or colour: converted) image per camera, in rig
    * order. InputError when the count or a size disagrees with the rig. */

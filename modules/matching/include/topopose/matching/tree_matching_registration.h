@@ -193,14 +193,21 @@ class TreeMatchingRegistration {
   void setModel(const ModelTree& model) { model_ = model; }  ///< the model tree (required)
   const ModelTree& getModel() const { return model_; }  ///< see setModel()
   void setInputTree(const SkeletonTree& tree) { tree_ = tree; }  ///< the data tree to label (required)
+  const SkeletonTree& getInputTree() const { return tree_; }  ///< see setInputTree()
   void setParameters(const MatchingParameters& p) { params_ = p; }  ///< every parameter at once
   const MatchingParameters& getParameters() const { return params_; }  ///< the parameters in use
   void setThreshold(double t) { params_.threshold = t; }  ///< MatchingParameters::threshold (default 2.0)
+  double getThreshold() const { return params_.threshold; }  ///< see setThreshold()
   void setUpDirection(const Eigen::Vector3d& up) { params_.up = up; }  ///< MatchingParameters::up (default +z)
+  const Eigen::Vector3d& getUpDirection() const { return params_.up; }  ///< see setUpDirection()
   void setChirality(Chirality c) { params_.chirality = c; }  ///< MatchingParameters::chirality (default None: the model's)
+  Chirality getChirality() const { return params_.chirality; }  ///< see setChirality()
   void setUseCoordinateConstraints(bool on) { params_.coordinate_constraints = on; }  ///< MatchingParameters::coordinate_constraints (default true)
+  bool getUseCoordinateConstraints() const { return params_.coordinate_constraints; }  ///< see setUseCoordinateConstraints()
   void setUseBetweenConstraints(bool on) { params_.between_constraints = on; }  ///< MatchingParameters::between_constraints (default true)
+  bool getUseBetweenConstraints() const { return params_.between_constraints; }  ///< see setUseBetweenConstraints()
   void setKeepBestWhenUnsatisfiable(bool on) { params_.keep_best_when_unsatisfiable = on; }  ///< MatchingParameters::keep_best_when_unsatisfiable (default false)
+  bool getKeepBestWhenUnsatisfiable() const { return params_.keep_best_when_unsatisfiable; }  ///< see setKeepBestWhenUnsatisfiable()
 
   /** \brief Fills `result` (status, reason, message, distance, threshold,
    * model, parts, tree); returns result.matched. Frames that cannot be

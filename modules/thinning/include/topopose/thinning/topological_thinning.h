@@ -46,6 +46,10 @@ namespace topopose::thinning {
  * - setStrictThinness(): ThinningOptions::strict_thinness (default true).
  * - setThreads(): worker threads (default 1; 0 = all); no effect on the result.
  *
+ * Errors, as PCL's filters report them: filter() never throws for bad
+ * input; a voxel size not set or points spanning more voxels than a grid
+ * may hold are reported with PCL_ERROR and give an empty output.
+ *
  * \code
  * #include <topopose/common/voxel_grid_pcl.h>
  * #include <topopose/thinning/topological_thinning.h>
@@ -85,13 +89,16 @@ class TopologicalThinning : public pcl::Filter<PointT> {
   /** \brief A lattice point (the centre of some voxel); default: the
    * minimum corner of the input points. */
   void setOrigin(const Eigen::Vector3d& origin) { origin_ = origin; }
+  const std::optional<Eigen::Vector3d>& getOrigin() const { return origin_; }  ///< see setOrigin() (none: from the cloud)
   void clearOrigin() { origin_.reset(); }  ///< back to the default origin
   /** \brief World positions of voxels never removed (snapped to the lattice;
    * those on no input voxel are ignored). */
   void setAnchors(const std::vector<Eigen::Vector3d>& anchors) { anchors_ = anchors; }
+  const std::vector<Eigen::Vector3d>& getAnchors() const { return anchors_; }  ///< see setAnchors()
   /** \brief Also anchor the border centroids of the bounding box of the
    * input points (incomplete models). Default false. */
   void setBorderAnchors(bool on) { opts_.border_anchors = on; }
+  bool getBorderAnchors() const { return opts_.border_anchors; }  ///< see setBorderAnchors()
   /** \brief ACK3p persistence (0: ACK3a). Default 0. */
   void setPersistence(int p) { opts_.persistence = p; }
   int getPersistence() const { return opts_.persistence; }  ///< see setPersistence()
@@ -100,8 +107,10 @@ class TopologicalThinning : public pcl::Filter<PointT> {
   SelectionRule getSelectionRule() const { return opts_.selection; }  ///< see setSelectionRule()
   /** \brief Worker threads (0: all cores); the result does not depend on it. */
   void setThreads(int threads) { opts_.threads = threads; }
+  int getThreads() const { return opts_.threads; }  ///< see setThreads()
   /** \brief See ThinningOptions::strict_thinness. Default true. */
   void setStrictThinness(bool on) { opts_.strict_thinness = on; }
+  bool getStrictThinness() const { return opts_.strict_thinness; }  ///< see setStrictThinness()
 
   /** \brief What the last filter() call did (iterations, anchors used...). */
   const ThinningResult& getResult() const { return result_; }

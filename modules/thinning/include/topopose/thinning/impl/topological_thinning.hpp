@@ -4,6 +4,7 @@
 
 #include "topopose/thinning/topological_thinning.h"
 
+#include "topopose/common/error.h"
 #include "topopose/common/voxel_grid_pcl.h"
 
 #include <pcl/console/print.h>
@@ -36,7 +37,15 @@ void TopologicalThinning<PointT>::applyFilter(PointCloud& output) {
     source.push_back(static_cast<int>(i));
   }
   if (xyz.empty()) return;
-  VoxelGrid grid = fromPointCloud(xyz, voxel_size_, origin_, 0);
+  // As PCL's filters do, bad input is reported with PCL_ERROR and gives an
+  // empty output: the stage never throws from filter().
+  VoxelGrid grid;
+  try {
+    grid = fromPointCloud(xyz, voxel_size_, origin_, 0);
+  } catch (const InputError& e) {
+    PCL_ERROR("[topopose::%s::applyFilter] %s\n", filter_name_.c_str(), e.what());
+    return;
+  }
   // The first input point of each voxel carries the other fields (labels...).
   std::vector<int> first(grid.size(), -1);
   for (std::size_t k = 0; k < xyz.size(); ++k) {
