@@ -629,10 +629,11 @@ void Builder::mergeDegreeTwo() {
 // How far beyond a cut end (in radii: its distance to the background) its tip may be.
 constexpr double kCutTipRadii = 2.0;
 
-// Limb tips (the rules are in the header): per free ending, its region of
-// the hull, the geodesic distances through it from the branch point k
-// voxels back, and the apex of the limb's cap seen from the limb's
-// cross-section a few geodesic voxels before its farthest voxel.
+// Limb tips (the rules: docs/ALGORITHMS.md section 3, "The rules of the
+// tree"): per free ending, its region of the hull, the geodesic distances
+// through it from the branch point k voxels back, and the apex of the
+// limb's cap seen from the limb's cross-section a few geodesic voxels
+// before its farthest voxel.
 void Builder::computeTips() {
   tips_.assign(nodes_.size(), std::nullopt);
   capped_.assign(nodes_.size(), false);

@@ -3,61 +3,10 @@
  * in, labelled 3D parts out. A PCL-style stage: setModel, setInputTree,
  * parameters, align(FrameResult&).
  *
- * What align() does, in order:
- *  1. the optimal homeomorphic alignment of the model with the data tree, a
- *     model edge (part, of) of a coordinate constraint being matched only to
- *     a data path whose end positions satisfy it with the constraint's
- *     margin (never to a contracted, zero-length one), every model
- *     extremity (leaf) on a data ending and none deleted; when no such
- *     alignment exists, the best one that labels some extremities (still
- *     each on an ending) makes the frame `partial`, the others `missing`;
- *  2. the threshold: distance > T_d aborts (`distance_above_threshold`);
- *  3. between constraints: the parts of each chain are assigned to the data
- *     branches they were matched to in every order; an order is kept when
- *     the chain holds where the branches leave the rest of the tree (a point
- *     at a fixed distance along each branch's first edge from its junction:
- *     `base_fraction` of their mean length), not at the tips, which flexed
- *     fingers curl out of line, and, when the chirality is known, when the
- *     order runs the right way round the palm. Among the orders kept, the
- *     one with the smallest alignment cost (the DP re-run with those parts
- *     pinned) wins if it costs at most the optimum + `between_tolerance`;
- *     else the frame is aborted (`constraints_unsatisfiable`) or, with
- *     setKeepBestWhenUnsatisfiable(true), the optimum is kept and the
- *     message says so;
- *  4. symmetric groups (left/right limbs, which shape cannot tell apart):
- *     the data vertices of a group are assigned to its parts in the order
- *     the parts are listed, by increasing data vertex id, whenever that
- *     costs no more than the alignment found (a deterministic rule; the
- *     evaluation compares a symmetric group as a set);
- *     An extremity whose data branch is far shorter than its model limb
- *     (`min_limb_ratio` of the length shares) is a stub, reported missing;
- *  5. confidence: for each labelled part, the best alignment that puts it
- *     farther than a tenth of the tree's extent from every data vertex its
- *     symmetric group holds (a left/right
- *     swap is not a different labelling); confidence = 1 - d / d_alt (1 when
- *     there is no alternative). The frame's is the smallest over the
- *     extremities; below `min_confidence` the frame aborts (`ambiguous`),
- *     and an extremity below `min_part_confidence` is reported missing
- *     instead (the frame partial); the distinct labellings weighed (the
- *     frame's own and these alternatives, best first, up to
- *     kMaxLabellings) go to FrameResult::labellings;
- *  6. parts: every model part matched (or merged by a contraction) to a
- *     data vertex is reported at the limb tip for an extremity with a tip,
- *     else at the vertex; a part inside a merged path (degree 2 in the
- *     model) is placed along the data path at the same fraction of length.
- *
- * The palm side (incomplete models whose infinite limb is the wrist W):
- * y = from W to the mean base point (the hand's axis); the palm side n is
- * where the inner chain members' tips bend off the axis (fingers flex
- * towards the palm: the thumb and little finger, at the chain's ends, also
- * point sideways, so they are left out). When that bend is below
- * `palm_side_min` of the finger lengths (a flat hand) n is unknown: the
- * chain is tested as is and the chirality says nothing. Otherwise the base
- * points are projected onto the palm plane (normal n) before the chain test,
- * which removes the palmar scatter flexion gives them, and with x the
- * direction of the chain (least squares of base point against rank),
- * (x × y) . n < 0 for a right hand (x × y points out of the back of a right
- * hand whose chain runs thumb to little), > 0 for a left hand.
+ * What align() does, step by step (the alignment, the threshold, between
+ * constraints, symmetric groups, stubs, confidence, where parts are put, and
+ * the palm side of a hand), is in docs/ALGORITHMS.md section 5, "What
+ * align() does".
  */
 #pragma once
 
