@@ -36,7 +36,7 @@ set(TOPOPOSE_SHARED_DATA_DIR ${CMAKE_CURRENT_SOURCE_DIR}/../shared/data
     CACHE PATH "Folder of real captures for the tests that use them")
 
 # Modules in dependency order: each only uses those listed before it.
-foreach(m common io synth hull thinning graph matching pipeline sequence render)
+foreach(m common io synth hull thinning graph matching pipeline sequence evaluation render)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/modules/${m}/CMakeLists.txt)
     add_subdirectory(modules/${m})
   endif()

@@ -13,13 +13,13 @@
 # front of both; then the light commands and what they use.
 set(LIGHT_SOURCES main.cpp command_list.cpp
     cmd_match.cpp cmd_models.cpp cmd_export.cpp cmd_track.cpp
-    batch.cpp evaluation.cpp matching_options.cpp model_spec.cpp track_job.cpp)
+    batch.cpp matching_options.cpp model_spec.cpp track_job.cpp)
 list(TRANSFORM LIGHT_SOURCES PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/)
 # Compiled once, linked into both executables.
 add_library(topopose_app_light OBJECT ${LIGHT_SOURCES})
 target_include_directories(topopose_app_light PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(topopose_app_light PUBLIC topopose::common topopose::io topopose::matching
-  topopose::sequence topopose::synth CLI11::CLI11 Threads::Threads)
+  topopose::sequence topopose::evaluation topopose::synth CLI11::CLI11 Threads::Threads)
 target_compile_definitions(topopose_app_light PRIVATE TOPOPOSE_DATA_DIR="${TOPOPOSE_DATA_DIR}")
 topopose_set_warnings(topopose_app_light)
 
@@ -29,7 +29,7 @@ list(REMOVE_ITEM APP_SOURCES ${LIGHT_SOURCES} ${CMAKE_CURRENT_SOURCE_DIR}/front_
   ${CMAKE_CURRENT_SOURCE_DIR}/render_plugin.cpp)
 add_executable(topopose-full ${APP_SOURCES})
 set(APP_MODULES)
-foreach(m common common_pcl io synth hull thinning graph matching pipeline sequence render)
+foreach(m common common_pcl io synth hull thinning graph matching pipeline sequence evaluation render)
   if(TARGET topopose_${m})
     list(APPEND APP_MODULES topopose::${m})
   endif()

@@ -1,8 +1,8 @@
 #include "batch.h"
 
-#include "evaluation.h"
 
 #include "topopose/common/error.h"
+#include "topopose/evaluation/evaluation.h"
 #include "topopose/io/result_io.h"
 
 #include <algorithm>
@@ -23,6 +23,9 @@
 namespace fs = std::filesystem;
 
 namespace topopose::app {
+
+using evaluation::median;
+
 
 namespace {
 

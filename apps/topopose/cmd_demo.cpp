@@ -2,11 +2,11 @@
 // capture, on built-in defaults: the first thing a new user runs.
 #include "batch.h"
 #include "command.h"
-#include "evaluation.h"
 #include "model_spec.h"
 #include "run_job.h"
 
 #include "topopose/common/voxel_grid.h"
+#include "topopose/evaluation/evaluation.h"
 #include "topopose/io/result_io.h"
 #include "topopose/io/truth_io.h"
 #include "topopose/synth/capture.h"
@@ -17,6 +17,14 @@
 namespace fs = std::filesystem;
 
 namespace topopose::app {
+
+using evaluation::EvalOptions;
+using evaluation::EvalReport;
+using evaluation::evaluate;
+using evaluation::reportToJson;
+using evaluation::reportToText;
+using evaluation::scoringSpec;
+
 namespace {
 
 struct DemoCase {

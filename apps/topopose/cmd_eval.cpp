@@ -2,11 +2,11 @@
 #include "batch.h"
 #include "cli_util.h"
 #include "command.h"
-#include "evaluation.h"
 #include "model_spec.h"
 #include "run_job.h"
 
 #include "topopose/common/error.h"
+#include "topopose/evaluation/evaluation.h"
 #include "topopose/io/result_io.h"
 #include "topopose/io/truth_io.h"
 
@@ -22,6 +22,15 @@
 namespace fs = std::filesystem;
 
 namespace topopose::app {
+
+using evaluation::EvalOptions;
+using evaluation::EvalReport;
+using evaluation::ScoringSpec;
+using evaluation::evaluate;
+using evaluation::reportToJson;
+using evaluation::reportToText;
+using evaluation::scoringSpec;
+
 
 namespace {
 

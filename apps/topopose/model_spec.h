@@ -1,10 +1,8 @@
 /** \file model_spec.h
- * \brief Loading a model by built-in name or path for the CLI, and what the
- * evaluation needs to know of it.
+ * \brief Loading a model by built-in name or path for the CLI, and the
+ * defaults the tool takes from it.
  */
 #pragma once
-
-#include "evaluation.h"
 
 #include "topopose/common/model.h"
 
@@ -19,10 +17,6 @@ std::vector<std::string> modelDirs();
 
 /** \brief A model by built-in name ("human") or path. */
 ModelTree loadModel(const std::string& name_or_path);
-
-/** \brief The extremities (leaves but the end of an infinite limb) and the
- * symmetric groups of a model, by part name. */
-ScoringSpec scoringSpec(const ModelTree& model);
 
 /** \brief The inside thickness of depth and cloud hulls (world units) for
  * the cameras whose rig gives none and no --thickness: 0.04 for the hand

@@ -1,4 +1,4 @@
-#include "evaluation.h"
+#include "topopose/evaluation/evaluation.h"
 
 #include <algorithm>
 #include <cmath>
@@ -7,7 +7,7 @@
 #include <numeric>
 #include <sstream>
 
-namespace topopose::app {
+namespace topopose::evaluation {
 
 namespace {
 
@@ -211,4 +211,22 @@ std::string reportToText(const EvalReport& r) {
   return out.str();
 }
 
-}  // namespace topopose::app
+ScoringSpec scoringSpec(const ModelTree& model) {
+  ScoringSpec spec;
+  const std::vector<int> degree = model.degrees();
+  for (std::size_t p = 0; p < model.parts.size(); ++p) {
+    if (degree[p] != 1) continue;
+    bool infinite = false;
+    for (const ModelEdge& e : model.edges)
+      if ((e.a == static_cast<int>(p) || e.b == static_cast<int>(p)) && e.infinite) infinite = true;
+    if (!infinite) spec.extremities.insert(model.parts[p]);
+  }
+  for (const auto& group : model.symmetric) {
+    std::vector<std::string> names;
+    for (int i : group) names.push_back(model.parts[static_cast<std::size_t>(i)]);
+    spec.symmetric.push_back(names);
+  }
+  return spec;
+}
+
+}  // namespace topopose::evaluation
