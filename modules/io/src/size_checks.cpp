@@ -181,10 +181,12 @@ void checkPcdSizes(const std::string& path) {
   std::string data;
   // Only the header lines of the format, each once, in the format's order
   // (COLUMNS is FIELDS' old name): PCL's reader crashes on an unknown line
-  // before FIELDS (found by fuzz_pcd), and it sizes the data when it reads
-  // POINTS, from the fields described so far, then reads on past that size
-  // when more are described after it (found by fuzz_volume: a SEGV reading
-  // a cloud of no data). The PCD format gives this order:
+  // before FIELDS (found by fuzz_pcd); it sizes the data when it reads
+  // POINTS, from the fields described so far, and a second FIELDS or
+  // COLUMNS line resets the fields' types and sizes, so a header out of
+  // order is read otherwise than checked here (fuzz_volume: a SEGV inside
+  // PCL's reader, and COLUMNS then FIELDS parsed on into gigabytes). The
+  // PCD format gives this order:
   // https://pointclouds.org/documentation/tutorials/pcd_file_format.html
   static const std::vector<std::string> kKeys = {"VERSION", "FIELDS", "COLUMNS", "SIZE", "TYPE",
                                                  "COUNT", "WIDTH", "HEIGHT", "VIEWPOINT", "POINTS",
