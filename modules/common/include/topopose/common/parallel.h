@@ -16,7 +16,8 @@ int threadCount(int requested);
 
 /** \brief Runs work(t) for t = 0 .. n - 1 at the same time, work(0) on the
  * calling thread, and returns when every call has returned (n <= 1: work(0)
- * alone). `work` must not throw.
+ * alone). When calls throw, every thread is still joined, then the
+ * exception of the lowest t is rethrown.
  *
  * \code
  * std::vector<int> sums(topopose::threadCount(0));
