@@ -22,6 +22,7 @@
 #include <iostream>
 #include <memory>
 #include <sstream>
+#include <utility>
 
 namespace topopose::app {
 
@@ -63,21 +64,29 @@ int frameToRead(int frame, const std::vector<int>& frames, const std::string& ri
   return frames.front();
 }
 
+// The hull of a rig's frame from a source given its rig and images: the
+// grid and threads of the options, closing 1 unless --close says otherwise.
+template <typename Source>
+SourcedHull rigHull(Source& src, const HullOptions& o, std::string what) {
+  src.setGridSize(o.grid);
+  src.setThreads(o.threads);
+  SourcedHull h;
+  src.compute(h.grid);
+  h.closing = o.close >= 0 ? o.close : 1;
+  h.what = std::move(what);
+  return h;
+}
+
 SourcedHull visualHull(const HullOptions& o) {
   const Rig rig = io::readRig(o.rig);
   const int frame = frameToRead(o.frame, io::rigFrames(rig), o.rig);
   hull::VisualHullSource src;
   src.setRig(rig);
-  src.setGridSize(o.grid);
-  src.setThreads(o.threads);
   src.setBackgrounds(io::readBackgrounds(rig));
   src.setFrameImages(io::readFrameImages(rig, frame));
-  SourcedHull h;
-  src.compute(h.grid);
-  h.closing = o.close >= 0 ? o.close : 1;
-  h.what = "visual hull of frame " + std::to_string(frame) + " (" +
-           std::to_string(rig.cameras.size()) + " cameras)";
-  return h;
+  return rigHull(src, o,
+                 "visual hull of frame " + std::to_string(frame) + " (" +
+                     std::to_string(rig.cameras.size()) + " cameras)");
 }
 
 SourcedHull depthHull(const HullOptions& o, double thickness) {
@@ -85,15 +94,9 @@ SourcedHull depthHull(const HullOptions& o, double thickness) {
   const int frame = frameToRead(o.frame, io::depthRigFrames(rig), o.depth_rig);
   hull::DepthHullSource src;
   src.setDepthRig(rig);
-  src.setGridSize(o.grid);
-  src.setThreads(o.threads);
   src.setThickness(thickness);
   src.setDepthImages(io::readDepthFrame(rig, frame));
-  SourcedHull h;
-  src.compute(h.grid);
-  h.closing = o.close >= 0 ? o.close : 1;
-  h.what = "depth hull of frame " + std::to_string(frame);
-  return h;
+  return rigHull(src, o, "depth hull of frame " + std::to_string(frame));
 }
 
 SourcedHull cloudsHull(const HullOptions& o, double thickness) {
