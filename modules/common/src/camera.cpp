@@ -34,6 +34,9 @@ Eigen::Vector2d applyIntrinsics(const Camera& c, const Eigen::Vector3d& xc) {
 
 Eigen::Vector2d distortNormalized(const Camera& c, const Eigen::Vector2d& x) {
   if (!c.has_dist) return x;
+  // The tangential terms written out rather than tangential(): this order of
+  // the sums is the projection's since its first version, and changing it
+  // moves projected pixels by an ulp (and hull voxels on their edges).
   const double p1 = c.dist[2], p2 = c.dist[3];
   const double r2 = x.x() * x.x() + x.y() * x.y(), k = radial(c, r2);
   return Eigen::Vector2d(x.x() * k + 2.0 * p1 * x.x() * x.y() + p2 * (r2 + 2.0 * x.x() * x.x()),
