@@ -2,6 +2,8 @@
 
 #include "topopose/common/error.h"
 #include "topopose/io/files.h"
+#include "topopose/io/rig_io.h"
+#include "topopose/io/size_checks.h"
 
 #include <charconv>
 #include <cmath>
@@ -390,6 +392,121 @@ void writeMatrix(cv::FileStorage& fs, const std::string& key, const Eigen::Matri
   for (int r = 0; r < mat.rows; ++r)
     for (int c = 0; c < mat.cols; ++c) mat.at<double>(r, c) = m(r, c);
   fs << key << mat;
+}
+
+void readImageSize(const YamlContext& c, const YamlNode& node, Camera& cam) {
+  const Eigen::VectorXd size = readVector(c, node, "image_size", 2);
+  // Range first: a double beyond int's converts to nothing defined.
+  if (!(size[0] >= 1 && size[1] >= 1 && size[0] <= kMaxImageSide && size[1] <= kMaxImageSide))
+    throw c.error("image_size",
+                  "expected two integers [width, height] of 1 to " + std::to_string(kMaxImageSide));
+  cam.width = static_cast<int>(size[0]);
+  cam.height = static_cast<int>(size[1]);
+  if (size[0] != cam.width || size[1] != cam.height)
+    throw c.error("image_size", "expected two positive integers [width, height]");
+}
+
+Eigen::Matrix3d readRotation(const YamlContext& c, const YamlNode& node) {
+  const Eigen::MatrixXd R = readMatrixAny(c, node, "R");
+  if (R.rows() == 3 && R.cols() == 3) return R;
+  if (R.size() == 3) return rodrigues(Eigen::Vector3d(R(0), R(1), R(2)));
+  std::ostringstream m;
+  m << "expected a 3x3 rotation matrix or a 3x1 Rodrigues vector, got " << R.rows() << "x"
+    << R.cols();
+  throw c.error("R", m.str());
+}
+
+Eigen::Vector3d readTranslation(const YamlContext& c, const YamlNode& node) {
+  const Eigen::MatrixXd t = readMatrixAny(c, node, "t");
+  if (t.size() != 3) throw c.error("t", "expected a 3x1 translation");
+  return Eigen::Vector3d(t(0), t(1), t(2));
+}
+
+void readDistortion(const YamlContext& c, const YamlNode& node, Camera& cam) {
+  if (!hasKey(node, "dist")) return;
+  const Eigen::MatrixXd d = readMatrixAny(c, node, "dist");
+  if (d.size() != 4 && d.size() != 5)
+    throw c.error("dist", "expected 4 or 5 coefficients k1 k2 p1 p2 [k3]");
+  cam.has_dist = true;
+  for (Eigen::Index i = 0; i < d.size(); ++i) cam.dist[i] = d(i);
+}
+
+void checkFramePattern(const YamlContext& c, const std::string& key, const std::string& pattern) {
+  try {
+    (void)formatFramePattern(pattern, 0);
+  } catch (const InputError& e) {
+    throw c.error(key, e.what());
+  }
+}
+
+std::pair<Eigen::Vector3d, Eigen::Vector3d> readVolumeBox(const YamlContext& vctx,
+                                                          const YamlNode& vol) {
+  const Eigen::Vector3d min = readVector(vctx, vol, "min", 3);
+  const Eigen::Vector3d max = readVector(vctx, vol, "max", 3);
+  if (!((max - min).minCoeff() > 0)) throw vctx.error("max", "must be greater than min on every axis");
+  return {min, max};
+}
+
+std::optional<std::pair<int, int>> readFrameRange(const YamlContext& ctx, const YamlNode& root) {
+  if (!hasKey(root, "frames")) return std::nullopt;
+  return parseFrameRange(readString(ctx, root, "frames", ""), ctx.file + ": key \"frames\"");
+}
+
+void writeVolumeBox(cv::FileStorage& fs, const Eigen::Vector3d& min, const Eigen::Vector3d& max) {
+  writeVector(fs, "min", min);
+  writeVector(fs, "max", max);
+}
+
+std::vector<int> probeFrames(const std::optional<std::pair<int, int>>& range,
+                             const std::function<bool(int)>& complete) {
+  std::vector<int> frames;
+  if (range) {
+    for (int f = range->first; f <= range->second; ++f) frames.push_back(f);
+    return frames;
+  }
+  int misses = 0;
+  for (int f = 0; misses < 1000; ++f) {
+    if (complete(f)) {
+      frames.push_back(f);
+      misses = 0;
+    } else {
+      ++misses;
+    }
+  }
+  return frames;
+}
+
+void writeRigYaml(const std::string& path, const Eigen::Vector3d& up,
+                  const std::optional<Eigen::Vector3d>& front,
+                  const std::function<void(cv::FileStorage&)>& body) {
+  writeAtomicWith(path, [&](const std::string& tmp) {
+    cv::FileStorage fs(tmp, cv::FileStorage::WRITE | cv::FileStorage::FORMAT_YAML);
+    if (!fs.isOpened()) throw InputError(path + ": cannot open for writing");
+    writeVector(fs, "up", up);
+    if (front) writeVector(fs, "front", *front);
+    body(fs);
+    fs.release();
+  });
+}
+
+void writeFrameRange(cv::FileStorage& fs, const std::optional<std::pair<int, int>>& frames) {
+  if (frames)
+    fs << "frames" << (std::to_string(frames->first) + ":" + std::to_string(frames->second));
+}
+
+void writeCameraCalibration(cv::FileStorage& fs, const Camera& c) {
+  fs << "{";
+  fs << "name" << c.name;
+  fs << "image_size"
+     << "[:" << c.width << c.height << "]";
+  if (c.has_P) {
+    writeMatrix(fs, "P", c.P);
+    return;
+  }
+  writeMatrix(fs, "K", c.K);
+  if (c.has_dist) writeMatrix(fs, "dist", Eigen::MatrixXd(c.dist.transpose()));
+  writeMatrix(fs, "R", c.R);
+  writeMatrix(fs, "t", Eigen::MatrixXd(c.t));
 }
 
 }  // namespace topopose::io

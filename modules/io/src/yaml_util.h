@@ -9,10 +9,13 @@
  */
 #pragma once
 
+#include "topopose/common/camera.h"
 #include "topopose/common/error.h"
 
 #include <Eigen/Core>
 #include <opencv2/core.hpp>
+
+#include <functional>
 
 #include <optional>
 #include <string>
@@ -86,5 +89,55 @@ std::optional<Eigen::Vector3d> readFront(const YamlContext& ctx, const YamlNode&
 
 void writeVector(cv::FileStorage& fs, const std::string& key, const Eigen::VectorXd& v);
 void writeMatrix(cv::FileStorage& fs, const std::string& key, const Eigen::MatrixXd& m);
+
+/** \brief A volume's `min` and `max` corners ([x, y, z] each, max above min
+ * on every axis). */
+std::pair<Eigen::Vector3d, Eigen::Vector3d> readVolumeBox(const YamlContext& vctx,
+                                                          const YamlNode& vol);
+/** \brief The non-empty list under `key` (e.g. "cameras"), each item read by
+ * `read(item, index)`; `what` names an item in the error ("cameras"). */
+template <class T, class Read>
+std::vector<T> readList(const YamlContext& ctx, const YamlNode& root, const std::string& key,
+                        const std::string& what, Read read) {
+  const YamlNode* list = hasKey(root, key) ? root.find(key) : nullptr;
+  if (!list || !list->isSequence() || list->items.empty())
+    throw ctx.error(key, "missing or empty (expected a list of " + what + ")");
+  std::vector<T> out;
+  for (std::size_t i = 0; i < list->items.size(); ++i) out.push_back(read(list->items[i], i));
+  return out;
+}
+/** \brief `frames` when the rig file has it ("A:B"). */
+std::optional<std::pair<int, int>> readFrameRange(const YamlContext& ctx, const YamlNode& root);
+
+/** \brief A camera's `image_size` [width, height] (integers of 1 to
+ * kMaxImageSide) into `cam`. */
+void readImageSize(const YamlContext& c, const YamlNode& node, Camera& cam);
+/** \brief `R`: a 3x3 rotation matrix or a 3x1 Rodrigues vector. */
+Eigen::Matrix3d readRotation(const YamlContext& c, const YamlNode& node);
+/** \brief `t`: a 3x1 translation. */
+Eigen::Vector3d readTranslation(const YamlContext& c, const YamlNode& node);
+/** \brief `dist`, when given (k1 k2 p1 p2 [k3]), into `cam`. */
+void readDistortion(const YamlContext& c, const YamlNode& node, Camera& cam);
+/** \brief Throws an error on `key` when `pattern` is not a frame pattern. */
+void checkFramePattern(const YamlContext& c, const std::string& key, const std::string& pattern);
+
+/** \brief A rig's frame numbers: its `frames` range when it has one, else
+ * every number from 0 at which `complete(f)` (every camera has its file),
+ * probed until 1000 numbers in a row miss. */
+std::vector<int> probeFrames(const std::optional<std::pair<int, int>>& range,
+                             const std::function<bool(int)>& complete);
+
+/** \brief Writes a rig file at `path` atomically (io/files.h): `up`, `front`
+ * when given, then what `body` writes. InputError when it cannot be written. */
+void writeRigYaml(const std::string& path, const Eigen::Vector3d& up,
+                  const std::optional<Eigen::Vector3d>& front,
+                  const std::function<void(cv::FileStorage&)>& body);
+/** \brief `volume: {min: [x, y, z], max: [x, y, z]}`'s inner keys. */
+void writeVolumeBox(cv::FileStorage& fs, const Eigen::Vector3d& min, const Eigen::Vector3d& max);
+/** \brief `frames: "A:B"` when the rig has a range. */
+void writeFrameRange(cv::FileStorage& fs, const std::optional<std::pair<int, int>>& frames);
+/** \brief A camera's name, image size and calibration (P, or K, dist, R and
+ * t), the keys rig.yaml and depth_rig.yaml share. Leaves the camera's map open. */
+void writeCameraCalibration(cv::FileStorage& fs, const Camera& c);
 
 }  // namespace topopose::io
