@@ -4,6 +4,7 @@
 #pragma once
 
 #include "topopose/common/voxel_grid.h"
+#include "topopose/hull/cloud_voxelizer.h"
 
 #include <Eigen/Core>
 
@@ -34,6 +35,9 @@ struct CloudHull {
   int closing = 0;         ///< unorganized: the closing radius that bridged the samples
   std::string note;        ///< --drop-planes: the planes and the subject taken ("" otherwise)
 };
+
+/** \brief Sets `vox`'s grid, thickness, box and scene options from `choices`. */
+void configureVoxelizer(hull::CloudVoxelizer& vox, const CloudChoices& choices);
 
 /** \brief Reads and voxelises the frame. InputError for a file that cannot
  * be read or a cloud with no point (in the box). */

@@ -1,5 +1,6 @@
 // topopose match: stage 4, align a data tree with a model tree and label its
-// parts (FORMATS.md sections 3, 5 and 6).
+// parts (FORMATS.md sections 3, 5 and 6), as the one hypothesis of a
+// matching::HypothesisSelection: what `run` does with the tree it picked.
 #include "command.h"
 
 #include "cli_util.h"
@@ -8,7 +9,7 @@
 #include "topopose/io/model_io.h"
 #include "topopose/io/result_io.h"
 #include "topopose/io/tree_io.h"
-#include "topopose/matching/tree_matching_registration.h"
+#include "topopose/matching/hypothesis_selection.h"
 
 #include <chrono>
 #include <iostream>
@@ -83,24 +84,25 @@ std::function<int()> setup(CLI::App& sub) {
                        std::to_string(o->max_degree));
     p.limits.max_data_vertices = o->max_vertices;
     p.limits.max_data_degree = o->max_degree;
-    topopose::matching::TreeMatchingRegistration reg;
-    reg.setModel(model);
-    reg.setInputTree(tree);
-    reg.setParameters(p);
-    topopose::FrameResult result;
-    result.frame = o->frame;
-    const auto t1 = std::chrono::steady_clock::now();
-    reg.align(result);
-    const auto t2 = std::chrono::steady_clock::now();
-    result.timings_ms["matching"] = std::chrono::duration<double, std::milli>(t2 - t1).count();
-    result.timings_ms["total"] = std::chrono::duration<double, std::milli>(t2 - t0).count();
+    // The tree as the one hypothesis of the frame: the alignment and the
+    // checks the winner of `topopose run` gets (FramePipeline::processTree).
+    topopose::FrameResult frame;
+    frame.frame = o->frame;
+    topopose::matching::HypothesisSelection selection(model, p, topopose::matching::Pick::Closing,
+                                                      frame);
+    selection.addTrees({tree}, {}, {"tree"});
+    topopose::FrameResult result = selection.report();
+    result.timings_ms["matching"] = selection.matchingMs();
+    result.timings_ms["total"] = std::chrono::duration<double, std::milli>(
+                                     std::chrono::steady_clock::now() - t0)
+                                     .count();
     topopose::io::writeResult(result, o->out);
     if (result.matched) {
       std::cout << "matched " << result.parts.size() << " parts of model \"" << model.name
                 << "\" (distance " << *result.distance << "): " << o->out << "\n";
     } else {
-      std::cout << "aborted (" << topopose::toString(result.reason) << "): " << result.message
-                << ": " << o->out << "\n";
+      std::cout << result.status() << " (" << topopose::toString(result.reason)
+                << "): " << result.message << ": " << o->out << "\n";
     }
     return 0;
   });

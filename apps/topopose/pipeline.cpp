@@ -4,6 +4,7 @@
 #include "model_spec.h"
 
 #include "topopose/common/error.h"
+#include "topopose/hull/cloud_voxelizer.h"
 #include "topopose/hull/depth_hull.h"
 #include "topopose/hull/visual_hull.h"
 #include "topopose/io/cloud_io.h"
@@ -29,9 +30,6 @@ namespace topopose::app {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-
-// Defaults, chosen by measurement (docs/ALGORITHMS.md section 7, bench/accuracy).
-const std::vector<int> kSilhouetteClosings{0, 1, 2};
 
 // The absolute path of a file, so that a resume from another folder names
 // the same input.
@@ -135,33 +133,41 @@ struct Pipeline::Impl {
   std::unique_ptr<Pool<hull::VisualHullSource>> visual;
   std::unique_ptr<Pool<hull::DepthHullSource>> depth;
 
-  // The hull of a frame on the source's grid (before post-processing);
-  // `note` receives what a person should know of how it was made.
-  VoxelGrid computeHull(int frame, std::string& note) {
+  // Runs the library's pipeline on the frame's input, after reading its
+  // files (their time counts in the hull's); a file that cannot be read
+  // throws InputError.
+  FrameResult label(int frame, FrameStages* stages) {
+    const auto t0 = Clock::now();
+    double read_ms = 0;
+    auto withReading = [&read_ms](FrameResult r) {
+      r.timings_ms["hull"] += read_ms;
+      return r;
+    };
     if (visual) {
       Lease<hull::VisualHullSource> src(*visual);
       src->setFrameImages(io::readFrameImages(src->getRig(), frame));
-      VoxelGrid g;
-      src->compute(g);
-      return g;
+      read_ms = msSince(t0);
+      return withReading(labeller.process(*src, stages));
     }
     if (depth) {
       Lease<hull::DepthHullSource> src(*depth);
       src->setDepthImages(io::readDepthFrame(src->getDepthRig(), frame));
-      VoxelGrid g;
-      src->compute(g);
-      return g;
+      read_ms = msSince(t0);
+      return withReading(labeller.process(*src, stages));
     }
     if (frame < 0 || static_cast<std::size_t>(frame) >= input.clouds.size())
       throw InputError("frame " + std::to_string(frame) + ": no such cloud frame");
+    hull::CloudVoxelizer vox;
+    vox.setInputCloud(pcl::make_shared<pcl::PointCloud<pcl::PointXYZ>>(
+        io::readClouds(input.clouds[static_cast<std::size_t>(frame)])));
+    read_ms = msSince(t0);
     CloudChoices c;
     c.grid = options.grid;
     c.thickness = thickness;
     c.box = options.box;
     c.drop_planes = options.drop_planes;
-    CloudHull h = cloudHull(input.clouds[static_cast<std::size_t>(frame)], c);
-    note = std::move(h.note);
-    return std::move(h.grid);
+    configureVoxelizer(vox, c);
+    return withReading(labeller.process(vox, stages));
   }
 };
 
@@ -180,7 +186,6 @@ Pipeline::Pipeline(const PipelineInput& input, const PipelineOptions& options)
     m.model.chirality = *c;
   }
   m.thickness = options.thickness > 0 ? options.thickness : defaultThickness(m.model);
-  std::vector<int> closings;  // the hypotheses' hull closing radii
   const int sources = !input.rig.empty() + !input.depth_rig.empty() + !input.clouds.empty();
   if (sources != 1) throw InputError("give exactly one input: --rig, --depth-rig or --cloud");
   if (options.box && input.clouds.empty())
@@ -195,9 +200,8 @@ Pipeline::Pipeline(const PipelineInput& input, const PipelineOptions& options)
     m.front = rig.front;
     m.frames = io::rigFrames(rig);
     requireSomeFrame(input.rig, m.frames, [&rig](int f) { return missingRigFile(rig, f); });
-    // Silhouette hulls get small handles where limbs touch: close them, at
-    // several radii (hypotheses, tried in increasing order).
-    closings = options.closing >= 0 ? std::vector<int>{options.closing} : kSilhouetteClosings;
+    // Silhouette hulls get small handles where limbs touch: the library
+    // closes them at several radii (FrameParameters::closings).
     const int grid = options.grid;
     m.visual = std::make_unique<Pool<hull::VisualHullSource>>([rig, grid] {
       auto s = std::make_unique<hull::VisualHullSource>();
@@ -214,7 +218,6 @@ Pipeline::Pipeline(const PipelineInput& input, const PipelineOptions& options)
     m.front = rig.front;
     m.frames = io::depthRigFrames(rig);
     requireSomeFrame(input.depth_rig, m.frames, [&rig](int f) { return missingDepthRigFile(rig, f); });
-    closings = options.closing >= 0 ? std::vector<int>{options.closing} : kSilhouetteClosings;
     const int grid = options.grid;
     const double thickness = m.thickness;
     m.depth = std::make_unique<Pool<hull::DepthHullSource>>([rig, grid, thickness] {
@@ -243,12 +246,12 @@ Pipeline::Pipeline(const PipelineInput& input, const PipelineOptions& options)
       } catch (const InputError&) {
       }
     }
-    closings = {options.closing >= 0 ? options.closing : 0};  // the voxelizer closes its own gaps
+    // The voxelizer closes its own gaps: FrameParameters::cloud_closings.
   }
   if (options.pick != "closing" && options.pick != "distance")
     throw InputError("--pick: expected closing or distance, got \"" + options.pick + "\"");
   pipeline::FrameParameters frame_params;
-  frame_params.closings = closings;
+  if (options.closing >= 0) frame_params.closings = frame_params.cloud_closings = {options.closing};
   frame_params.pick = options.pick == "closing" ? pipeline::Pick::Closing : pipeline::Pick::Distance;
   frame_params.persistence = options.persistence;
   frame_params.bump_factor = options.bump_factor;
@@ -303,7 +306,7 @@ ResultSettings Pipeline::settings(int frame) const {
   add("grid", m.options.grid);
   add("threshold", m.options.threshold);
   const pipeline::FrameParameters& fp = m.labeller.getParameters();
-  add("closings", fp.closings);
+  add("closings", m.input.clouds.empty() ? fp.closings : fp.cloud_closings);
   add("pick", m.options.pick);
   add("min_confidence", fp.matching.min_confidence);
   add("min_part_confidence", fp.matching.min_part_confidence);
@@ -340,24 +343,15 @@ FrameResult Pipeline::process(int frame, FrameStages* stages) const {
     return r;
   };
 
-  // 1. Hull.
-  auto t0 = Clock::now();
-  VoxelGrid raw;
-  std::string note;
+  FrameResult out;
   try {
-    raw = m.computeHull(frame, note);
+    out = m.label(frame, stages);
   } catch (const InputError& e) {
     r.abort(AbortReason::InputError, e.what());
     return finish();
   }
-  r.timings_ms["hull"] = msSince(t0);
-
-  // 2. Everything after the hull: the hypotheses, the winner, its confidence.
-  FrameResult out = m.labeller.process(std::move(raw), stages);
   out.frame = r.frame;
   out.settings = std::move(r.settings);
-  out.timings_ms["hull"] += r.timings_ms["hull"];
-  if (!note.empty()) out.message += (out.message.empty() ? "" : "; ") + note;
   r = std::move(out);
   return finish();
 }

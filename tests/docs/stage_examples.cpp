@@ -83,16 +83,27 @@ void match(const topopose::SkeletonTree& tree) {
  if (reg.align(result))
    for (const topopose::LabelledPart& p : result.parts) std::cout << p.name << '\n';
 }
-void pipe(const topopose::VoxelGrid& hull) {
+void pipe(const topopose::Rig& rig, int frame) {
  topopose::pipeline::FramePipeline labeller;
  labeller.setModel(topopose::io::readModel("human", {"data/models"}));
  topopose::pipeline::FrameParameters params;
  params.matching.up = Eigen::Vector3d::UnitZ();
  labeller.setParameters(params);
- topopose::pipeline::FrameStages stages;
- const topopose::FrameResult r = labeller.process(hull, &stages);
+ topopose::hull::VisualHullSource views;  // or a DepthHullSource, CloudVoxelizer, VoxelGrid
+ views.setRig(rig);
+ views.setFrameImages(topopose::io::readFrameImages(rig, frame));
+ topopose::pipeline::FrameStages stages;  // optional: the winner's hull and skeleton
+ const topopose::FrameResult r = labeller.process(views, &stages);
  if (r.matched)
    for (const topopose::LabelledPart& p : r.parts) std::cout << p.name << '\n';
+}
+void pipeSource(topopose::hull::CloudVoxelizer& voxelizer,
+                const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud) {
+ topopose::pipeline::FramePipeline labeller;
+ labeller.setModel(topopose::io::readModel("human", {"data/models"}));
+ voxelizer.setInputCloud(cloud);   // or a VisualHullSource, DepthHullSource
+ const topopose::FrameResult r = labeller.process(voxelizer);
+ (void)r;
 }
 void seq() {
  std::vector<topopose::FrameResult> take;

@@ -191,8 +191,50 @@ TEST(CmdTree, BadInputExitsOneWithAMessage) {
                                         dir),
             1);
   EXPECT_NE(readAll(dir + "/stderr.txt").find("--origin"), std::string::npos);
+  // --model aligns the trees of the hull's skeleton: it needs the hull, and
+  // run removes the stumps of its cuts.
+  EXPECT_EQ(topopose::test::runTopopose("tree --in " + q(dir + "/skeleton.pcd") +
+                                            " --voxel-size 0.025 --model human --out " +
+                                            q(dir + "/t.json"),
+                                        dir),
+            1);
+  EXPECT_NE(readAll(dir + "/stderr.txt").find("--model needs --hull"), std::string::npos)
+      << readAll(dir + "/stderr.txt");
+  topopose::io::writeVolume(v.hull, dir + "/hull0.pcd");
+  EXPECT_EQ(topopose::test::runTopopose("tree --in " + q(dir + "/skeleton.pcd") + " --hull " +
+                                            q(dir + "/hull0.pcd") +
+                                            " --model human --keep-stumps --out " + q(dir + "/t.json"),
+                                        dir),
+            1);
+  EXPECT_NE(readAll(dir + "/stderr.txt").find("--keep-stumps: not with --model"), std::string::npos)
+      << readAll(dir + "/stderr.txt");
+  EXPECT_EQ(topopose::test::runTopopose("tree --in " + q(dir + "/skeleton.pcd") + " --hull " +
+                                            q(dir + "/hull0.pcd") + " --model no_such_model --out " +
+                                            q(dir + "/t.json"),
+                                        dir),
+            1);
   EXPECT_EQ(topopose::test::runTopopose("tree --help", dir), 0);
   EXPECT_NE(readAll(dir + "/stdout.txt").find("Example"), std::string::npos);
+}
+
+// With a model, the tree of a skeleton without loops is its only tree, and
+// the summary says how the model took it.
+TEST(CmdTree, AModelSaysHowItTookTheTree) {
+  const std::string dir = topopose::test::scratchDir("tree-model");
+  Volumes v;
+  topopose::io::writeVolume(v.skel, dir + "/skeleton.pcd");
+  topopose::io::writeVolume(v.hull, dir + "/hull.pcd");
+  ASSERT_EQ(topopose::test::runTopopose("tree --in " + q(dir + "/skeleton.pcd") + " --hull " +
+                                            q(dir + "/hull.pcd") + " --model human --out " +
+                                            q(dir + "/t.json"),
+                                        dir),
+            0)
+      << readAll(dir + "/stderr.txt");
+  const std::string said = readAll(dir + "/stdout.txt");
+  // A Y has three ends: some of the human's extremities, not all of them.
+  EXPECT_NE(said.find("; partial by model \"human\""), std::string::npos) << said;
+  const SkeletonTree t = topopose::io::readTree(dir + "/t.json");
+  EXPECT_EQ(t.vertices.size(), 4u);
 }
 
 }  // namespace

@@ -79,17 +79,16 @@ TEST(Scene, ThePipelineGetsThePersonAlone) {
   vox.setThickness(0.3);
   vox.setDropPlanes(true);
   vox.setFocusOnSubject(true);
-  VoxelGrid hull;
-  vox.compute(hull);
 
   pipeline::FramePipeline labeller;
   labeller.setModel(io::readModel("human", io::modelSearchDirs(TOPOPOSE_DATA_DIR)));
   pipeline::FrameParameters p;
-  p.closings = {0};             // the voxelizer closes its own gaps
   p.matching.up = V(0, -1, 0);  // the sensor's up
   labeller.setParameters(p);
   pipeline::FrameStages stages;
-  const FrameResult r = labeller.process(hull, &stages);
+  const FrameResult r = labeller.process(vox, &stages);  // the voxelizer's hull, cloud_closings
+  for (const auto& h : r.hypotheses) EXPECT_EQ(h.name.rfind("closing 0", 0), 0u) << h.name;
+  EXPECT_NE(r.message.find("large plane(s) dropped"), std::string::npos) << r.message;
   ASSERT_TRUE(r.grid);
   EXPECT_NE(r.reason, AbortReason::HullTouchesBorder) << r.message;
   EXPECT_NE(r.reason, AbortReason::EmptyHull) << r.message;

@@ -390,6 +390,21 @@ std::optional<std::pair<Eigen::Vector3d, Eigen::Vector3d>> subjectBox(
                         Eigen::Vector3d(scene.toWorld(hi[b]) + grow));
 }
 
+std::string CloudVoxelizer::sceneSummary() const {
+  if (!drop_planes_) return "";
+  std::ostringstream s;
+  s << dropped_planes_ << " large plane(s) dropped; ";
+  const char* where = used_depth_ ? " away from the edge of the view" : "";
+  if (!subject_box_) {
+    s << "every shape left reaches the edge of the view, so none was taken as the subject";
+  } else {
+    const auto& [lo, hi] = *subject_box_;
+    s << subjects_ << " subject(s)" << where << ", the largest kept, in its box " << lo.x() << ","
+      << lo.y() << "," << lo.z() << "," << hi.x() << "," << hi.y() << "," << hi.z();
+  }
+  return s.str();
+}
+
 void CloudVoxelizer::compute(VoxelGrid& output) {
   if (!input_) throw std::logic_error("CloudVoxelizer: setInputCloud before compute");
   used_depth_ = false;

@@ -218,7 +218,7 @@ VoxelGrid DepthHullSource::emptyGrid() const {
 void DepthHullSource::compute(VoxelGrid& output) {
   if (!has_rig_) throw std::logic_error("DepthHullSource: setDepthRig before compute");
   if (depth_.size() != rig_.cameras.size())
-    throw std::logic_error("DepthHullSource: setDepthImages or setFrame before compute");
+    throw std::logic_error("DepthHullSource: setDepthImages or setDepthMaps before compute");
   output = emptyGrid();
   const VoxelGrid& g = output;
   const double s = g.voxelSize();

@@ -391,7 +391,7 @@ void buildSat(const cv::Mat& img, std::uint8_t thr, std::vector<std::int32_t>& S
 void VisualHullSource::compute(VoxelGrid& output) {
   if (!has_rig_) throw std::logic_error("VisualHullSource: setRig before compute");
   if (silhouettes_.size() != rig_.cameras.size())
-    throw std::logic_error("VisualHullSource: setSilhouettes or setFrame before compute");
+    throw std::logic_error("VisualHullSource: setSilhouettes or setFrameImages before compute");
   prepare();
   Tables& t = *tables_;
   const std::size_t nc = t.cams.size();

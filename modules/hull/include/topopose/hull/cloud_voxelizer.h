@@ -124,6 +124,11 @@ class CloudVoxelizer {
     return subject_box_;
   }
 
+  /** \brief With setDropPlanes(), what the last compute did to the scene,
+   * for a person to read: the planes dropped and the subject taken, or that
+   * every shape reached the edge of the view ("" without setDropPlanes()). */
+  std::string sceneSummary() const;
+
   /** \brief The solid volume. InputError when no finite point (in the box). */
   void compute(VoxelGrid& output);
   void compute(Cloud& output);  ///< the solid volume as voxel centres

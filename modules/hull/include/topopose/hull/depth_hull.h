@@ -101,8 +101,9 @@ class DepthHullSource {
   std::pair<Eigen::Vector3d, Eigen::Vector3d> volume() const;
   /** \brief The empty grid of the current frame's volume. */
   VoxelGrid emptyGrid() const;
-  /** \brief The hull of the current frame (InputError without a rig or depth
-   * images). */
+  /** \brief The hull of the current frame; std::logic_error without a rig
+   * or depth images (a misuse), InputError when an auto volume finds no
+   * foreground. */
   void compute(VoxelGrid& output);
   /** \brief The hull as voxel centres. */
   void compute(pcl::PointCloud<pcl::PointXYZ>& output);

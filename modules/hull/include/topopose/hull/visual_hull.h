@@ -97,7 +97,7 @@ class VisualHullSource {
   void setThreads(int n) { threads_ = n; }
   int getThreads() const { return threads_; }  ///< see setThreads()
   /** \brief Foreground = gray > threshold; default: the rig's silhouette_threshold.
-   * Applies from the next setSilhouettes / setFrame. */
+   * Applies from the next setSilhouettes / setFrameImages. */
   void setThreshold(int t) { threshold_override_ = t; }
   int getThreshold() const { return threshold_override_; }  ///< see setThreshold() (-1: the rig's)
   /** \brief false: test every voxel against every camera (the slow reference). */

@@ -1,18 +1,19 @@
 /** \file frame_pipeline.h
- * \brief The whole method on one frame's hull: post-processing with each
- * tunnel closing of the hypotheses (closing, largest component, cavities,
- * anchors) -> ACK3a thinning -> data trees (every way of cutting the loops)
- * -> alignment of each with the model -> the winner, aligned again with its
- * stubs, resting ends and confidences. What `topopose run` does after it
- * has the hull, as a library call (docs/ALGORITHMS.md section 7 has the
- * rules and the measurements that chose them).
+ * \brief The whole method on one frame: its hull (from a hull source given
+ * the frame's silhouettes, depth images or cloud, or given), post-processing
+ * with each tunnel closing of the hypotheses (closing, largest component,
+ * cavities, anchors) -> ACK3a thinning -> data trees (every way of cutting
+ * the loops) -> alignment of each with the model -> the winner, aligned
+ * again with its stubs, resting ends and confidences
+ * (matching::HypothesisSelection). What `topopose run` does with each frame,
+ * as a library call (docs/ALGORITHMS.md section 7 has the rules and the
+ * measurements that chose them).
  *
  * \code
  *   topopose::pipeline::FramePipeline labeller;
  *   labeller.setModel(topopose::io::readModel("human", dirs));
- *   topopose::VoxelGrid hull;           // from a hull source: visual hull,
- *   voxelizer.compute(hull);            // depth hull or CloudVoxelizer
- *   const topopose::FrameResult r = labeller.process(hull);
+ *   voxelizer.setInputCloud(cloud);   // or a VisualHullSource, DepthHullSource
+ *   const topopose::FrameResult r = labeller.process(voxelizer);
  *   if (r.matched) for (const auto& p : r.parts) use(p.name, p.position);
  * \endcode
  *
@@ -23,21 +24,25 @@
 #include "topopose/common/model.h"
 #include "topopose/common/result.h"
 #include "topopose/common/voxel_grid.h"
+#include "topopose/matching/hypothesis_selection.h"
 #include "topopose/matching/tree_matching_registration.h"
 
+#include <Eigen/Core>
+
+#include <functional>
 #include <vector>
+
+namespace topopose::hull {
+class VisualHullSource;
+class DepthHullSource;
+class CloudVoxelizer;
+}  // namespace topopose::hull
 
 namespace topopose::pipeline {
 
-/** \brief How the winner among the hypotheses is chosen. */
-enum class Pick {
-  /** Matched before partial before aborted, then the smallest closing, then
-   * the lowest distance (the default: a larger closing's smoother hull often
-   * wins on distance with a wrong tree). */
-  Closing,
-  /** Matched before partial before aborted, then the lowest distance. */
-  Distance,
-};
+/** \brief How the winner among the hypotheses is chosen (Closing, the
+ * default, or Distance: matching/hypothesis_selection.h). */
+using Pick = matching::Pick;
 
 /** \brief Parameters of FramePipeline (the options of `topopose run` that act
  * on one frame). */
@@ -46,6 +51,9 @@ struct FrameParameters {
    * Silhouette and depth hulls: 0, 1, 2 (the default); a cloud voxelised by
    * CloudVoxelizer closes its own gaps: {0}. */
   std::vector<int> closings{0, 1, 2};
+  /** \brief The closings tried for a hull made by a CloudVoxelizer given to
+   * process(): {0} (the default; the voxelizer closes its own gaps). */
+  std::vector<int> cloud_closings{0};
   /** \brief The closing whose abort is reported when every hypothesis aborts
    * (-1: 1 when several closings are tried, else the only one). */
   int default_closing = -1;
@@ -68,9 +76,11 @@ struct FrameStages {
   VoxelGrid skeleton;  ///< its skeleton
 };
 
-/** \brief Frame pipeline: one frame's raw hull to labelled parts.
+/** \brief Frame pipeline: one frame to labelled parts.
  *
- * Runs the stages after the hull on one frame: for each tunnel closing of
+ * Makes the frame's hull when given a hull source (VisualHullSource,
+ * DepthHullSource, CloudVoxelizer holding the frame), then runs the stages
+ * after the hull: for each tunnel closing of
  * FrameParameters::closings, post-processing (closing, largest component,
  * cavities, anchors for an incomplete model), ACK3a thinning, the data
  * trees of every way of cutting the skeleton's loops and their alignment
@@ -80,8 +90,8 @@ struct FrameStages {
  * threads at once.
  *
  * Parameters (FrameParameters; voxel units unless said):
- * - closings: tunnel closing radii tried, in voxels (default {0, 1, 2};
- *   {0} for a CloudVoxelizer hull).
+ * - closings: tunnel closing radii tried, in voxels (default {0, 1, 2}).
+ * - cloud_closings: those tried on a CloudVoxelizer's hull (default {0}).
  * - pick: Pick::Closing (default) or Pick::Distance.
  * - persistence: ACK3p persistence in iterations (default 0: ACK3a).
  * - abort_on_cycle: abort instead of cutting a cycle (default false).
@@ -97,9 +107,11 @@ struct FrameStages {
  * topopose::pipeline::FrameParameters params;
  * params.matching.up = Eigen::Vector3d::UnitZ();
  * labeller.setParameters(params);
- * // hull: a topopose::VoxelGrid from VisualHullSource, DepthHullSource or CloudVoxelizer
+ * topopose::hull::VisualHullSource views;  // or a DepthHullSource, CloudVoxelizer, VoxelGrid
+ * views.setRig(rig);
+ * views.setFrameImages(topopose::io::readFrameImages(rig, frame));
  * topopose::pipeline::FrameStages stages;  // optional: the winner's hull and skeleton
- * const topopose::FrameResult r = labeller.process(hull, &stages);
+ * const topopose::FrameResult r = labeller.process(views, &stages);
  * if (r.matched)
  *   for (const topopose::LabelledPart& p : r.parts) std::cout << p.name << '\n';
  * \endcode
@@ -119,8 +131,43 @@ class FramePipeline {
    * an empty hull, a border contact of a complete model, a skeleton with a
    * cycle are aborted frames. */
   FrameResult process(VoxelGrid hull, FrameStages* stages = nullptr) const;
+  /** \brief Labels the frame of silhouettes (or raw footage) that `source`
+   * holds (its rig, grid and frame images set): its visual hull, then
+   * process(VoxelGrid). The hull's time counts in timings "hull"; an
+   * InputError of the source (a camera that sees none of the volume, a
+   * missing background) is an aborted frame, `input_error`. The source is
+   * not thread-safe: one per thread. */
+  FrameResult process(hull::VisualHullSource& source, FrameStages* stages = nullptr) const;
+  /** \brief The same for the depth images `source` holds (its depth rig,
+   * grid, thickness and images set). */
+  FrameResult process(hull::DepthHullSource& source, FrameStages* stages = nullptr) const;
+  /** \brief The same for the cloud `voxelizer` holds (its input cloud and
+   * options set), with FrameParameters::cloud_closings; with drop planes,
+   * the result's message says what was dropped and kept
+   * (CloudVoxelizer::sceneSummary()). */
+  FrameResult process(hull::CloudVoxelizer& voxelizer, FrameStages* stages = nullptr) const;
+
+  /** \brief Stages 3 and 4 on a skeleton thinned from `hull` (a
+   * post-processed hull on the skeleton's lattice), as for one closing in
+   * process(): the data trees of every way of cutting its loops, each
+   * aligned, the winner aligned again with its checks. `anchors`: skeleton
+   * voxels where a limb leaves the volume (an incomplete model's border
+   * anchors). What `topopose tree --model` writes the tree of. */
+  FrameResult processSkeleton(const VoxelGrid& hull, const VoxelGrid& skeleton,
+                              const std::vector<Eigen::Vector3i>& anchors = {}) const;
+  /** \brief Stage 4 on one data tree, with the checks the winner of
+   * process() gets (stubs, resting ends, confidences): what `topopose
+   * match` does. */
+  FrameResult processTree(const SkeletonTree& tree) const;
 
  private:
+  // The hull `compute` makes, then process() with `closings`.
+  FrameResult processHull(const std::function<void(VoxelGrid&)>& compute,
+                          const std::vector<int>& closings, FrameStages* stages) const;
+  FrameResult processRaw(VoxelGrid raw, const std::vector<int>& closings,
+                         FrameStages* stages) const;
+  FrameResult emptyResult() const;  // model, threshold
+
   ModelTree model_;
   FrameParameters params_;
 };

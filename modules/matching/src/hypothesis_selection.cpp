@@ -1,0 +1,148 @@
+#include "topopose/matching/hypothesis_selection.h"
+
+#include <algorithm>
+#include <chrono>
+#include <limits>
+#include <utility>
+
+namespace topopose::matching {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double msSince(Clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
+
+// Matched beats partial beats aborted.
+int statusRank(const FrameResult& r) { return r.matched ? 0 : r.partial ? 1 : 2; }
+
+}  // namespace
+
+HypothesisSelection::HypothesisSelection(const ModelTree& model, const MatchingParameters& params,
+                                         Pick pick, const FrameResult& frame, int default_closing)
+    : model_(model), full_(params), pick_(pick), frame_(frame), default_closing_(default_closing) {
+  reg_.setModel(model_);
+  // Stubs and resting ends do not rank the hypotheses (a hypothesis whose
+  // only fault is a short limb would lose to a matched one of a larger
+  // closing, which is more often wrong: docs/ALGORITHMS.md section 7); the
+  // winner is checked in report().
+  MatchingParameters ranking = params;
+  ranking.min_limb_ratio = 0;
+  ranking.drop_resting_ends = false;
+  ranking.confidence = false;  // for the winner only
+  reg_.setParameters(ranking);
+}
+
+void HypothesisSelection::addAborted(const HypothesisSource& source, AbortReason why,
+                                     const std::string& text, std::optional<SkeletonTree> tree) {
+  tried_.push_back({source.name, "aborted", std::nullopt});
+  if (abort_ && source.closing != default_closing_) return;
+  FrameResult a = frame_;
+  a.dropped_components = source.dropped_components;
+  a.dropped_voxels = source.dropped_voxels;
+  a.tree = std::move(tree);
+  a.abort(why, text);
+  abort_ = std::move(a);
+}
+
+void HypothesisSelection::addTrees(const std::vector<SkeletonTree>& trees,
+                                   std::vector<SkeletonTree> with_bumps,
+                                   const HypothesisSource& source) {
+  const auto t0 = Clock::now();
+  for (std::size_t i = 0; i < trees.size(); ++i) {
+    reg_.setInputTree(trees[i]);
+    Aligned h;
+    h.result = frame_;
+    h.result.dropped_components = source.dropped_components;
+    h.result.dropped_voxels = source.dropped_voxels;
+    reg_.align(h.result);
+    h.result.cycles_broken = trees[i].cycles_broken;
+    h.source = source;
+    if (trees[i].bumps_pruned > 0 && i < with_bumps.size()) h.with_bumps = std::move(with_bumps[i]);
+    h.entry = tried_.size();
+    tried_.push_back({trees.size() > 1 ? source.name + ", cut " + std::to_string(i) : source.name,
+                      h.result.status(), h.result.distance});
+    aligned_.push_back(std::move(h));
+  }
+  t_match_ += msSince(t0);
+}
+
+bool HypothesisSelection::settled(int closing) const {
+  return pick_ == Pick::Closing &&
+         std::any_of(aligned_.begin(), aligned_.end(), [&](const Aligned& a) {
+           return a.source.closing == closing && a.result.matched;
+         });
+}
+
+// The winner: matched before partial before aborted; then (picking by
+// closing, the default) the smaller closing; then the lower distance. Ties:
+// the earlier hypothesis (the default cut).
+std::size_t HypothesisSelection::best() const {
+  auto better = [&](const Aligned& a, const Aligned& b) {
+    const int ra = statusRank(a.result), rb = statusRank(b.result);
+    if (ra != rb) return ra < rb;
+    if (pick_ == Pick::Closing && a.source.closing != b.source.closing)
+      return a.source.closing < b.source.closing;
+    return a.result.distance.value_or(std::numeric_limits<double>::infinity()) <
+           b.result.distance.value_or(std::numeric_limits<double>::infinity());
+  };
+  std::size_t b = 0;
+  for (std::size_t i = 1; i < aligned_.size(); ++i)
+    if (better(aligned_[i], aligned_[b])) b = i;
+  return b;
+}
+
+// The winner again, now with its stubs and its confidence (one alignment
+// per part: only for the one reported).
+FrameResult HypothesisSelection::realign(const Aligned& win) {
+  const auto t0 = Clock::now();
+  reg_.setParameters(full_);
+  // The same skeleton with its bumps kept: a short branch the rule removed
+  // may have been a real limb's stub, so a label is kept only where both
+  // trees put it.
+  std::optional<FrameResult> with_bumps;
+  if (win.with_bumps) {
+    reg_.setInputTree(*win.with_bumps);
+    with_bumps = frame_;
+    reg_.align(*with_bumps);
+  }
+  reg_.setInputTree(*win.result.tree);
+  FrameResult out = frame_;
+  reg_.align(out);
+  if (with_bumps)
+    reg_.keepAgreedExtremities(out, *with_bumps, win.source.voxel_size,
+                               "labelled elsewhere when the skeleton's " +
+                                   std::to_string(win.result.tree->bumps_pruned) +
+                                   " bump(s) are kept, so not clear");
+  out.cycles_broken = win.result.cycles_broken;
+  out.dropped_components = win.source.dropped_components;
+  out.dropped_voxels = win.source.dropped_voxels;
+  // Several subjects (or a subject and clutter of its size): the largest is
+  // labelled, and the result says so.
+  if (win.source.dropped_components > 0 &&
+      win.source.dropped_voxels * 10 >= win.source.hull_voxels)
+    out.message += std::string(out.message.empty() ? "" : "; ") +
+                   "the largest of several shapes is labelled, " +
+                   std::to_string(win.source.dropped_components) + " other(s) (" +
+                   std::to_string(win.source.dropped_voxels) + " voxels) were dropped";
+  t_match_ += msSince(t0);
+  out.hypothesis = static_cast<int>(win.entry);
+  return out;
+}
+
+FrameResult HypothesisSelection::report() {
+  FrameResult out;
+  if (aligned_.empty()) {
+    out = abort_ ? std::move(*abort_) : frame_;
+  } else {
+    const Aligned& win = aligned_[best()];
+    winner_tag_ = win.source.tag;
+    out = realign(win);
+  }
+  if (tried_.size() > 1) out.hypotheses = std::move(tried_);
+  return out;
+}
+
+}  // namespace topopose::matching

@@ -1,0 +1,152 @@
+// pipeline::FramePipeline from each kind of input: a hull source given
+// silhouettes or depth images labels the frame as its hull does; a skeleton
+// and a data tree are labelled as the winner they came from; a source that
+// cannot make its hull gives an aborted frame, not an exception.
+#include "topopose/pipeline/frame_pipeline.h"
+
+#include "test_support.h"
+#include "topopose/hull/depth_hull.h"
+#include "topopose/hull/visual_hull.h"
+#include "topopose/io/depth_rig_io.h"
+#include "topopose/io/frame_io.h"
+#include "topopose/io/model_io.h"
+#include "topopose/io/rig_io.h"
+#include "topopose/synth/capture.h"
+
+#include <gtest/gtest.h>
+
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace {
+
+using namespace topopose;
+
+ModelTree human() { return io::readModel("human", io::modelSearchDirs(TOPOPOSE_DATA_DIR)); }
+
+// The same labels, confidences and distance (timings and hypotheses aside).
+void expectSameLabels(const FrameResult& a, const FrameResult& b) {
+  EXPECT_EQ(a.status(), b.status());
+  EXPECT_EQ(a.reason, b.reason);
+  EXPECT_EQ(a.message, b.message);
+  EXPECT_EQ(a.distance, b.distance);
+  EXPECT_EQ(a.confidence, b.confidence);
+  ASSERT_EQ(a.parts.size(), b.parts.size());
+  for (std::size_t i = 0; i < a.parts.size(); ++i) {
+    EXPECT_EQ(a.parts[i].name, b.parts[i].name);
+    EXPECT_EQ(a.parts[i].position, b.parts[i].position) << a.parts[i].name;
+  }
+  EXPECT_EQ(a.missing, b.missing);
+}
+
+// A synthetic capture of a few random human poses, written once.
+std::string capture(bool depth) {
+  const std::string dir = test::scratchDir(depth ? "inputs-depth" : "inputs-views");
+  synth::CaptureOptions o;
+  o.poses = 3;
+  o.seed = 5;
+  o.width = 320;
+  o.height = 240;
+  o.progress = false;
+  if (depth) o.depth_cameras = 4;
+  synth::writeCapture(o, dir);
+  return dir;
+}
+
+}  // namespace
+
+TEST(FrameInputs, SilhouettesThroughTheSourceLabelAsTheirHull) {
+  const std::string dir = capture(false);
+  const Rig rig = io::readRig(dir + "/rig.yaml");
+  pipeline::FramePipeline labeller;
+  labeller.setModel(human());
+  hull::VisualHullSource src;
+  src.setRig(rig);
+  src.setGridSize(64);
+  int matched = 0;
+  for (int f = 0; f < 3; ++f) {
+    src.setFrameImages(io::readFrameImages(rig, f));
+    VoxelGrid hull;
+    src.compute(hull);
+    const FrameResult from_hull = labeller.process(hull);
+    const FrameResult from_source = labeller.process(src);
+    expectSameLabels(from_source, from_hull);
+    EXPECT_EQ(from_source.hypotheses.size(), from_hull.hypotheses.size());
+    ASSERT_TRUE(from_source.grid);
+    EXPECT_EQ(from_source.grid->dims, hull.dims());
+    EXPECT_EQ(from_source.timings_ms.count("hull"), 1u);
+    matched += from_source.matched;
+  }
+  EXPECT_GE(matched, 2) << "the synthetic poses are easy: most must match";
+}
+
+TEST(FrameInputs, DepthImagesThroughTheSourceLabelAsTheirHull) {
+  const std::string dir = capture(true);
+  const DepthRig rig = io::readDepthRig(dir + "/depth_rig.yaml");
+  pipeline::FramePipeline labeller;
+  labeller.setModel(human());
+  hull::DepthHullSource src;
+  src.setDepthRig(rig);
+  src.setGridSize(64);
+  for (int f = 0; f < 3; ++f) {
+    src.setDepthImages(io::readDepthFrame(rig, f));
+    VoxelGrid hull;
+    src.compute(hull);
+    expectSameLabels(labeller.process(src), labeller.process(hull));
+  }
+}
+
+TEST(FrameInputs, ASourceThatCannotMakeItsHullIsAnAbortedFrame) {
+  const std::string dir = capture(true);
+  DepthRig rig = io::readDepthRig(dir + "/depth_rig.yaml");
+  rig.auto_volume = true;  // {auto: nearest}: the volume from the nearest blob
+  rig.auto_size = 2.5;
+  hull::DepthHullSource src;
+  src.setDepthRig(rig);
+  std::vector<cv::Mat> nothing;  // every camera sees no return
+  for (const DepthCamera& c : rig.cameras)
+    nothing.push_back(cv::Mat::zeros(c.camera.height, c.camera.width, CV_16U));
+  src.setDepthImages(nothing);
+  pipeline::FramePipeline labeller;
+  labeller.setModel(human());
+  const FrameResult r = labeller.process(src);  // the source's InputError, as a result
+  EXPECT_FALSE(r.matched);
+  EXPECT_FALSE(r.partial);
+  EXPECT_EQ(r.reason, AbortReason::InputError);
+  EXPECT_NE(r.message.find("no foreground"), std::string::npos) << r.message;
+  EXPECT_EQ(r.model, "human");
+  EXPECT_EQ(r.timings_ms.count("hull"), 1u);
+  // A misuse (no depth rig) is the caller's error, thrown as it is.
+  hull::DepthHullSource no_rig;
+  EXPECT_THROW(labeller.process(no_rig), std::logic_error);
+}
+
+TEST(FrameInputs, TheWinnersSkeletonAndTreeAreLabelledAsTheFrame) {
+  const std::string dir = capture(false);
+  const Rig rig = io::readRig(dir + "/rig.yaml");
+  pipeline::FramePipeline labeller;
+  labeller.setModel(human());
+  hull::VisualHullSource src;
+  src.setRig(rig);
+  src.setGridSize(64);
+  int compared = 0;
+  for (int f = 0; f < 3; ++f) {
+    src.setFrameImages(io::readFrameImages(rig, f));
+    pipeline::FrameStages stages;
+    const FrameResult r = labeller.process(src, &stages);
+    if (!r.tree || r.reason == AbortReason::HullTouchesBorder) continue;
+    ++compared;
+    // The stages are the winner's post-processed hull and skeleton: its trees
+    // again, and the same one chosen.
+    const FrameResult from_skeleton = labeller.processSkeleton(stages.hull, stages.skeleton);
+    expectSameLabels(from_skeleton, r);
+    EXPECT_EQ(from_skeleton.timings_ms.count("thinning"), 0u) << "no thinning was run";
+    // The winner's tree alone (what `topopose match` is given).
+    const FrameResult from_tree = labeller.processTree(*r.tree);
+    expectSameLabels(from_tree, r);
+    EXPECT_TRUE(from_tree.hypotheses.empty());
+    EXPECT_EQ(from_tree.timings_ms.count("matching"), 1u);
+  }
+  EXPECT_GE(compared, 2);
+}
