@@ -54,16 +54,24 @@ std::string capture(bool depth) {
   return dir;
 }
 
+// The silhouette capture's rig, a visual hull source on it at grid 64 and a
+// labeller of the human.
+struct Views {
+  Rig rig = io::readRig(capture(false) + "/rig.yaml");
+  hull::VisualHullSource src;
+  pipeline::FramePipeline labeller;
+  Views() {
+    src.setRig(rig);
+    src.setGridSize(64);
+    labeller.setModel(human());
+  }
+};
+
 }  // namespace
 
 TEST(FrameInputs, SilhouettesThroughTheSourceLabelAsTheirHull) {
-  const std::string dir = capture(false);
-  const Rig rig = io::readRig(dir + "/rig.yaml");
-  pipeline::FramePipeline labeller;
-  labeller.setModel(human());
-  hull::VisualHullSource src;
-  src.setRig(rig);
-  src.setGridSize(64);
+  Views v;
+  auto& [rig, src, labeller] = v;
   int matched = 0;
   for (int f = 0; f < 3; ++f) {
     src.setFrameImages(io::readFrameImages(rig, f));
@@ -123,13 +131,8 @@ TEST(FrameInputs, ASourceThatCannotMakeItsHullIsAnAbortedFrame) {
 }
 
 TEST(FrameInputs, TheWinnersSkeletonAndTreeAreLabelledAsTheFrame) {
-  const std::string dir = capture(false);
-  const Rig rig = io::readRig(dir + "/rig.yaml");
-  pipeline::FramePipeline labeller;
-  labeller.setModel(human());
-  hull::VisualHullSource src;
-  src.setRig(rig);
-  src.setGridSize(64);
+  Views v;
+  auto& [rig, src, labeller] = v;
   int compared = 0;
   for (int f = 0; f < 3; ++f) {
     src.setFrameImages(io::readFrameImages(rig, f));

@@ -4,21 +4,15 @@
 // processSkeleton, HypothesisSelection) as run's FramePipeline::process.
 #include "test_support.h"
 
+#include "topopose/io/files.h"
 #include "topopose/io/result_io.h"
 
 #include <gtest/gtest.h>
 
-#include <fstream>
-#include <sstream>
 #include <string>
 
 namespace {
-std::string slurp(const std::string& path) {
-  std::ifstream f(path);
-  std::stringstream s;
-  s << f.rdbuf();
-  return s.str();
-}
+std::string slurp(const std::string& path) { return topopose::io::readTextFile(path); }
 }  // namespace
 
 TEST(StageChain, TreeWithAModelThenMatchLabelEachFrameAsRunDoes) {
