@@ -87,6 +87,11 @@ TOPOPOSE_COMMAND("run", "the whole pipeline over every frame of a capture", [](C
                "see topopose track --help)");
   addPersistenceOption(sub, o->pipe.persistence);
   addBumpFactorOption(sub, o->pipe.bump_factor);
+  sub.add_option("--check-grid", o->pipe.check_grid,
+                 "label each frame again on a hull of this grid and report an extremity only "
+                 "where both grids put it (within 15% of the extremities' extent): a label that "
+                 "depends on the resolution is reported missing (0: off, the default; "
+                 "docs/ALGORITHMS.md section 7)");
   addOnCycleOption(sub, o->on_cycle);
   sub.add_option("--chirality", o->pipe.chirality, "left|right: which hand the capture shows")
       ->check(CLI::IsMember({"left", "right"}));

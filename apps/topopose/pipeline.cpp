@@ -255,6 +255,8 @@ Pipeline::Pipeline(const PipelineInput& input, const PipelineOptions& options)
   frame_params.pick = options.pick == "closing" ? pipeline::Pick::Closing : pipeline::Pick::Distance;
   frame_params.persistence = options.persistence;
   frame_params.bump_factor = options.bump_factor;
+  if (options.check_grid != 0) VoxelGrid::checkGridSize(options.check_grid, "--check-grid");
+  frame_params.check_grid = options.check_grid;
   frame_params.abort_on_cycle = options.abort_on_cycle;
   frame_params.matching = options.matching.resolve();
   frame_params.matching.threshold = options.threshold;
@@ -316,6 +318,7 @@ ResultSettings Pipeline::settings(int frame) const {
   add("thickness_weight", fp.matching.thickness_weight);
   add("persistence", m.options.persistence);
   if (fp.bump_factor > 0) add("bump_factor", fp.bump_factor);
+  if (fp.check_grid > 0) add("check_grid", fp.check_grid);
   add("on_cycle", m.options.abort_on_cycle ? "abort" : "break");
   add("chirality", m.model.chirality == Chirality::None ? json(nullptr) : json(toString(m.model.chirality)));
   add("up", {m.up.x(), m.up.y(), m.up.z()});

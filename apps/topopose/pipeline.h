@@ -56,6 +56,7 @@ struct PipelineOptions {
   int track_max_gap = 5;  ///< its gap bridged, in frame numbers
   int persistence = 0;          ///< ACK3p persistence (0: ACK3a)
   double bump_factor = 0.0;     ///< skeleton branches shorter than this many body radii are bumps (0: kept)
+  int check_grid = 0;           ///< label again at this grid, keep the extremities both put alike (0: off)
   bool abort_on_cycle = false;  ///< the paper's behaviour: a cyclic skeleton aborts the frame
   std::string chirality;        ///< "left"/"right": overrides the model's
   double thickness = -1.0;      ///< depth input: inside thickness (-1: from the model)

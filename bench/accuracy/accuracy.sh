@@ -9,6 +9,7 @@
 #
 # Usage: bench/accuracy/accuracy.sh [--before BIN] [--after BIN] [--sets a,b,...]
 #                                   [--work DIR] [--grid N] [--keep]
+#                                   [--before-args ARGS] [--after-args ARGS]
 #   --before BIN  the topopose binary before the change (default: none, one
 #                 column set)
 #   --after BIN   the binary after the change (default: build/apps/topopose/topopose)
@@ -23,6 +24,10 @@
 #   --keep        keep the results of run and eval (WORK/results); without
 #                 it they are removed once read
 #   --sets-file F another list of sets (default: sets.txt next to this script)
+#   --before-args ARGS, --after-args ARGS
+#                 more options of `topopose run` for one side (split at
+#                 spaces), e.g. the same binary on both sides and
+#                 --after-args "--check-grid 64" to measure an option
 # matplotlib (Debian python3-matplotlib) draws the plot; it is installed when
 # missing: a dependency of this benchmark only, never of the tool.
 set -euo pipefail
@@ -38,6 +43,8 @@ work="${TMPDIR:-/tmp}/topopose-accuracy"
 grid=100
 keep=0
 sets_file="$here/sets.txt"
+before_args=
+after_args=
 while [ $# -gt 0 ]; do
   case "$1" in
     --before) before="$(abspath "$2")"; shift 2 ;;
@@ -48,6 +55,8 @@ while [ $# -gt 0 ]; do
     --grid) grid="$2"; shift 2 ;;
     --keep) keep=1; shift ;;
     --sets-file) sets_file="$(abspath "$2")"; shift 2 ;;
+    --before-args) before_args="$2"; shift 2 ;;
+    --after-args) after_args="$2"; shift 2 ;;
     -h|--help) sed -n '2,/^set -euo/p' "$0" | sed '$d; s/^# \{0,1\}//'; exit 0 ;;
     *) echo "accuracy: unknown argument $1 (see --help)" >&2; exit 1 ;;
   esac
@@ -183,12 +192,14 @@ while IFS= read -r line || [ -n "$line" ]; do
   printf '%s\n' "${rargs[@]}" | grep -qx -- '--grid' || rargs+=(--grid "$grid")
 
   for side in "${sides[@]}"; do
-    bin="$after"; [ "$side" = before ] && bin="$before"
+    bin="$after"; extra="$after_args"
+    [ "$side" = before ] && bin="$before" && extra="$before_args"
+    read -r -a xargs_side <<<"$extra"
     out="$work/results/$name/$side"
     rm -rf "$out"; mkdir -p "$out"
-    say "$name: $side: run ${rargs[*]}"
+    say "$name: $side: run ${rargs[*]} ${xargs_side[*]}"
     rc=0
-    ( exec "$bin" run --model "$model" "${rargs[@]}" --quiet --force --threads 2 --out "$out" ) 2>"$out/run.err" || rc=$?
+    ( exec "$bin" run --model "$model" "${rargs[@]}" "${xargs_side[@]}" --quiet --force --threads 2 --out "$out" ) 2>"$out/run.err" || rc=$?
     if [ "$rc" != 0 ]; then
       why="$(status_text "$rc")"; msg="$(last_line "$out/run.err")"; [ -z "$msg" ] || why="$why: $msg"
       say "$name: $side: run failed: $why"

@@ -117,3 +117,44 @@ TEST(HypothesisSelection, NothingAlignedReportsTheDefaultClosingsAbort) {
   first.addAborted(source("closing 1", 1, 0), AbortReason::EmptyHull, "empty 1");
   EXPECT_EQ(first.report().reason, AbortReason::HullTouchesBorder);
 }
+
+TEST(HypothesisSelection, KeepConfirmedKeepsTheExtremitiesTheOtherLabellingPutsAlike) {
+  const topopose::ModelTree model = human();
+  HypothesisSelection pick(model, {}, Pick::Closing, FrameResult{});
+  pick.addTrees({person(0.75)}, {}, source("tree", 0, 0));
+  const FrameResult reported = pick.report();
+  ASSERT_TRUE(reported.matched) << reported.message;
+  auto at = [](const FrameResult& r, const std::string& name) {
+    for (const auto& p : r.parts)
+      if (p.name == name) return p.position;
+    return Eigen::Vector3d(Eigen::Vector3d::Constant(1e9));
+  };
+  // The extremities' extent: hand to hand, 1.5; 15% of it is 0.225.
+  FrameResult other = reported;
+  for (auto& p : other.parts) {
+    if (p.name == "head") p.position += Eigen::Vector3d(0.3, 0, 0);    // beyond: not confirmed
+    if (p.name == "foot_l") p.position += Eigen::Vector3d(0.1, 0, 0);  // within
+    if (p.name == "hand_l") p.name = "hand_r";                          // a swap counts alike
+    else if (p.name == "hand_r") p.name = "hand_l";
+  }
+  FrameResult r = reported;
+  pick.keepConfirmed(r, other, 0.15, "not clear");
+  EXPECT_FALSE(r.matched);
+  EXPECT_TRUE(r.partial);
+  EXPECT_EQ(r.missing, std::vector<std::string>{"head"});
+  EXPECT_NE(r.message.find("head: not clear"), std::string::npos) << r.message;
+  for (const char* kept : {"hand_l", "hand_r", "foot_l", "foot_r", "neck", "pelvis"})
+    EXPECT_EQ(at(r, kept), at(reported, kept)) << kept;
+  // What labelled nothing confirms nothing: every extremity is missing.
+  FrameResult none = reported;
+  FrameResult aborted;
+  aborted.abort(AbortReason::EmptyHull, "empty");
+  pick.keepConfirmed(none, aborted, 0.15, "not clear");
+  EXPECT_TRUE(none.partial);
+  EXPECT_EQ(none.missing.size(), 5u);
+  // The same labelling confirms all.
+  FrameResult same = reported;
+  pick.keepConfirmed(same, reported, 0.15, "not clear");
+  EXPECT_TRUE(same.matched);
+  EXPECT_EQ(same.parts.size(), reported.parts.size());
+}

@@ -15,6 +15,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -152,4 +153,68 @@ TEST(FrameInputs, TheWinnersSkeletonAndTreeAreLabelledAsTheFrame) {
     EXPECT_EQ(from_tree.timings_ms.count("matching"), 1u);
   }
   EXPECT_GE(compared, 2);
+}
+
+// check_grid: the frame labelled again on a coarser hull; what is reported is
+// what the plain run reports, less the extremities the coarse labelling puts
+// elsewhere (cross-checked here with the coarse labelling itself).
+TEST(FrameInputs, ACheckGridKeepsOnlyTheExtremitiesBothGridsPutAlike) {
+  Views v;
+  auto& [rig, src, labeller] = v;
+  src.setGridSize(100);
+  pipeline::FramePipeline checked;
+  checked.setModel(human());
+  pipeline::FrameParameters p;
+  p.check_grid = 48;
+  checked.setParameters(p);
+  for (int f = 0; f < 3; ++f) {
+    src.setFrameImages(io::readFrameImages(rig, f));
+    const FrameResult plain = labeller.process(src);
+    const FrameResult r = checked.process(src);
+    EXPECT_EQ(src.getGridSize(), 100) << "the source's grid is restored";
+    src.setGridSize(48);
+    const FrameResult coarse = labeller.process(src);
+    src.setGridSize(100);
+    EXPECT_EQ(r.timings_ms.count("check"), 1u);
+    ASSERT_TRUE(r.grid && plain.grid);
+    EXPECT_EQ(r.grid->dims, plain.grid->dims) << "the frame's own grid is reported";
+    if (!(plain.matched || plain.partial)) {
+      EXPECT_EQ(r.status(), std::string(plain.status()));
+      continue;
+    }
+    EXPECT_LE(r.matched, plain.matched);
+    double extent = 0;
+    const auto degree = labeller.getModel().degrees();
+    auto isEnd = [&](const std::string& name) {
+      return degree[static_cast<std::size_t>(labeller.getModel().partIndex(name))] == 1;
+    };
+    for (const auto& a : plain.parts)
+      for (const auto& b : plain.parts)
+        if (isEnd(a.name) && isEnd(b.name)) extent = std::max(extent, (a.position - b.position).norm());
+    const ModelTree& model = labeller.getModel();
+    auto alike = [&model](const std::string& a, const std::string& b) {  // same part, or mirrors
+      if (a == b) return true;
+      for (const auto& group : model.symmetric) {
+        auto in = [&](const std::string& n) {
+          return std::find(group.begin(), group.end(), model.partIndex(n)) != group.end();
+        };
+        if (in(a) && in(b)) return true;
+      }
+      return false;
+    };
+    for (const auto& part : plain.parts) {
+      bool confirmed = false;  // the coarse labelling puts it (or its mirror) within 15%
+      for (const auto& c : coarse.parts)
+        confirmed = confirmed || (alike(c.name, part.name) &&
+                                  (c.position - part.position).norm() <= 0.15 * extent);
+      if (!(coarse.matched || coarse.partial)) confirmed = false;
+      bool reported = false;
+      for (const auto& q : r.parts)
+        if (q.name == part.name) {
+          reported = true;
+          EXPECT_EQ(q.position, part.position);
+        }
+      EXPECT_EQ(reported, !isEnd(part.name) || confirmed) << "frame " << f << ": " << part.name;
+    }
+  }
 }

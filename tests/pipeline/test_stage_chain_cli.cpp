@@ -59,3 +59,23 @@ TEST(StageChain, TreeWithAModelThenMatchLabelEachFrameAsRunDoes) {
   // body): there, tree --model must pick the cut run picked.
   EXPECT_GE(cut, 2);
 }
+
+// run --check-grid: recorded in the settings, its time in the timings, and
+// a grid out of range refused before any frame.
+TEST(StageChain, RunCheckGridIsRecordedAndCheckedLikeTheGrid) {
+  using topopose::test::runTopopose;
+  const std::string dir = topopose::test::scratchDir("check-grid");
+  ASSERT_EQ(runTopopose("synth --model human --poses 2 --seed 4 --out " + dir + "/cap", dir), 0)
+      << slurp(dir + "/stderr.txt");
+  const std::string run = "run --rig " + dir + "/cap/rig.yaml --model human --grid 64 --quiet ";
+  EXPECT_EQ(runTopopose(run + "--check-grid 3 --out " + dir + "/bad", dir), 1);
+  EXPECT_NE(slurp(dir + "/stderr.txt").find("--check-grid"), std::string::npos)
+      << slurp(dir + "/stderr.txt");
+  ASSERT_EQ(runTopopose(run + "--check-grid 40 --out " + dir + "/out", dir), 0)
+      << slurp(dir + "/stderr.txt");
+  const topopose::FrameResult r = topopose::io::readResult(dir + "/out/frames/0.json");
+  bool recorded = false;
+  for (const auto& [name, value] : r.settings) recorded = recorded || (name == "check_grid" && value == "40");
+  EXPECT_TRUE(recorded);
+  EXPECT_EQ(r.timings_ms.count("check"), 1u);
+}

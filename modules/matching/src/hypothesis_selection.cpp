@@ -145,4 +145,23 @@ FrameResult HypothesisSelection::report() {
   return out;
 }
 
+void HypothesisSelection::keepConfirmed(FrameResult& reported, const FrameResult& other,
+                                        double relative_tolerance, const std::string& why) const {
+  if (!winner_tag_ || !(reported.matched || reported.partial)) return;
+  const auto degree = model_.degrees();
+  std::vector<Eigen::Vector3d> ends;
+  for (const LabelledPart& p : reported.parts) {
+    const int m = model_.partIndex(p.name);
+    if (m >= 0 && degree[static_cast<std::size_t>(m)] == 1) ends.push_back(p.position);
+  }
+  double extent = 0;
+  for (std::size_t i = 0; i < ends.size(); ++i)
+    for (std::size_t j = i + 1; j < ends.size(); ++j) extent = std::max(extent, (ends[i] - ends[j]).norm());
+  // The registration's last alignment is the winner's (report()).
+  FrameResult seen;
+  seen.partial = true;
+  if (other.matched || other.partial) seen.parts = other.parts;
+  reg_.keepAgreedExtremities(reported, seen, relative_tolerance * extent, why);
+}
+
 }  // namespace topopose::matching

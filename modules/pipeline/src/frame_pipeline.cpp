@@ -43,8 +43,9 @@ class HypothesisSearch {
   // 1b. The hypotheses of one skeleton of a post-processed hull.
   bool trySkeleton(VoxelGrid hull, VoxelGrid skeleton, const std::vector<Eigen::Vector3i>& anchors,
                    matching::HypothesisSource source);
-  // 2. The result: the winner realigned, or the abort of the default closing.
-  FrameResult report(FrameStages* stages);
+  // 2. The result: the winner realigned, or the abort of the default closing;
+  // with `check`, its extremities kept only where the check puts them.
+  FrameResult report(FrameStages* stages, const FrameResult* check);
 
  private:
   const ModelTree& model_;
@@ -118,8 +119,13 @@ bool HypothesisSearch::trySkeleton(VoxelGrid hull, VoxelGrid skeleton,
   return selection_.settled(source.closing);
 }
 
-FrameResult HypothesisSearch::report(FrameStages* stages) {
+FrameResult HypothesisSearch::report(FrameStages* stages, const FrameResult* check) {
   FrameResult out = selection_.report();
+  if (check && check->grid)
+    selection_.keepConfirmed(out, *check, p_.check_tolerance,
+                             "labelled elsewhere on the hull of grid " +
+                                 std::to_string(check->grid->dims.maxCoeff()) +
+                                 ", so not clear (check_grid)");
   if (stages) {
     const auto win = selection_.winnerTag();
     if (win && *win < kept_.size())
@@ -144,7 +150,7 @@ FrameResult FramePipeline::emptyResult() const {
 }
 
 FrameResult FramePipeline::processRaw(VoxelGrid raw, const std::vector<int>& given,
-                                      FrameStages* stages) const {
+                                      FrameStages* stages, const FrameResult* check) const {
   static const std::vector<int> kUnclosed{0};
   const std::vector<int>& closings = given.empty() ? kUnclosed : given;
   const int default_closing = params_.default_closing >= 0 ? params_.default_closing
@@ -158,20 +164,37 @@ FrameResult FramePipeline::processRaw(VoxelGrid raw, const std::vector<int>& giv
     VoxelGrid hull = ci + 1 < closings.size() ? raw : std::move(raw);
     if (search.tryClosing(std::move(hull), closings[ci])) break;
   }
-  return search.report(stages);
+  return search.report(stages, check);
 }
 
 FrameResult FramePipeline::process(VoxelGrid raw, FrameStages* stages) const {
   return processRaw(std::move(raw), params_.closings, stages);
 }
 
-FrameResult FramePipeline::processHull(const std::function<void(VoxelGrid&)>& compute,
+FrameResult FramePipeline::processHull(const std::function<void(VoxelGrid&, int)>& compute,
                                        const std::vector<int>& closings,
                                        FrameStages* stages) const {
-  const auto t0 = Clock::now();
+  // The same frame at the check grid first (so that the source's state is
+  // the frame's own afterwards); should it fail, it confirms no label.
+  std::optional<FrameResult> check;
+  double t_check = 0;
+  auto t0 = Clock::now();
+  if (params_.check_grid > 0) {
+    try {
+      VoxelGrid coarse;
+      compute(coarse, params_.check_grid);
+      check = processRaw(std::move(coarse), closings, nullptr);
+    } catch (const InputError& e) {
+      check = emptyResult();
+      check->abort(AbortReason::InputError, e.what());
+      check->grid = GridInfo{};
+    }
+    t_check = msSince(t0);
+  }
+  t0 = Clock::now();
   VoxelGrid raw;
   try {
-    compute(raw);
+    compute(raw, 0);
   } catch (const InputError& e) {
     FrameResult r = emptyResult();
     r.abort(AbortReason::InputError, e.what());
@@ -179,22 +202,41 @@ FrameResult FramePipeline::processHull(const std::function<void(VoxelGrid&)>& co
     return r;
   }
   const double t_hull = msSince(t0);
-  FrameResult r = processRaw(std::move(raw), closings, stages);
+  FrameResult r = processRaw(std::move(raw), closings, stages, check ? &*check : nullptr);
   r.timings_ms["hull"] += t_hull;
+  if (check) r.timings_ms["check"] = t_check;
   return r;
 }
 
+namespace {
+// A source's hull at its own grid (0) or at the one given, its own restored.
+template <class Source>
+std::function<void(VoxelGrid&, int)> hullOf(Source& source) {
+  return [&source](VoxelGrid& g, int grid) {
+    const int own = source.getGridSize();
+    if (grid <= 0 || grid == own) return source.compute(g);
+    source.setGridSize(grid);
+    try {
+      source.compute(g);
+    } catch (...) {
+      source.setGridSize(own);
+      throw;
+    }
+    source.setGridSize(own);
+  };
+}
+}  // namespace
+
 FrameResult FramePipeline::process(hull::VisualHullSource& source, FrameStages* stages) const {
-  return processHull([&source](VoxelGrid& g) { source.compute(g); }, params_.closings, stages);
+  return processHull(hullOf(source), params_.closings, stages);
 }
 
 FrameResult FramePipeline::process(hull::DepthHullSource& source, FrameStages* stages) const {
-  return processHull([&source](VoxelGrid& g) { source.compute(g); }, params_.closings, stages);
+  return processHull(hullOf(source), params_.closings, stages);
 }
 
 FrameResult FramePipeline::process(hull::CloudVoxelizer& voxelizer, FrameStages* stages) const {
-  FrameResult r = processHull([&voxelizer](VoxelGrid& g) { voxelizer.compute(g); },
-                              params_.cloud_closings, stages);
+  FrameResult r = processHull(hullOf(voxelizer), params_.cloud_closings, stages);
   const std::string scene = voxelizer.sceneSummary();
   if (!scene.empty()) r.message += (r.message.empty() ? "" : "; ") + scene;
   return r;
@@ -210,7 +252,7 @@ FrameResult FramePipeline::processSkeleton(const VoxelGrid& hull, const VoxelGri
   source.hull_voxels = hull.count();
   source.voxel_size = hull.voxelSize();
   search.trySkeleton(hull, skeleton, anchors, source);
-  FrameResult out = search.report(nullptr);
+  FrameResult out = search.report(nullptr, nullptr);
   for (const char* stage : {"hull", "thinning"}) out.timings_ms.erase(stage);  // not run here
   return out;
 }

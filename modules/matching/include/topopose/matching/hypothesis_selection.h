@@ -76,6 +76,16 @@ class HypothesisSelection {
    * abort to report when nothing was aligned; `hypotheses` lists them all
    * when there are several. Call once. */
   FrameResult report();
+  /** \brief After report(), on its result `reported`: keeps only the
+   * extremities that `other` (the same frame labelled another way: on a
+   * hull of another grid) puts within `relative_tolerance` x the extent of
+   * the reported extremities (their largest distance apart) of the same
+   * place, a part of a symmetric group counting as any of its group; the
+   * others are reported missing with `why`, and a matched frame becomes
+   * partial. An `other` with no labels confirms none. Nothing changes for
+   * an aborted `reported`. */
+  void keepConfirmed(FrameResult& reported, const FrameResult& other, double relative_tolerance,
+                     const std::string& why) const;
   /** \brief The tag of the reported hypothesis (after report(); none when
    * nothing was aligned). */
   std::optional<std::size_t> winnerTag() const { return winner_tag_; }

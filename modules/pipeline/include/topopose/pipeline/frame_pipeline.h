@@ -65,6 +65,16 @@ struct FrameParameters {
    * the default: kept). Where the tree with its bumps labels an extremity
    * elsewhere, it is reported missing. */
   double bump_factor = 0.0;
+  /** \brief With a hull source: the frame is labelled again on a hull of
+   * this grid (voxels along the volume's longest side), and an extremity is
+   * reported only where both grids put it (within check_tolerance), so that
+   * a label that depends on the resolution is reported missing (0, the
+   * default: off; docs/ALGORITHMS.md section 7 has what 64 does on the
+   * bench). Not used by process(VoxelGrid), which has no source. */
+  int check_grid = 0;
+  /** \brief How far apart the two grids may put an extremity: this share of
+   * the extent of the labelled extremities (default 0.15). */
+  double check_tolerance = 0.15;
   /** \brief The alignment's parameters (threshold, up, confidences, stubs,
    * ...). Stubs, resting ends and confidences judge the winner only. */
   matching::MatchingParameters matching;
@@ -96,6 +106,8 @@ struct FrameStages {
  * - persistence: ACK3p persistence in iterations (default 0: ACK3a).
  * - abort_on_cycle: abort instead of cutting a cycle (default false).
  * - bump_factor: prune branches shorter than this many body radii (default 0: off).
+ * - check_grid: label again at this grid and keep only the extremities both
+ *   put within check_tolerance (default 0.15) x their extent (default 0: off).
  * - matching: the MatchingParameters (threshold default 2.0, up default +z, ...).
  *
  * \code
@@ -161,11 +173,13 @@ class FramePipeline {
   FrameResult processTree(const SkeletonTree& tree) const;
 
  private:
-  // The hull `compute` makes, then process() with `closings`.
-  FrameResult processHull(const std::function<void(VoxelGrid&)>& compute,
+  // The hull `compute` makes (at its source's own grid, or at the grid
+  // given), then process() with `closings`, checked at check_grid.
+  FrameResult processHull(const std::function<void(VoxelGrid&, int)>& compute,
                           const std::vector<int>& closings, FrameStages* stages) const;
-  FrameResult processRaw(VoxelGrid raw, const std::vector<int>& closings,
-                         FrameStages* stages) const;
+  // `check`: the frame labelled at check_grid, when checked.
+  FrameResult processRaw(VoxelGrid raw, const std::vector<int>& closings, FrameStages* stages,
+                         const FrameResult* check = nullptr) const;
   FrameResult emptyResult() const;  // model, threshold
 
   ModelTree model_;
