@@ -101,8 +101,8 @@ TOPOPOSE_COMMAND(
                    "keep the short branch a cut leaves on a thick junction (default: remove)");
       sub.add_option("--model", o->model,
                      "human | hand | quadruped | model.json: of the trees of every way of cutting\n"
-                     "the skeleton's loops, write the one `run` would label (needs --hull;\n"
-                     "default: the first cut, with no model)");
+                     "the skeleton's loops, write the one `run` would label with its default\n"
+                     "matching options (needs --hull; default: the first cut, with no model)");
       sub.add_option("--up", o->up, "X,Y,Z: world up, with --model (default 0,0,1)");
       sub.add_option("--threshold", o->threshold, "T_d, with --model (default 2.0)");
       sub.add_option("--out", o->out, "tree JSON to write")->required();

@@ -5,6 +5,7 @@
 #include "topopose/pipeline/frame_pipeline.h"
 
 #include "test_support.h"
+#include "topopose/common/error.h"
 #include "topopose/hull/depth_hull.h"
 #include "topopose/hull/visual_hull.h"
 #include "topopose/io/depth_rig_io.h"
@@ -167,6 +168,13 @@ TEST(FrameInputs, ACheckGridKeepsOnlyTheExtremitiesBothGridsPutAlike) {
   pipeline::FrameParameters p;
   p.check_grid = 48;
   checked.setParameters(p);
+  pipeline::FrameParameters bad = p;
+  bad.check_grid = 2;  // below the grid's range: refused, the parameters kept
+  EXPECT_THROW(checked.setParameters(bad), InputError);
+  bad = p;
+  bad.check_tolerance = 0;
+  EXPECT_THROW(checked.setParameters(bad), InputError);
+  EXPECT_EQ(checked.getParameters().check_grid, 48);
   for (int f = 0; f < 3; ++f) {
     src.setFrameImages(io::readFrameImages(rig, f));
     const FrameResult plain = labeller.process(src);

@@ -99,7 +99,7 @@ void writeDepthRig(const DepthRig& rig, const std::string& path) {
     fs << "depth_cameras"
        << "[";
     for (const DepthCamera& d : rig.cameras) {
-      writeCameraCalibration(fs, d.camera);
+      writeCameraCalibration(fs, d.camera, false);
       fs << "depth_scale" << d.depth_scale;
       if (d.depth_range)
         writeVector(fs, "depth_range",

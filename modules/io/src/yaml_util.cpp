@@ -494,12 +494,12 @@ void writeFrameRange(cv::FileStorage& fs, const std::optional<std::pair<int, int
     fs << "frames" << (std::to_string(frames->first) + ":" + std::to_string(frames->second));
 }
 
-void writeCameraCalibration(cv::FileStorage& fs, const Camera& c) {
+void writeCameraCalibration(cv::FileStorage& fs, const Camera& c, bool projection) {
   fs << "{";
   fs << "name" << c.name;
   fs << "image_size"
      << "[:" << c.width << c.height << "]";
-  if (c.has_P) {
+  if (c.has_P && projection) {
     writeMatrix(fs, "P", c.P);
     return;
   }

@@ -136,8 +136,9 @@ void writeRigYaml(const std::string& path, const Eigen::Vector3d& up,
 void writeVolumeBox(cv::FileStorage& fs, const Eigen::Vector3d& min, const Eigen::Vector3d& max);
 /** \brief `frames: "A:B"` when the rig has a range. */
 void writeFrameRange(cv::FileStorage& fs, const std::optional<std::pair<int, int>>& frames);
-/** \brief A camera's name, image size and calibration (P, or K, dist, R and
- * t), the keys rig.yaml and depth_rig.yaml share. Leaves the camera's map open. */
-void writeCameraCalibration(cv::FileStorage& fs, const Camera& c);
+/** \brief A camera's name, image size and calibration (P when it has one
+ * and `projection` allows it, else K, dist, R and t), the keys rig.yaml and
+ * depth_rig.yaml share (a depth camera has no P). Leaves the camera's map open. */
+void writeCameraCalibration(cv::FileStorage& fs, const Camera& c, bool projection = true);
 
 }  // namespace topopose::io

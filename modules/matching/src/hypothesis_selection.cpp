@@ -22,8 +22,8 @@ int statusRank(const FrameResult& r) { return r.matched ? 0 : r.partial ? 1 : 2;
 
 HypothesisSelection::HypothesisSelection(const ModelTree& model, const MatchingParameters& params,
                                          Pick pick, const FrameResult& frame, int default_closing)
-    : model_(model), full_(params), pick_(pick), frame_(frame), default_closing_(default_closing) {
-  reg_.setModel(model_);
+    : full_(params), pick_(pick), frame_(frame), default_closing_(default_closing) {
+  reg_.setModel(model);
   // Stubs and resting ends do not rank the hypotheses (a hypothesis whose
   // only fault is a short limb would lose to a matched one of a larger
   // closing, which is more often wrong: docs/ALGORITHMS.md section 7); the
@@ -33,6 +33,11 @@ HypothesisSelection::HypothesisSelection(const ModelTree& model, const MatchingP
   ranking.drop_resting_ends = false;
   ranking.confidence = false;  // for the winner only
   reg_.setParameters(ranking);
+}
+
+void HypothesisSelection::setConfirmation(const FrameResult& other, double relative_tolerance,
+                                          const std::string& why) {
+  confirmation_ = Confirmation{other, relative_tolerance, why};
 }
 
 void HypothesisSelection::addAborted(const HypothesisSource& source, AbortReason why,
@@ -116,6 +121,8 @@ FrameResult HypothesisSelection::realign(const Aligned& win) {
                                "labelled elsewhere when the skeleton's " +
                                    std::to_string(win.result.tree->bumps_pruned) +
                                    " bump(s) are kept, so not clear");
+  if (confirmation_)  // before the note below, which a demotion would overwrite
+    keepConfirmed(out, confirmation_->other, confirmation_->relative_tolerance, confirmation_->why);
   out.cycles_broken = win.result.cycles_broken;
   out.dropped_components = win.source.dropped_components;
   out.dropped_voxels = win.source.dropped_voxels;
@@ -148,10 +155,11 @@ FrameResult HypothesisSelection::report() {
 void HypothesisSelection::keepConfirmed(FrameResult& reported, const FrameResult& other,
                                         double relative_tolerance, const std::string& why) const {
   if (!winner_tag_ || !(reported.matched || reported.partial)) return;
-  const auto degree = model_.degrees();
+  const ModelTree& model = reg_.getModel();
+  const auto degree = model.degrees();
   std::vector<Eigen::Vector3d> ends;
   for (const LabelledPart& p : reported.parts) {
-    const int m = model_.partIndex(p.name);
+    const int m = model.partIndex(p.name);
     if (m >= 0 && degree[static_cast<std::size_t>(m)] == 1) ends.push_back(p.position);
   }
   double extent = 0;

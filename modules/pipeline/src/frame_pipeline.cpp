@@ -120,12 +120,11 @@ bool HypothesisSearch::trySkeleton(VoxelGrid hull, VoxelGrid skeleton,
 }
 
 FrameResult HypothesisSearch::report(FrameStages* stages, const FrameResult* check) {
+  if (check)
+    selection_.setConfirmation(*check, p_.check_tolerance,
+                               "labelled elsewhere on the hull of grid " +
+                                   std::to_string(p_.check_grid) + ", so not clear (check_grid)");
   FrameResult out = selection_.report();
-  if (check && check->grid)
-    selection_.keepConfirmed(out, *check, p_.check_tolerance,
-                             "labelled elsewhere on the hull of grid " +
-                                 std::to_string(check->grid->dims.maxCoeff()) +
-                                 ", so not clear (check_grid)");
   if (stages) {
     const auto win = selection_.winnerTag();
     if (win && *win < kept_.size())
@@ -141,6 +140,13 @@ FrameResult HypothesisSearch::report(FrameStages* stages, const FrameResult* che
 }
 
 }  // namespace
+
+void FramePipeline::setParameters(const FrameParameters& p) {
+  if (p.check_grid != 0) VoxelGrid::checkGridSize(p.check_grid, "check_grid");
+  if (!(p.check_tolerance > 0))
+    throw InputError("check_tolerance: expected a positive share of the extremities' extent");
+  params_ = p;
+}
 
 FrameResult FramePipeline::emptyResult() const {
   FrameResult r;
@@ -187,7 +193,6 @@ FrameResult FramePipeline::processHull(const std::function<void(VoxelGrid&, int)
     } catch (const InputError& e) {
       check = emptyResult();
       check->abort(AbortReason::InputError, e.what());
-      check->grid = GridInfo{};
     }
     t_check = msSince(t0);
   }
@@ -237,7 +242,7 @@ FrameResult FramePipeline::process(hull::DepthHullSource& source, FrameStages* s
 
 FrameResult FramePipeline::process(hull::CloudVoxelizer& voxelizer, FrameStages* stages) const {
   FrameResult r = processHull(hullOf(voxelizer), params_.cloud_closings, stages);
-  const std::string scene = voxelizer.sceneSummary();
+  const std::string scene = r.reason == AbortReason::InputError ? "" : voxelizer.sceneSummary();
   if (!scene.empty()) r.message += (r.message.empty() ? "" : "; ") + scene;
   return r;
 }

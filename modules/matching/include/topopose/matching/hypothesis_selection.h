@@ -69,6 +69,10 @@ class HypothesisSelection {
   void addTrees(const std::vector<SkeletonTree>& trees,
                 std::vector<SkeletonTree> with_bumps, const HypothesisSource& source);
 
+  /** \brief Before report(): the winner keeps only the extremities that
+   * `other` confirms (keepConfirmed(), with `relative_tolerance` and `why`). */
+  void setConfirmation(const FrameResult& other, double relative_tolerance, const std::string& why);
+
   /** \brief True when, picking by closing, a tree of `closing` matched: the
    * larger closings need not be tried. */
   bool settled(int closing) const;
@@ -102,7 +106,6 @@ class HypothesisSelection {
   std::size_t best() const;
   FrameResult realign(const Aligned& win);
 
-  const ModelTree& model_;
   MatchingParameters full_;  // with the winner's checks
   Pick pick_;
   FrameResult frame_;
@@ -112,6 +115,12 @@ class HypothesisSelection {
   std::vector<Aligned> aligned_;
   std::optional<FrameResult> abort_;  // reported when nothing could be aligned
   std::optional<std::size_t> winner_tag_;
+  struct Confirmation {
+    FrameResult other;
+    double relative_tolerance;
+    std::string why;
+  };
+  std::optional<Confirmation> confirmation_;
   double t_match_ = 0;
 };
 

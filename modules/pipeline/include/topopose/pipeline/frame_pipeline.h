@@ -132,7 +132,10 @@ class FramePipeline {
  public:
   void setModel(const ModelTree& model) { model_ = model; }  ///< the model tree (required)
   const ModelTree& getModel() const { return model_; }  ///< see setModel()
-  void setParameters(const FrameParameters& p) { params_ = p; }  ///< the parameters (default FrameParameters{})
+  /** \brief The parameters (default FrameParameters{}); InputError, the
+   * parameters unchanged, for a check_grid out of the grid's range or a
+   * check_tolerance not above 0. */
+  void setParameters(const FrameParameters& p);
   const FrameParameters& getParameters() const { return params_; }  ///< the parameters in use
 
   /** \brief Labels the frame whose raw hull (before post-processing) is
@@ -146,12 +149,15 @@ class FramePipeline {
   /** \brief Labels the frame of silhouettes (or raw footage) that `source`
    * holds (its rig, grid and frame images set): its visual hull, then
    * process(VoxelGrid). The hull's time counts in timings "hull"; an
-   * InputError of the source (a camera that sees none of the volume, a
-   * missing background) is an aborted frame, `input_error`. The source is
-   * not thread-safe: one per thread. */
+   * InputError of the source (a camera that sees none of the volume) is an
+   * aborted frame, `input_error`. The source is not thread-safe: one per
+   * thread. With check_grid, the source computes a second hull at that grid
+   * (its own grid is restored; a VisualHullSource then builds its
+   * projection tables twice per frame), timed as "check". */
   FrameResult process(hull::VisualHullSource& source, FrameStages* stages = nullptr) const;
   /** \brief The same for the depth images `source` holds (its depth rig,
-   * grid, thickness and images set). */
+   * grid, thickness and images set; an auto volume that finds no
+   * foreground is an aborted frame). */
   FrameResult process(hull::DepthHullSource& source, FrameStages* stages = nullptr) const;
   /** \brief The same for the cloud `voxelizer` holds (its input cloud and
    * options set), with FrameParameters::cloud_closings; with drop planes,
