@@ -15,7 +15,8 @@ TOPOPOSE_COMMAND("synth", "write a synthetic capture (rig.yaml, silhouettes, gro
                  ([](CLI::App& sub) {
   struct Opts {
     std::string model, bvh, joint_map, image_size = "640x480", out, pose = "random",
-        side = "right", flexion;
+        side = "right", flexion, spread;
+    double tilt = 0;
     int poses = 4, cameras = 8, max_frames = 0, frame_step = 1, depth_cameras = 0;
     unsigned seed = 1;
     bool overhead = false, quiet = false;
@@ -52,6 +53,12 @@ TOPOPOSE_COMMAND("synth", "write a synthetic capture (rig.yaml, silhouettes, gro
   sub.add_option("--flexion", o->flexion,
                  "hand, random poses: MIN:MAX, each finger's flexion drawn in this range, as a "
                  "fraction of a fist (default 0.05:0.45)");
+  sub.add_option("--spread", o->spread,
+                 "hand, random poses: MIN:MAX, the fingers' spread drawn in this range, as a "
+                 "fraction of the open hand's (default 1:1; 0: closed together, touching)");
+  sub.add_option("--tilt", o->tilt,
+                 "hand, random poses: tilt the hand and forearm about a random horizontal axis "
+                 "through the wrist by up to this many degrees (default 0, at most 90)");
   sub.add_option("--depth-cameras", o->depth_cameras,
                  "depth images from this many cameras instead of silhouettes (default 0)")
       ->check(CLI::Range(0, 99));
@@ -93,16 +100,16 @@ TOPOPOSE_COMMAND("synth", "write a synthetic capture (rig.yaml, silhouettes, gro
     c.overhead = o->overhead;
     c.pose_preset = o->pose;
     c.side = o->side;
-    if (!o->flexion.empty()) {
-      double lo = 0, hi = 0;
+    // "MIN:MAX" of --flexion and --spread.
+    auto range = [](const std::string& text, const char* flag, double& lo, double& hi) {
+      if (text.empty()) return;
       char colon = 0, extra = 0;
-      if (std::sscanf(o->flexion.c_str(), "%lf%c%lf%c", &lo, &colon, &hi, &extra) != 3 || colon != ':')
-        throw InputError("--flexion \"" + o->flexion + "\": expected MIN:MAX, e.g. 0.3:1");
-      if (c.kind != synth::SubjectKind::Hand)
-        throw InputError("--flexion: only for --model hand");
-      c.flexion_min = lo;
-      c.flexion_max = hi;
-    }
+      if (std::sscanf(text.c_str(), "%lf%c%lf%c", &lo, &colon, &hi, &extra) != 3 || colon != ':')
+        throw InputError(std::string(flag) + " \"" + text + "\": expected MIN:MAX, e.g. 0.3:1");
+    };
+    range(o->flexion, "--flexion", c.flexion_min, c.flexion_max);
+    range(o->spread, "--spread", c.spread_min, c.spread_max);
+    c.tilt_max = o->tilt;
     c.depth_cameras = o->depth_cameras;
     c.sensor = o->sensor;
     c.progress = !o->quiet;

@@ -1,12 +1,14 @@
 // The built-in subjects: truth names and where the truth lies (tips on the
 // surface, junctions inside), determinism, and that they fit their volume.
 #include "topopose/common/error.h"
+#include "topopose/synth/capture.h"
 #include "topopose/synth/subject.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <set>
+#include <stdexcept>
 
 using namespace topopose::synth;
 
@@ -179,4 +181,69 @@ TEST(Subject, BadPresetsAreRefused) {
   po.preset = "rest";
   po.side = "middle";
   EXPECT_THROW(makeSubject(SubjectKind::Hand, po, 1), topopose::InputError);
+}
+
+namespace {
+const Primitive& primitive(const Subject& s, const std::string& part) {
+  for (const Primitive& p : s.primitives)
+    if (p.part == part) return p;
+  throw std::out_of_range(part);
+}
+}  // namespace
+
+// --spread 0: the fingers side by side, their proximal phalanges touching;
+// --tilt: the same hand turned about the wrist, the forearm within the cone.
+TEST(Subject, HandFingersCloseTogetherAndTheHandTilts) {
+  PoseOptions po;
+  po.random_turn = false;
+  const Subject open = makeSubject(SubjectKind::Hand, po, 5);
+  po.spread_min = po.spread_max = 0;
+  const Subject closed = makeSubject(SubjectKind::Hand, po, 5);
+  const char* fingers[4] = {"index", "middle", "ring", "little"};
+  for (int f = 0; f + 1 < 4; ++f) {
+    const Primitive& a = primitive(closed, std::string(fingers[f]) + "_1");
+    const Primitive& b = primitive(closed, std::string(fingers[f + 1]) + "_1");
+    EXPECT_LE((a.a - b.a).norm(), a.radius + b.radius + 1e-4) << fingers[f] << " touches its neighbour";
+    const Primitive& c = primitive(open, std::string(fingers[f]) + "_1");
+    const Primitive& d = primitive(open, std::string(fingers[f + 1]) + "_1");
+    EXPECT_GT((c.a - d.a).norm(), c.radius + d.radius) << "open fingers stand apart";
+  }
+  EXPECT_LT((closed.truth.at("index") - closed.truth.at("little")).norm(),
+            0.75 * (open.truth.at("index") - open.truth.at("little")).norm());
+
+  po.spread_min = po.spread_max = 1;
+  po.tilt_max = 80;
+  double largest = 0;
+  for (unsigned seed = 1; seed <= 12; ++seed) {
+    po.tilt_max = 0;
+    const Subject upright = makeSubject(SubjectKind::Hand, po, seed);
+    po.tilt_max = 80;
+    const Subject tilted = makeSubject(SubjectKind::Hand, po, seed);
+    // A rigid turn: the distances between the hand's points are kept.
+    for (const char* a : fingers)
+      for (const char* b : {"thumb", "palm"})
+        EXPECT_NEAR((tilted.truth.at(a) - tilted.truth.at(b)).norm(),
+                    (upright.truth.at(a) - upright.truth.at(b)).norm(), 1e-9);
+    const Primitive& arm = primitive(tilted, "forearm");
+    const double angle = std::acos((arm.a - arm.b).normalized().dot(-Eigen::Vector3d::UnitZ())) * 180 / M_PI;
+    EXPECT_LE(angle, 80 + 1e-6);
+    largest = std::max(largest, angle);
+  }
+  EXPECT_GT(largest, 40) << "twelve draws in 0..80 degrees reach beyond 40";
+
+  // A capture refuses what it cannot make: a tilt past the horizontal (the
+  // forearm must leave through the volume's bottom or sides), a range out of
+  // order, hand options on another subject.
+  CaptureOptions c;
+  c.kind = SubjectKind::Hand;
+  c.progress = false;
+  c.tilt_max = 100;
+  EXPECT_THROW(writeCapture(c, "unused"), topopose::InputError);
+  c.tilt_max = 0;
+  c.spread_min = 0.8;
+  c.spread_max = 0.2;
+  EXPECT_THROW(writeCapture(c, "unused"), topopose::InputError);
+  c.spread_min = 0;
+  c.kind = SubjectKind::Human;
+  EXPECT_THROW(writeCapture(c, "unused"), topopose::InputError);
 }

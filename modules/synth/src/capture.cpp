@@ -115,6 +115,17 @@ void writeCapture(const CaptureOptions& o, const std::string& out_dir) {
     throw InputError("--depth-cameras " + std::to_string(o.depth_cameras) + ": expected 0..99");
   if (!(o.flexion_min >= 0 && o.flexion_min <= o.flexion_max && o.flexion_max <= 1))
     throw InputError("--flexion: expected MIN:MAX with 0 <= MIN <= MAX <= 1 (a fraction of a fist)");
+  if (!(o.spread_min >= 0 && o.spread_min <= o.spread_max && o.spread_max <= 1))
+    throw InputError("--spread: expected MIN:MAX with 0 <= MIN <= MAX <= 1 (a fraction of the open hand's)");
+  if (!(o.tilt_max >= 0 && o.tilt_max <= 90))
+    throw InputError("--tilt: expected 0 to 90 degrees (the forearm must still leave the volume)");
+  const bool hand_options = o.flexion_min != PoseOptions{}.flexion_min ||
+                            o.flexion_max != PoseOptions{}.flexion_max || o.spread_min != 1 ||
+                            o.spread_max != 1 || o.tilt_max != 0;
+  if (hand_options && o.kind != SubjectKind::Hand)
+    throw InputError("--flexion, --spread and --tilt are for --model hand");
+  if (hand_options && !o.bvh.empty())
+    throw InputError("--flexion, --spread and --tilt are for random poses, not --bvh");
   if (!(o.sensor.noise >= 0 && o.sensor.step >= 0 && o.sensor.holes >= 0 && o.sensor.holes < 1))
     throw InputError("the depth sensor model: expected noise and step >= 0 and holes in [0, 1)");
   if (!o.sensor.exact() && o.depth_cameras == 0)
@@ -146,6 +157,9 @@ void writeCapture(const CaptureOptions& o, const std::string& out_dir) {
     pose.side = o.side;
     pose.flexion_min = o.flexion_min;
     pose.flexion_max = o.flexion_max;
+    pose.spread_min = o.spread_min;
+    pose.spread_max = o.spread_max;
+    pose.tilt_max = o.tilt_max;
     for (int k = 0; k < o.poses; ++k) subjects.push_back(makeSubject(o.kind, pose, frameSeed(o.seed, k)));
   }
   const Eigen::AlignedBox3d vol =

@@ -287,7 +287,16 @@ struct HandPose {
   double flex[5][3] = {};          // degrees per joint; [0] thumb, then index..little
   double spread_jitter[4] = {};
   double wrist_flex = 0, wrist_dev = 0, turn = 0;
+  double spread = 1;  // of the open hand's finger spread (0: side by side)
+  double tilt = 0;    // degrees, about the horizontal axis at tilt_axis degrees from +x
+  double tilt_axis = 0;
 };
+
+// The fingers' bases are about 2 cm apart across the hand and up to 8 mm
+// apart along it, their proximal phalanges 1.6-1.7 cm wide: closed together
+// (spread 0), the bases move to 0.7 of their spacing across about the
+// hand's middle, and each finger touches its neighbours.
+constexpr double kHandMiddleX = 0.001;
 
 Subject buildRightHand(const HandPose& hp) {
   Subject s;
@@ -306,7 +315,12 @@ Subject buildRightHand(const HandPose& hp) {
   for (int f = 0; f < 4; ++f) {
     const FingerDef& fd = kFingers[f];
     Eigen::Matrix3d R = Rw * rotY(fd.spread + hp.spread_jitter[f]);
-    Eigen::Vector3d p = Rw * fd.base;
+    Eigen::Vector3d base = fd.base;
+    if (hp.spread != 1) {  // (an open hand's numbers stay bit for bit what they were)
+      R = Rw * rotY(hp.spread * (fd.spread + hp.spread_jitter[f]));
+      base.x() = kHandMiddleX + (base.x() - kHandMiddleX) * (0.7 + 0.3 * hp.spread);
+    }
+    Eigen::Vector3d p = Rw * base;
     for (int j = 0; j < 3; ++j) {
       R = R * rotX(hp.flex[f + 1][j]);  // flexion towards -y, the palm side
       const Eigen::Vector3d d = R * Eigen::Vector3d::UnitZ();
@@ -332,7 +346,14 @@ Subject buildRightHand(const HandPose& hp) {
       if (j == 2) s.truth["thumb"] = p + rr[j] * d;
     }
   }
-  return s.transformed(turnAboutZ(hp.turn));
+  s = s.transformed(turnAboutZ(hp.turn));
+  if (hp.tilt != 0) {
+    const Eigen::Vector3d axis(std::cos(rad(hp.tilt_axis)), std::sin(rad(hp.tilt_axis)), 0);
+    Eigen::Affine3d T = Eigen::Affine3d::Identity();
+    T.linear() = Eigen::AngleAxisd(rad(hp.tilt), axis).toRotationMatrix();
+    s = s.transformed(T);  // about the wrist, the origin
+  }
+  return s;
 }
 
 HandPose randomHandPose(Rng& r, const PoseOptions& o) {
@@ -353,6 +374,13 @@ HandPose randomHandPose(Rng& r, const PoseOptions& o) {
   hp.wrist_flex = r.uniform(-12, 18);
   hp.wrist_dev = r.uniform(-10, 10);
   hp.turn = o.random_turn ? r.uniform(0, 360) : 0.0;
+  // Drawn last, and only when asked for, so that the default poses of a
+  // seed stay what they were.
+  if (o.spread_min != 1 || o.spread_max != 1) hp.spread = r.uniform(o.spread_min, o.spread_max);
+  if (o.tilt_max > 0) {
+    hp.tilt_axis = r.uniform(0, 360);
+    hp.tilt = r.uniform(0, std::min(o.tilt_max, 90.0));
+  }
   return hp;
 }
 

@@ -35,6 +35,10 @@ struct CaptureOptions {
   /** \brief Hand, random poses: finger flexion as a fraction of a fist, drawn in [min, max]. */
   double flexion_min = PoseOptions{}.flexion_min;
   double flexion_max = PoseOptions{}.flexion_max;  ///< upper end of that range
+  /** \brief Hand, random poses: PoseOptions::spread_min, spread_max and tilt_max. */
+  double spread_min = PoseOptions{}.spread_min;
+  double spread_max = PoseOptions{}.spread_max;  ///< see spread_min
+  double tilt_max = PoseOptions{}.tilt_max;      ///< degrees, 0..90
   /** \brief Depth cameras instead of silhouettes (0: silhouettes): placed
    * as the ring's cameras are, named d00, d01, ... */
   int depth_cameras = 0;

@@ -117,6 +117,16 @@ struct PoseOptions {
   /** \brief Hand, "random": finger flexion as a fraction of a full fist, drawn in [min, max]. */
   double flexion_min = 0.05;
   double flexion_max = 0.45;  ///< upper end of that range
+  /** \brief Hand, "random": the fingers' spread as a fraction of the open
+   * hand's, drawn in [min, max] (1, the default: open; 0: the fingers side
+   * by side and touching, closed together). */
+  double spread_min = 1.0;
+  double spread_max = 1.0;  ///< upper end of that range
+  /** \brief Hand, "random": the whole hand with its forearm tilted about a
+   * random horizontal axis through the wrist by up to this many degrees
+   * (0, the default: the forearm straight down; at most 90). With the turn
+   * about the forearm, the hand may then point in any direction of a cone. */
+  double tilt_max = 0.0;
   /** \brief "random": also turn the whole subject about the up axis. */
   bool random_turn = true;
 };
