@@ -14,6 +14,7 @@
 #include <topopose/io/result_io.h>
 #include <topopose/io/frame_io.h>
 #include <topopose/io/rig_io.h>
+#include <topopose/matching/hypothesis_selection.h>
 #include <topopose/matching/tree_matching_registration.h>
 #include <topopose/pipeline/frame_pipeline.h>
 #include <topopose/render/snapshot.h>
@@ -82,6 +83,15 @@ void match(const topopose::SkeletonTree& tree) {
  topopose::FrameResult result;
  if (reg.align(result))
    for (const topopose::LabelledPart& p : result.parts) std::cout << p.name << '\n';
+}
+void select(const topopose::SkeletonTree& cut0, const topopose::SkeletonTree& cut1) {
+ const topopose::ModelTree model = topopose::io::readModel("human", {"data/models"});
+ topopose::matching::HypothesisSelection pick(model, topopose::matching::MatchingParameters{},
+                                              topopose::matching::Pick::Closing,
+                                              topopose::FrameResult{});
+ pick.addTrees({cut0, cut1}, {}, {"skeleton"});  // two ways of cutting one skeleton's loop
+ const topopose::FrameResult r = pick.report();  // r.hypotheses lists both, r.hypothesis the winner
+ (void)r;
 }
 void pipe(const topopose::Rig& rig, int frame) {
  topopose::pipeline::FramePipeline labeller;

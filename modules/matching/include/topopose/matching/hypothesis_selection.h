@@ -45,9 +45,15 @@ struct HypothesisSource {
 /** \brief The hypotheses of one frame and the choice among them.
  *
  * \code
- * topopose::matching::HypothesisSelection pick(model, params, Pick::Closing, frame);
- * pick.addTrees({tree}, {}, {"tree"});
- * const topopose::FrameResult r = pick.report();
+ * #include <topopose/io/model_io.h>
+ * #include <topopose/matching/hypothesis_selection.h>
+ *
+ * const topopose::ModelTree model = topopose::io::readModel("human", {"data/models"});
+ * topopose::matching::HypothesisSelection pick(model, topopose::matching::MatchingParameters{},
+ *                                              topopose::matching::Pick::Closing,
+ *                                              topopose::FrameResult{});
+ * pick.addTrees({cut0, cut1}, {}, {"skeleton"});  // two ways of cutting one skeleton's loop
+ * const topopose::FrameResult r = pick.report();  // r.hypotheses lists both, r.hypothesis the winner
  * \endcode
  */
 class HypothesisSelection {
