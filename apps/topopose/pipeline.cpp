@@ -11,17 +11,13 @@
 #include "topopose/io/depth_rig_io.h"
 #include "topopose/io/frame_io.h"
 #include "topopose/io/rig_io.h"
-#include "topopose/io/volume_io.h"
 #include "topopose/pipeline/frame_pipeline.h"
 
-#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <functional>
-#include <limits>
 #include <mutex>
 #include <nlohmann/json.hpp>
-#include <sstream>
 
 namespace fs = std::filesystem;
 
