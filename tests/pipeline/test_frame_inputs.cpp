@@ -166,7 +166,7 @@ TEST(FrameInputs, ACheckGridKeepsOnlyTheExtremitiesBothGridsPutAlike) {
   pipeline::FramePipeline checked;
   checked.setModel(human());
   pipeline::FrameParameters p;
-  p.check_grid = 48;
+  p.check_grid = 32;
   checked.setParameters(p);
   pipeline::FrameParameters bad = p;
   bad.check_grid = 2;  // below the grid's range: refused, the parameters kept
@@ -174,13 +174,29 @@ TEST(FrameInputs, ACheckGridKeepsOnlyTheExtremitiesBothGridsPutAlike) {
   bad = p;
   bad.check_tolerance = 0;
   EXPECT_THROW(checked.setParameters(bad), InputError);
-  EXPECT_EQ(checked.getParameters().check_grid, 48);
+  EXPECT_EQ(checked.getParameters().check_grid, 32);
+  const ModelTree& model = labeller.getModel();
+  auto alike = [&model](const std::string& a, const std::string& b) {  // same part, or mirrors
+    if (a == b) return true;
+    for (const auto& group : model.symmetric) {
+      auto in = [&](const std::string& n) {
+        return std::find(group.begin(), group.end(), model.partIndex(n)) != group.end();
+      };
+      if (in(a) && in(b)) return true;
+    }
+    return false;
+  };
+  const auto degree = model.degrees();
+  auto isEnd = [&](const std::string& name) {
+    return degree[static_cast<std::size_t>(model.partIndex(name))] == 1;
+  };
+  int kept = 0, dropped = 0;  // extremities the check confirmed, and not
   for (int f = 0; f < 3; ++f) {
     src.setFrameImages(io::readFrameImages(rig, f));
     const FrameResult plain = labeller.process(src);
     const FrameResult r = checked.process(src);
     EXPECT_EQ(src.getGridSize(), 100) << "the source's grid is restored";
-    src.setGridSize(48);
+    src.setGridSize(32);
     const FrameResult coarse = labeller.process(src);
     src.setGridSize(100);
     EXPECT_EQ(r.timings_ms.count("check"), 1u);
@@ -192,24 +208,9 @@ TEST(FrameInputs, ACheckGridKeepsOnlyTheExtremitiesBothGridsPutAlike) {
     }
     EXPECT_LE(r.matched, plain.matched);
     double extent = 0;
-    const auto degree = labeller.getModel().degrees();
-    auto isEnd = [&](const std::string& name) {
-      return degree[static_cast<std::size_t>(labeller.getModel().partIndex(name))] == 1;
-    };
     for (const auto& a : plain.parts)
       for (const auto& b : plain.parts)
         if (isEnd(a.name) && isEnd(b.name)) extent = std::max(extent, (a.position - b.position).norm());
-    const ModelTree& model = labeller.getModel();
-    auto alike = [&model](const std::string& a, const std::string& b) {  // same part, or mirrors
-      if (a == b) return true;
-      for (const auto& group : model.symmetric) {
-        auto in = [&](const std::string& n) {
-          return std::find(group.begin(), group.end(), model.partIndex(n)) != group.end();
-        };
-        if (in(a) && in(b)) return true;
-      }
-      return false;
-    };
     for (const auto& part : plain.parts) {
       bool confirmed = false;  // the coarse labelling puts it (or its mirror) within 15%
       for (const auto& c : coarse.parts)
@@ -223,6 +224,16 @@ TEST(FrameInputs, ACheckGridKeepsOnlyTheExtremitiesBothGridsPutAlike) {
           EXPECT_EQ(q.position, part.position);
         }
       EXPECT_EQ(reported, !isEnd(part.name) || confirmed) << "frame " << f << ": " << part.name;
+      if (isEnd(part.name)) ++(confirmed ? kept : dropped);
+      if (isEnd(part.name) && !confirmed) {
+        EXPECT_FALSE(r.matched) << "frame " << f << ": a dropped extremity makes it partial";
+        EXPECT_NE(std::find(r.missing.begin(), r.missing.end(), part.name), r.missing.end()) << part.name;
+        EXPECT_NE(r.message.find("check_grid"), std::string::npos) << r.message;
+      }
     }
   }
+  // Both ways are seen on these frames (a grid of 32 is coarse enough to
+  // move some labels): the check keeps some and drops some.
+  EXPECT_GE(kept, 1);
+  EXPECT_GE(dropped, 1);
 }
