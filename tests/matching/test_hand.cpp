@@ -298,3 +298,40 @@ TEST(SyntheticHands, FingersAtOnePlaceAcrossThePalmAreMissing) {
         EXPECT_LT((p.position - hc.tips.at(f)).norm(), 0.01) << f;
       }
 }
+
+// The labellings a frame lists (FrameResult::labellings, which the
+// sequence pass may report instead of its own) keep the order the between
+// rules gave. Where the optimum's fingers were out of order and the
+// settlement moved them, an alternative found by moving one part elsewhere
+// could bring the optimum's order back, at less cost than the frame's own:
+// the sequence pass then reported it, undoing the rule.
+TEST(SyntheticHands, ListedLabellingsKeepTheOrderOfTheBetweenRules) {
+  auto model = topopose::io::readModel("hand", {std::string(TOPOPOSE_DATA_DIR) + "/models"});
+  int changed = 0, listed = 0;
+  for (const char* side : {"right", "left"})
+    for (int k = 0; k < 40; ++k) {
+      HandCase hc = handTree(side, 3000u + static_cast<unsigned>(k), 0.9, k % 2 == 0);
+      giveRadii(hc);
+      TreeMatchingRegistration reg;
+      reg.setModel(model);
+      reg.setInputTree(hc.tree);
+      reg.setChirality(std::string(side) == "left" ? Chirality::Left : Chirality::Right);
+      FrameResult r;
+      reg.align(r);
+      if (r.labellings.empty() || !reg.getBetweenReport().changed) continue;
+      ++changed;
+      listed += static_cast<int>(r.labellings.size()) - 1;
+      // The frame's own labelling is the cheapest it lists: the others
+      // hold the rules' order too, and on these trees they lie on the
+      // same finger branches, of which the settlement chose the cheapest
+      // order (on a real skeleton an alternative may use other branches,
+      // and then be cheaper).
+      for (std::size_t l = 1; l < r.labellings.size(); ++l)
+        EXPECT_GE(r.labellings[l].distance, r.labellings.front().distance - 1e-9)
+            << side << " pose " << k << ": labelling " << l;
+    }
+  std::cout << "[ hands    ] " << changed << " frames whose finger order the rules changed, "
+            << listed << " alternatives listed\n";
+  EXPECT_GE(changed, 5);
+  EXPECT_GE(listed, 5);
+}

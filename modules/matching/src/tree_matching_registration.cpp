@@ -16,6 +16,9 @@ namespace topopose::matching {
 
 namespace {
 
+// Alignments run for the orders the between rules keep, at most.
+constexpr std::size_t kMaxOrderRuns = 24;
+
 std::string fmt(double x) {
   std::ostringstream s;
   s.precision(4);
@@ -188,68 +191,67 @@ HomeomorphicAlignment::Status TreeMatchingRegistration::run(
   return status;
 }
 
-void TreeMatchingRegistration::prepareChainGeometry(const std::vector<int>& data) {
-  geo_ = ChainGeometry{};
+TreeMatchingRegistration::ChainGeometry TreeMatchingRegistration::chainGeometry(
+    const std::vector<int>& m2d, const std::vector<int>& data) const {
+  ChainGeometry geo;
   std::map<int, BranchStart> starts;
   double mean_len = 0;
   for (int d : data) {
     starts[d] = branchStart(tree_, d);
     mean_len += starts[d].length;
-    geo_.tip[d] = tipOf(d);
+    geo.tip[d] = tipOf(d);
   }
   const double delta =
       params_.base_fraction * mean_len / static_cast<double>(std::max<std::size_t>(1, data.size()));
-  for (int d : data) geo_.base[d] = starts[d].junction + delta * starts[d].direction;
+  for (int d : data) geo.base[d] = starts[d].junction + delta * starts[d].direction;
   // The wrist: the data vertex of the model's infinite limb end.
   const auto deg = model_.degrees();
   int ref = -1;
   for (const ModelEdge& e : model_.edges)
     if (e.infinite) ref = deg[static_cast<std::size_t>(e.a)] == 1 ? e.a : e.b;
-  if (ref < 0 || alignment_.model_to_data[static_cast<std::size_t>(ref)] < 0 || data.empty())
-    return;
-  geo_.wrist = tree_
-                   .vertices[static_cast<std::size_t>(
-                       alignment_.model_to_data[static_cast<std::size_t>(ref)])]
-                   .position;
+  if (ref < 0 || m2d[static_cast<std::size_t>(ref)] < 0 || data.empty()) return geo;
+  geo.wrist = tree_.vertices[static_cast<std::size_t>(m2d[static_cast<std::size_t>(ref)])].position;
   Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-  for (int d : data) mean += geo_.base[d];
+  for (int d : data) mean += geo.base[d];
   mean /= static_cast<double>(data.size());
-  if ((mean - geo_.wrist).norm() <= 0) return;
-  geo_.axis = (mean - geo_.wrist).normalized();
-  geo_.has_axis = true;
+  if ((mean - geo.wrist).norm() <= 0) return geo;
+  geo.axis = (mean - geo.wrist).normalized();
+  geo.has_axis = true;
   // The palm side: where the inner chain members' tips bend off the axis.
   const auto& chain = model_.between_constraints.front();
   Eigen::Vector3d bend = Eigen::Vector3d::Zero();
   double total = 0;
   for (std::size_t i = 1; i + 1 < chain.size(); ++i) {
-    const int d = alignment_.model_to_data[static_cast<std::size_t>(chain[i])];
-    if (d < 0 || !geo_.base.count(d)) continue;
-    const Eigen::Vector3d v = geo_.tip[d] - geo_.base[d];
-    bend += v - v.dot(geo_.axis) * geo_.axis;
+    const int d = m2d[static_cast<std::size_t>(chain[i])];
+    if (d < 0 || !geo.base.count(d)) continue;
+    const Eigen::Vector3d v = geo.tip[d] - geo.base[d];
+    bend += v - v.dot(geo.axis) * geo.axis;
     total += v.norm();
   }
-  if (total <= 0 || bend.norm() < params_.palm_side_min * total) return;
-  geo_.normal = bend.normalized();
-  geo_.has_normal = true;
+  if (total <= 0 || bend.norm() < params_.palm_side_min * total) return geo;
+  geo.normal = bend.normalized();
+  geo.has_normal = true;
   // Base points on the palm plane: flexion scatters them towards the palm.
-  const Eigen::Vector3d n = geo_.normal;
+  const Eigen::Vector3d n = geo.normal;
   for (int d : data) {
     const BranchStart& s = starts[d];
-    const Eigen::Vector3d L = s.junction - (s.junction - geo_.wrist).dot(n) * n;
+    const Eigen::Vector3d L = s.junction - (s.junction - geo.wrist).dot(n) * n;
     Eigen::Vector3d u = s.direction - s.direction.dot(n) * n;
     if (u.norm() > 1e-9) u.normalize();
-    geo_.base[d] = L + delta * u;
+    geo.base[d] = L + delta * u;
   }
+  return geo;
 }
 
-bool TreeMatchingRegistration::chainsHold(const std::vector<int>& m2d) const {
+bool TreeMatchingRegistration::chainsHold(const ChainGeometry& geo,
+                                          const std::vector<int>& m2d) const {
   for (const auto& chain : model_.between_constraints) {
     std::vector<Eigen::Vector3d> p;
     for (int m : chain) {
       const int d = m2d[static_cast<std::size_t>(m)];
       if (d < 0) continue;
-      auto it = geo_.base.find(d);
-      p.push_back(it != geo_.base.end() ? it->second : branchStart(tree_, d).junction);
+      auto it = geo.base.find(d);
+      p.push_back(it != geo.base.end() ? it->second : branchStart(tree_, d).junction);
     }
     for (std::size_t i = 1; i + 1 < p.size(); ++i)
       if ((p[i - 1] - p[i]).dot(p[i + 1] - p[i]) >= 0) return false;
@@ -284,7 +286,8 @@ double TreeMatchingRegistration::branchRadius(int d) const {
 }
 
 std::vector<std::vector<int>> TreeMatchingRegistration::fanOrders(
-    const std::vector<int>& members, const std::vector<int>& data, std::vector<int>& unclear) const {
+    const ChainGeometry& geo, const std::vector<int>& from, const std::vector<int>& members,
+    const std::vector<int>& data, std::vector<int>& unclear) const {
   const auto& chain = model_.between_constraints.front();
   std::vector<int> rest_m;  // the matched members after the first, in chain order
   for (int m : chain)
@@ -292,8 +295,8 @@ std::vector<std::vector<int>> TreeMatchingRegistration::fanOrders(
       rest_m.push_back(m);
   const bool has_first = std::find(members.begin(), members.end(), chain.front()) != members.end();
   auto base = [&](int d) {
-    auto it = geo_.base.find(d);
-    return it != geo_.base.end() ? it->second : branchStart(tree_, d).junction;
+    auto it = geo.base.find(d);
+    return it != geo.base.end() ? it->second : branchStart(tree_, d).junction;
   };
   // 1. The first: the base nearest the root along the hand's axis, and the
   // thickest (by rank; ties to the nearer base).
@@ -302,7 +305,7 @@ std::vector<std::vector<int>> TreeMatchingRegistration::fanOrders(
   int first = -1;
   std::vector<int> others = data;
   if (has_first) {
-    auto h = [&](int d) { return (base(d) - geo_.wrist).dot(geo_.axis); };
+    auto h = [&](int d) { return (base(d) - geo.wrist).dot(geo.axis); };
     // A branch's rank: how many are strictly nearer the wrist, plus how many
     // are strictly thicker (equal radii, or none known, rank alike).
     auto rank = [&](int d) {
@@ -320,18 +323,18 @@ std::vector<std::vector<int>> TreeMatchingRegistration::fanOrders(
   // direction off the axis, in the palm plane when its normal is known)
   // and its tip may not.
   auto flat = [&](Eigen::Vector3d v) {
-    v -= v.dot(geo_.axis) * geo_.axis;
-    if (geo_.has_normal) v -= v.dot(geo_.normal) * geo_.normal;
+    v -= v.dot(geo.axis) * geo.axis;
+    if (geo.has_normal) v -= v.dot(geo.normal) * geo.normal;
     return v;
   };
   Eigen::Vector3d w = Eigen::Vector3d::Zero();
   if (others.size() >= 2) {
     Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-    for (int d : others) mean += flat(base(d) - geo_.wrist);
+    for (int d : others) mean += flat(base(d) - geo.wrist);
     mean /= static_cast<double>(others.size());
     Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
     for (int d : others) {
-      const Eigen::Vector3d v = flat(base(d) - geo_.wrist) - mean;
+      const Eigen::Vector3d v = flat(base(d) - geo.wrist) - mean;
       cov += v * v.transpose();
     }
     w = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(cov).eigenvectors().col(2);
@@ -361,7 +364,7 @@ std::vector<std::vector<int>> TreeMatchingRegistration::fanOrders(
     orders.push_back(std::vector<int>(others.rbegin(), others.rend()));
   }
   for (const auto& order : orders) {
-    std::vector<int> m2d = alignment_.model_to_data;
+    std::vector<int> m2d = from;
     if (first >= 0) m2d[static_cast<std::size_t>(chain.front())] = first;
     for (std::size_t i = 0; i < rest_m.size() && i < order.size(); ++i)
       m2d[static_cast<std::size_t>(rest_m[i])] = order[i];
@@ -395,14 +398,15 @@ Eigen::Vector3d TreeMatchingRegistration::branchMean(int d) const {
   return sum / n;
 }
 
-int TreeMatchingRegistration::palmSide(const std::vector<int>& m2d) const {
+int TreeMatchingRegistration::palmSide(const ChainGeometry& geo,
+                                       const std::vector<int>& m2d) const {
   const Chirality chir =
       params_.chirality != Chirality::None ? params_.chirality : model_.chirality;
-  if (chir == Chirality::None || !geo_.has_axis || !geo_.has_normal) return 0;
+  if (chir == Chirality::None || !geo.has_axis || !geo.has_normal) return 0;
   std::vector<Eigen::Vector3d> B;
   for (int m : model_.between_constraints.front()) {
     const int d = m2d[static_cast<std::size_t>(m)];
-    if (d >= 0 && geo_.base.count(d)) B.push_back(geo_.base.at(d));
+    if (d >= 0 && geo.base.count(d)) B.push_back(geo.base.at(d));
   }
   if (B.size() < 3) return 0;
   // The chain's direction: least squares of base point against rank.
@@ -412,73 +416,108 @@ int TreeMatchingRegistration::palmSide(const std::vector<int>& m2d) const {
   const double mid = 0.5 * static_cast<double>(B.size() - 1);
   Eigen::Vector3d x = Eigen::Vector3d::Zero();
   for (std::size_t i = 0; i < B.size(); ++i) x += (static_cast<double>(i) - mid) * (B[i] - mean);
-  const double c = x.cross(geo_.axis).dot(geo_.normal);
+  const double c = x.cross(geo.axis).dot(geo.normal);
   if (std::abs(c) <= 1e-12 * std::max(1e-12, x.norm())) return 0;
   const bool negative_for_right = true;
   return ((c < 0) == negative_for_right) == (chir == Chirality::Right) ? 1 : -1;
 }
 
-void TreeMatchingRegistration::settleBetween(FrameResult& result) {
-  if (!params_.between_constraints || model_.between_constraints.empty()) return;
+std::vector<int> TreeMatchingRegistration::chainMembers(const std::vector<int>& m2d) const {
   std::vector<int> members;
   for (const auto& chain : model_.between_constraints)
     for (int m : chain)
-      if (alignment_.model_to_data[static_cast<std::size_t>(m)] >= 0 &&
+      if (m2d[static_cast<std::size_t>(m)] >= 0 &&
           std::find(members.begin(), members.end(), m) == members.end())
         members.push_back(m);
-  if (members.size() < 2 || members.size() > 7) return;
-  between_.applied = true;
+  return members;
+}
+
+std::vector<TreeMatchingRegistration::ChainOrder> TreeMatchingRegistration::keptOrders(
+    const std::vector<int>& m2d0, const std::vector<int>& members, BetweenReport& report) const {
   std::vector<int> data;
-  for (int m : members) data.push_back(alignment_.model_to_data[static_cast<std::size_t>(m)]);
-  prepareChainGeometry(data);
-  std::vector<std::size_t> perm(members.size());
-  std::iota(perm.begin(), perm.end(), 0);
-  struct Candidate {
-    std::vector<int> m2d;
-    int side;
-    bool identity;
-  };
-  std::vector<Candidate> kept;
-  if (model_.between_rule == ModelTree::BetweenRule::Fan && geo_.has_axis) {
-    for (std::vector<int>& m2d : fanOrders(members, data, between_.unclear)) {
-      ++between_.orders_tried;
-      const int side = palmSide(m2d);
+  for (int m : members) data.push_back(m2d0[static_cast<std::size_t>(m)]);
+  const ChainGeometry geo = chainGeometry(m2d0, data);
+  std::vector<ChainOrder> kept;
+  if (model_.between_rule == ModelTree::BetweenRule::Fan && geo.has_axis) {
+    for (std::vector<int>& m2d : fanOrders(geo, m2d0, members, data, report.unclear)) {
+      ++report.orders_tried;
+      const int side = palmSide(geo, m2d);
       if (side < 0) {
-        ++between_.palm_side_rejected;
+        ++report.palm_side_rejected;
         continue;
       }
-      const bool identity = m2d == alignment_.model_to_data;
+      const bool identity = m2d == m2d0;
       kept.push_back({std::move(m2d), side, identity});
     }
   } else {
+    std::vector<std::size_t> perm(members.size());
+    std::iota(perm.begin(), perm.end(), 0);
     do {
-      std::vector<int> m2d = alignment_.model_to_data;
+      std::vector<int> m2d = m2d0;
       bool identity = true;
       for (std::size_t i = 0; i < members.size(); ++i) {
         m2d[static_cast<std::size_t>(members[i])] = data[perm[i]];
         identity &= perm[i] == i;
       }
-      ++between_.orders_tried;
-      if (!chainsHold(m2d)) continue;
-      const int side = palmSide(m2d);
+      ++report.orders_tried;
+      if (!chainsHold(geo, m2d)) continue;
+      const int side = palmSide(geo, m2d);
       if (side < 0) {
-        ++between_.palm_side_rejected;
+        ++report.palm_side_rejected;
         continue;
       }
       kept.push_back({std::move(m2d), side, identity});
     } while (std::next_permutation(perm.begin(), perm.end()));
   }
-  between_.orders_kept = static_cast<int>(kept.size());
+  report.orders_kept = static_cast<int>(kept.size());
   // A conclusive palm side beats an unknown one.
-  if (std::any_of(kept.begin(), kept.end(), [](const Candidate& c) { return c.side > 0; }))
+  if (std::any_of(kept.begin(), kept.end(), [](const ChainOrder& c) { return c.side > 0; }))
     kept.erase(
-        std::remove_if(kept.begin(), kept.end(), [](const Candidate& c) { return c.side <= 0; }),
+        std::remove_if(kept.begin(), kept.end(), [](const ChainOrder& c) { return c.side <= 0; }),
         kept.end());
-  for (const Candidate& c : kept)
+  return kept;
+}
+
+bool TreeMatchingRegistration::orderAdmissible(const std::vector<int>& m2d) const {
+  if (!between_.applied) return true;
+  const std::vector<int> members = chainMembers(m2d);
+  if (members.size() < 2 || members.size() > 7) return true;
+  BetweenReport scratch;
+  const std::vector<ChainOrder> kept = keptOrders(m2d, members, scratch);
+  return std::any_of(kept.begin(), kept.end(), [](const ChainOrder& c) { return c.identity; });
+}
+
+bool TreeMatchingRegistration::settleAlternative(
+    Alignment& alt, const std::vector<std::vector<int>>& forbidden) const {
+  const std::vector<int> members = chainMembers(alt.model_to_data);
+  BetweenReport scratch;
+  const std::vector<ChainOrder> kept = keptOrders(alt.model_to_data, members, scratch);
+  Alignment best;
+  for (std::size_t k = 0; k < kept.size() && k < kMaxOrderRuns; ++k) {
+    std::vector<int> pins(model_.parts.size(), -1);
+    for (int m : members) pins[static_cast<std::size_t>(m)] = kept[k].m2d[static_cast<std::size_t>(m)];
+    Alignment a;
+    std::string why;
+    if (run(pins, params_.coordinate_constraints, a, why, forbidden) ==
+            HomeomorphicAlignment::Status::Ok &&
+        a.distance < best.distance)
+      best = std::move(a);
+  }
+  if (!std::isfinite(best.distance)) return false;
+  alt = std::move(best);
+  return true;
+}
+
+void TreeMatchingRegistration::settleBetween(FrameResult& result) {
+  if (!params_.between_constraints || model_.between_constraints.empty()) return;
+  const std::vector<int> members = chainMembers(alignment_.model_to_data);
+  if (members.size() < 2 || members.size() > 7) return;
+  between_.applied = true;
+  const std::vector<ChainOrder> kept = keptOrders(alignment_.model_to_data, members, between_);
+  for (const ChainOrder& c : kept)
     if (c.identity) return;  // the optimum itself satisfies everything
   Alignment best;
-  const std::size_t max_runs = 24;
-  for (std::size_t k = 0; k < kept.size() && k < max_runs; ++k) {
+  for (std::size_t k = 0; k < kept.size() && k < kMaxOrderRuns; ++k) {
     std::vector<int> pins(model_.parts.size(), -1);
     for (int m : members)
       pins[static_cast<std::size_t>(m)] = kept[k].m2d[static_cast<std::size_t>(m)];
@@ -981,9 +1020,17 @@ void TreeMatchingRegistration::computeConfidence(FrameResult& result) const {
     if (run({}, params_.coordinate_constraints, alt, why, forbidden) ==
             HomeomorphicAlignment::Status::Ok &&
         std::isfinite(alt.distance)) {
+      // An alternative whose fingers are out of order is settled as the
+      // frame's own alignment was (the cheapest order the between rules
+      // keep, the part still elsewhere): the sequence pass may report a
+      // listed labelling, and an unsettled one would undo settleBetween().
+      // Unsettled, it is not listed, and only bounds the confidence.
+      const bool admissible =
+          orderAdmissible(alt.model_to_data) || settleAlternative(alt, forbidden);
       c = alt.distance > 0 ? std::clamp(1.0 - d / alt.distance, 0.0, 1.0) : 0.0;
       std::vector<int> k = key(alt);
-      if (std::none_of(weighed.begin(), weighed.end(),
+      if (admissible &&
+          std::none_of(weighed.begin(), weighed.end(),
                        [&](const auto& w) { return w.first == k; })) {
         keepSymmetricNames(alt);
         weighed.push_back({std::move(k), Labelling{alt.distance, partsOf(alt)}});

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <limits>
 #include <optional>
+#include <sstream>
 
 namespace topopose::sequence {
 
@@ -406,7 +407,14 @@ class Pass {
                : cue[0] ? "facing"
                         : "segment start";
       ft.labelling = cand[t][c].labelling;
-      if (!cand[t][c].current) reportCandidate(results_[i], cand[t][c], model_);
+      if (!cand[t][c].current) {
+        reportCandidate(results_[i], cand[t][c], model_);
+        std::ostringstream note;
+        note.precision(4);
+        note << "; the sequence pass reports labelling " << cand[t][c].labelling << " (distance "
+             << results_[i].distance.value_or(0.0) << ")";
+        results_[i].message += note.str();
+      }
       if (pattern != 0) rename(results_[i], model_, pairs_, pattern);
       applied_[i] = pattern;
     }

@@ -206,15 +206,47 @@ class TreeMatchingRegistration {
   std::vector<std::string> dropRestingEnds(FrameResult& result) const;
   /** \brief Removes the stub extremities (see min_limb_ratio) from the parts; their names. */
   std::vector<std::string> dropStubs(FrameResult& result) const;
-  /** \brief Base points, hand axis and palm side for the data vertices in `data`. */
-  void prepareChainGeometry(const std::vector<int>& data);
-  bool chainsHold(const std::vector<int>& model_to_data) const;
+  /** \brief Where the between-constrained branches of an alignment leave
+   * the hand: base points, the hand's axis from the wrist and the palm side. */
+  struct ChainGeometry {
+    std::map<int, Eigen::Vector3d> base;  ///< data vertex -> base point (projected when n known)
+    std::map<int, Eigen::Vector3d> tip;
+    bool has_axis = false, has_normal = false;
+    Eigen::Vector3d wrist = Eigen::Vector3d::Zero(), axis = Eigen::Vector3d::Zero(),
+                    normal = Eigen::Vector3d::Zero();
+  };
+  /** \brief An order of the chain's branches that the between rules keep. */
+  struct ChainOrder {
+    std::vector<int> m2d;  ///< the alignment's model -> data with that order
+    int side;              ///< palmSide()
+    bool identity;         ///< the alignment's own order
+  };
+  /** \brief The geometry of the data vertices `data` of alignment `m2d`. */
+  ChainGeometry chainGeometry(const std::vector<int>& m2d, const std::vector<int>& data) const;
+  /** \brief The between-chain parts that `m2d` places. */
+  std::vector<int> chainMembers(const std::vector<int>& m2d) const;
+  /** \brief The orders of `members`' branches in `m2d` the between rules
+   * keep (fan or ball rule, then the palm side); counts them in `report`. */
+  std::vector<ChainOrder> keptOrders(const std::vector<int>& m2d, const std::vector<int>& members,
+                                     BetweenReport& report) const;
+  /** \brief Whether the between rules would keep `m2d`'s own order (always,
+   * when the last align() did not apply them): an alternative labelling
+   * that breaks them is not one the frame may report. */
+  bool orderAdmissible(const std::vector<int>& m2d) const;
+  /** \brief Replaces `alt` (an alternative labelling, `forbidden` its
+   * banned pairs) by the cheapest alignment, within the same bans, that
+   * puts its between-constrained branches in an order the rules keep;
+   * false (and `alt` unchanged) when there is none. */
+  bool settleAlternative(Alignment& alt, const std::vector<std::vector<int>>& forbidden) const;
+  bool chainsHold(const ChainGeometry& geo, const std::vector<int>& model_to_data) const;
   /** \brief The fan rule (ModelTree::BetweenRule::Fan): the assignments of
    * the chain's matched `members` to their data branches `data` it keeps:
    * the chain's first part on the branch whose base is nearest the root
    * along the hand's axis and thickest (by rank), the others in every order
-   * that holds the ball rule and starts at the end nearest the first. */
-  std::vector<std::vector<int>> fanOrders(const std::vector<int>& members,
+   * that holds the ball rule and starts at the end nearest the first; each
+   * is alignment `from` with the members reassigned. */
+  std::vector<std::vector<int>> fanOrders(const ChainGeometry& geo, const std::vector<int>& from,
+                                          const std::vector<int>& members,
                                           const std::vector<int>& data,
                                           std::vector<int>& unclear) const;
   /** \brief Moves the chain's parts on BetweenReport::unclear branches to `missing`. */
@@ -232,7 +264,7 @@ class TreeMatchingRegistration {
    * up to its junction (not counted). */
   Eigen::Vector3d branchMean(int d) const;
   /** \brief +1 palm side agrees with the chirality, -1 disagrees, 0 unknown. */
-  int palmSide(const std::vector<int>& model_to_data) const;
+  int palmSide(const ChainGeometry& geo, const std::vector<int>& model_to_data) const;
   void settleBetween(FrameResult& result);
   void settleSymmetric();
   void fillParts(FrameResult& result) const;
@@ -248,13 +280,6 @@ class TreeMatchingRegistration {
   bool keep_all_ = true;  ///< the mode of the current alignment (false: partial)
   WeightedTree weighted_model_, weighted_data_;        ///< of the current align()
   HomeomorphicAlignment::PairFilter constraint_filter_;  ///< of the current align()
-  struct ChainGeometry {
-    std::map<int, Eigen::Vector3d> base;  ///< data vertex -> base point (projected when n known)
-    std::map<int, Eigen::Vector3d> tip;
-    bool has_axis = false, has_normal = false;
-    Eigen::Vector3d wrist = Eigen::Vector3d::Zero(), axis = Eigen::Vector3d::Zero(),
-                    normal = Eigen::Vector3d::Zero();
-  } geo_;
   std::string name_ = "TreeMatchingRegistration";
 };
 
