@@ -50,6 +50,14 @@ void MatchingChoices::addTo(CLI::App& app) {
                      std::string(d.drop_resting_ends ? "drop" : "keep") +
                      ", docs/ALGORITHMS.md section 7")
       ->check(CLI::IsMember({"keep", "drop"}));
+  app.add_option("--fan-names", fan_names,
+                 "a model with the fan rule (the built-in hand) names the fingers after the "
+                 "thumb by their order across the palm: only when the whole fan is found "
+                 "(whole: a missing finger, or thumb, leaves the others missing too) or from "
+                 "any part of it (any); default " +
+                     std::string(d.fan_whole ? "whole" : "any") +
+                     ", docs/ALGORITHMS.md section 5 has the measurement")
+      ->check(CLI::IsMember({"whole", "any"}));
   app.add_option("--thickness-weight", thickness_weight,
                  "weight of the limb-thickness term of the alignment cost (0: the paper's cost; " +
                      byDefault(d.thickness_weight) + ", docs/ALGORITHMS.md sections 4 and 7)")
@@ -72,6 +80,11 @@ matching::MatchingParameters MatchingChoices::resolve(matching::MatchingParamete
     if (resting_ends != "keep" && resting_ends != "drop")
       throw InputError("--resting-ends: expected keep or drop, got \"" + resting_ends + "\"");
     p.drop_resting_ends = resting_ends == "drop";
+  }
+  if (!fan_names.empty()) {
+    if (fan_names != "whole" && fan_names != "any")
+      throw InputError("--fan-names: expected whole or any, got \"" + fan_names + "\"");
+    p.fan_whole = fan_names == "whole";
   }
   return p;
 }

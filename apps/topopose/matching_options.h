@@ -21,11 +21,12 @@ struct MatchingChoices {
   double min_limb_ratio = -1.0;       ///< a shorter limb is a stub, missing
   double min_cut_confidence = -1.0;   ///< below it an extremity on a cut end is missing
   std::string resting_ends;           ///< "keep" or "drop"
+  std::string fan_names;              ///< "whole" or "any"
   double thickness_weight = -1.0;     ///< lambda of the thickness term
 
   /** \brief Registers --min-confidence, --min-part-confidence,
-   * --min-cut-confidence, --min-limb-ratio, --resting-ends and
-   * --thickness-weight on `app`. */
+   * --min-cut-confidence, --min-limb-ratio, --resting-ends, --fan-names
+   * and --thickness-weight on `app`. */
   void addTo(CLI::App& app);
   /** \brief The library's parameters with these choices applied (InputError,
    * naming the option, for a value out of range). */

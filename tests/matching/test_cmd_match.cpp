@@ -85,6 +85,15 @@ TEST(CmdMatch, TakesTheMatchingOptionsOfRun) {
                                         dir),
             1);
   EXPECT_NE(slurp(dir + "/stderr.txt").find("--min-confidence"), std::string::npos);
+  EXPECT_EQ(topopose::test::runTopopose("match --model human --fan-names some --tree " + tree +
+                                            " --out " + dir + "/r.json",
+                                        dir),
+            1);
+  EXPECT_NE(slurp(dir + "/stderr.txt").find("--fan-names"), std::string::npos);
+  EXPECT_EQ(topopose::test::runTopopose("match --model human --fan-names any --tree " + tree +
+                                            " --out " + dir + "/r.json",
+                                        dir),
+            0);
   // The same option lines in both --help texts.
   auto optionLines = [&](const std::string& command) {
     EXPECT_EQ(topopose::test::runTopopose(command + " --help", dir), 0);
@@ -95,6 +104,7 @@ TEST(CmdMatch, TakesTheMatchingOptionsOfRun) {
       const bool starts = line.rfind("  --", 0) == 0;
       if (starts)
         in = line.find("--min-") != std::string::npos || line.find("--resting-ends") != std::string::npos ||
+             line.find("--fan-names") != std::string::npos ||
              line.find("--thickness-weight") != std::string::npos;
       if (in) out += line + "\n";
     }
@@ -102,6 +112,7 @@ TEST(CmdMatch, TakesTheMatchingOptionsOfRun) {
   };
   const std::string run = optionLines("run"), match = optionLines("match");
   EXPECT_NE(run.find("--min-limb-ratio"), std::string::npos) << run;
+  EXPECT_NE(run.find("--fan-names"), std::string::npos) << run;
   EXPECT_EQ(run, match);
 }
 

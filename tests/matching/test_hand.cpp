@@ -230,12 +230,14 @@ void giveRadii(HandCase& hc) {
   }
 }
 
-FrameResult alignHand(const HandCase& hc, topopose::ModelTree::BetweenRule rule) {
+FrameResult alignHand(const HandCase& hc, topopose::ModelTree::BetweenRule rule,
+                      const MatchingParameters& params = {}) {
   auto model = topopose::io::readModel("hand", {std::string(TOPOPOSE_DATA_DIR) + "/models"});
   model.between_rule = rule;
   TreeMatchingRegistration reg;
   reg.setModel(model);
   reg.setInputTree(hc.tree);
+  reg.setParameters(params);
   FrameResult r;
   reg.align(r);
   return r;
@@ -273,12 +275,15 @@ TEST(SyntheticHands, TheFanRuleFindsTheThumbWhereTheFingersLeave) {
 }
 
 // Two fingers whose branches lie at one place across the palm cannot be
-// ordered: both are missing, the frame partial, the others still labelled.
+// ordered: both are missing, the frame partial. The other fingers' names
+// come from an order with a gap in it: by default (fan_whole) they are
+// missing too, and only the thumb, found by its own rule, is labelled;
+// without fan_whole they keep their names.
 TEST(SyntheticHands, FingersAtOnePlaceAcrossThePalmAreMissing) {
   HandCase hc = handTree("right", 2003u, 0.3, true);
   giveRadii(hc);
-  const FrameResult whole = alignHand(hc, topopose::ModelTree::BetweenRule::Fan);
-  ASSERT_TRUE(allFingersRight(whole, hc)) << whole.message;
+  const FrameResult intact = alignHand(hc, topopose::ModelTree::BetweenRule::Fan);
+  ASSERT_TRUE(allFingersRight(intact, hc)) << intact.message;
   // The ring finger's ending moved next to the middle's (a finger curled
   // behind its neighbour).
   for (TreeVertex& v : hc.tree.vertices)
@@ -287,16 +292,82 @@ TEST(SyntheticHands, FingersAtOnePlaceAcrossThePalmAreMissing) {
       v.position += shift - 0.01 * shift.normalized();
       *v.tip += shift - 0.01 * shift.normalized();
     }
-  const FrameResult r = alignHand(hc, topopose::ModelTree::BetweenRule::Fan);
+  auto labelled = [](const FrameResult& r) {
+    std::map<std::string, V> at;
+    for (const auto& p : r.parts) at[p.name] = p.position;
+    return at;
+  };
+  MatchingParameters any_fan;
+  any_fan.fan_whole = false;
+  const FrameResult r = alignHand(hc, topopose::ModelTree::BetweenRule::Fan, any_fan);
   EXPECT_TRUE(r.partial) << r.message;
   EXPECT_NE(r.message.find("their order is not clear"), std::string::npos) << r.message;
   std::set<std::string> missing(r.missing.begin(), r.missing.end());
-  EXPECT_TRUE(missing.count("middle") && missing.count("ring")) << r.message;
-  for (const auto& p : r.parts)
-    for (const char* f : {"thumb", "index", "little"})
-      if (p.name == f) {
-        EXPECT_LT((p.position - hc.tips.at(f)).norm(), 0.01) << f;
+  EXPECT_EQ(missing, (std::set<std::string>{"middle", "ring"})) << r.message;
+  const auto at = labelled(r);
+  for (const char* f : {"thumb", "index", "little"}) {
+    ASSERT_TRUE(at.count(f)) << f << ": " << r.message;
+    EXPECT_LT((at.at(f) - hc.tips.at(f)).norm(), 0.01) << f;
+  }
+  const FrameResult whole = alignHand(hc, topopose::ModelTree::BetweenRule::Fan);
+  EXPECT_TRUE(whole.partial) << whole.message;
+  EXPECT_NE(whole.message.find("their order is not clear"), std::string::npos) << whole.message;
+  EXPECT_NE(whole.message.find("index, little: not named, since the fan's names come from its "
+                               "order across the palm from thumb and the fan lacks middle, ring"),
+            std::string::npos)
+      << whole.message;
+  EXPECT_EQ(std::set<std::string>(whole.missing.begin(), whole.missing.end()),
+            (std::set<std::string>{"index", "middle", "ring", "little"}));
+  const auto at_whole = labelled(whole);
+  ASSERT_TRUE(at_whole.count("thumb")) << whole.message;
+  EXPECT_LT((at_whole.at("thumb") - hc.tips.at("thumb")).norm(), 0.01);
+  // The frame's confidence is that of the extremities it still labels.
+  if (whole.confidence)
+    for (const auto& p : whole.parts)
+      if (p.confidence && (p.name == "thumb" || p.name == "forearm")) {
+        EXPECT_LE(*whole.confidence, *p.confidence + 1e-12) << p.name;
       }
+}
+
+// A hand whose fan has every finger keeps all their names; one finger
+// fewer (its ending cut off the tree) and only the thumb is named.
+TEST(SyntheticHands, AFanWithAGapNamesOnlyTheThumb) {
+  int whole_right = 0, gap_thumb_right = 0, gap_fingers_named = 0;
+  const int poses = 20;
+  for (int k = 0; k < poses; ++k) {
+    HandCase hc = handTree("right", 4000u + static_cast<unsigned>(k), 0.5, true);
+    giveRadii(hc);
+    const FrameResult r = alignHand(hc, topopose::ModelTree::BetweenRule::Fan);
+    whole_right += allFingersRight(r, hc);
+    // The middle finger's ending and its edge leave the tree.
+    int gone = -1;
+    for (const TreeVertex& v : hc.tree.vertices)
+      if (v.tip && (*v.tip - hc.tips.at("middle")).norm() < 1e-9) gone = v.id;
+    ASSERT_GE(gone, 0);
+    HandCase cut = hc;
+    cut.tree.edges.erase(std::remove_if(cut.tree.edges.begin(), cut.tree.edges.end(),
+                                        [&](const TreeEdge& e) { return e.a == gone || e.b == gone; }),
+                         cut.tree.edges.end());
+    cut.tree.vertices.erase(cut.tree.vertices.begin() + gone);
+    for (TreeVertex& v : cut.tree.vertices)
+      if (v.id > gone) --v.id;
+    for (TreeEdge& e : cut.tree.edges) {
+      if (e.a > gone) --e.a;
+      if (e.b > gone) --e.b;
+    }
+    const FrameResult g = alignHand(cut, topopose::ModelTree::BetweenRule::Fan);
+    if (!g.partial) continue;
+    for (const auto& p : g.parts) {
+      if (p.name == "thumb") gap_thumb_right += (p.position - hc.tips.at("thumb")).norm() < 0.01;
+      for (const char* f : {"index", "middle", "ring", "little"}) gap_fingers_named += p.name == f;
+    }
+  }
+  std::cout << "[ hands    ] " << poses << " hands: " << whole_right
+            << " whole fans right; with the middle finger cut off, the thumb right in "
+            << gap_thumb_right << ", fingers named " << gap_fingers_named << "\n";
+  EXPECT_GE(whole_right, poses * 8 / 10);
+  EXPECT_GE(gap_thumb_right, poses * 8 / 10);
+  EXPECT_EQ(gap_fingers_named, 0);
 }
 
 // The labellings a frame lists (FrameResult::labellings, which the

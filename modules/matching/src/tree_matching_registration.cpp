@@ -773,7 +773,36 @@ bool TreeMatchingRegistration::align(FrameResult& result) {
     dropAmbiguousParts(result);
   }
   dropUnclearOrder(result);
+  dropIncompleteFan(result);
   return result.matched;
+}
+
+void TreeMatchingRegistration::dropIncompleteFan(FrameResult& result) const {
+  if (!params_.fan_whole || !between_.applied || !(result.matched || result.partial) ||
+      model_.between_rule != ModelTree::BetweenRule::Fan)
+    return;
+  const auto& chain = model_.between_constraints.front();
+  auto reported = [&](int m) {
+    const std::string& name = model_.parts[static_cast<std::size_t>(m)];
+    return std::any_of(result.parts.begin(), result.parts.end(),
+                       [&](const LabelledPart& p) { return p.name == name; });
+  };
+  std::vector<std::string> named, lacking;
+  for (std::size_t i = 0; i < chain.size(); ++i)
+    if (i > 0 && reported(chain[i]))
+      named.push_back(model_.parts[static_cast<std::size_t>(chain[i])]);
+    else if (!reported(chain[i]))
+      lacking.push_back(model_.parts[static_cast<std::size_t>(chain[i])]);
+  if (named.empty() || lacking.empty()) return;
+  const std::optional<double> frame = moveToMissing(result, named);
+  std::string names, without;
+  for (const std::string& n : named) names += (names.empty() ? "" : ", ") + n;
+  for (const std::string& n : lacking) without += (without.empty() ? "" : ", ") + n;
+  demoteToPartial(result, names + ": not named, since the fan's names come from its order " +
+                              "across the palm from " +
+                              model_.parts[static_cast<std::size_t>(chain.front())] +
+                              " and the fan lacks " + without);
+  if (result.confidence) result.confidence = frame;
 }
 
 void TreeMatchingRegistration::dropUnclearOrder(FrameResult& result) const {

@@ -81,6 +81,15 @@ struct MatchingParameters {
    * cannot be told apart: both are reported missing and the frame partial
    * (0: off). Measured in docs/ALGORITHMS.md section 5. */
   double fan_min_gap = 1.5;
+  /** \brief The fan rule names the parts after the chain's first (the
+   * fingers) by their order across the palm from the first, so only when
+   * the fan is whole: when any part of the chain is missing (a stub, a
+   * finger the tree lacks, an unclear neighbour, an ambiguous cut end, the
+   * first itself), the others after the first are reported missing too,
+   * and the frame is partial; the first (the thumb), found by its own rule,
+   * stays. false: they keep their names. Measured in docs/ALGORITHMS.md
+   * section 5. */
+  bool fan_whole = true;
   AlignmentLimits limits;  ///< largest trees aligned (larger: aborted, tree_too_large)
 };
 
@@ -251,6 +260,9 @@ class TreeMatchingRegistration {
                                           std::vector<int>& unclear) const;
   /** \brief Moves the chain's parts on BetweenReport::unclear branches to `missing`. */
   void dropUnclearOrder(FrameResult& result) const;
+  /** \brief With fan_whole: the chain's parts after the first go to
+   * `missing` when one of them is missing. */
+  void dropIncompleteFan(FrameResult& result) const;
   /** \brief Moves the named parts to `missing`; the smallest confidence of
    * the extremities left (none when none has one). */
   std::optional<double> moveToMissing(FrameResult& result, const std::vector<std::string>& names) const;
