@@ -46,9 +46,9 @@ void MatchingChoices::addTo(CLI::App& app) {
   app.add_option("--resting-ends", resting_ends,
                  "an extremity on an end made by cutting a loop of the skeleton, where the hull "
                  "goes on past it (a hand resting on the hip), is reported missing (drop) or "
-                 "labelled there (keep); default " +
-                     std::string(d.drop_resting_ends ? "drop" : "keep") +
-                     ", docs/ALGORITHMS.md section 7")
+                 "labelled there (keep); default: the model's (`resting_ends` in its file: "
+                 "drop for the built-in hand, whose fingers curl onto the palm, keep for the "
+                 "human and the quadruped), docs/ALGORITHMS.md sections 5 and 7")
       ->check(CLI::IsMember({"keep", "drop"}));
   app.add_option("--fan-names", fan_names,
                  "a model with the fan rule (the built-in hand) names the fingers after the "
@@ -79,7 +79,7 @@ matching::MatchingParameters MatchingChoices::resolve(matching::MatchingParamete
   if (!resting_ends.empty()) {
     if (resting_ends != "keep" && resting_ends != "drop")
       throw InputError("--resting-ends: expected keep or drop, got \"" + resting_ends + "\"");
-    p.drop_resting_ends = resting_ends == "drop";
+    p.resting_ends = resting_ends == "drop" ? matching::RestingEnds::Drop : matching::RestingEnds::Keep;
   }
   if (!fan_names.empty()) {
     if (fan_names != "whole" && fan_names != "any")

@@ -310,7 +310,7 @@ ResultSettings Pipeline::settings(int frame) const {
   add("min_part_confidence", fp.matching.min_part_confidence);
   add("min_cut_confidence", fp.matching.min_cut_end_confidence);
   add("min_limb_ratio", fp.matching.min_limb_ratio);
-  add("resting_ends", fp.matching.drop_resting_ends ? "drop" : "keep");
+  add("resting_ends", matching::dropsRestingEnds(fp.matching, m.model) ? "drop" : "keep");
   if (!fp.matching.fan_whole) add("fan_names", "any");
   add("thickness_weight", fp.matching.thickness_weight);
   add("persistence", m.options.persistence);

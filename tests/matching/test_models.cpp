@@ -176,6 +176,26 @@ TEST(ModelFiles, OtherBadKeys) {
   expectMentions(refusal(j), {"between_rule", "\"ball\" or \"fan\""});
   j["between_rule"] = "fan";  // a complete model has no root to measure the fan from
   expectMentions(refusal(j), {"between_rule", "incomplete model"});
+  j = goodModel();
+  j["resting_ends"] = "hide";
+  expectMentions(refusal(j), {"resting_ends", "\"keep\" or \"drop\"", "hide"});
+  j["resting_ends"] = true;
+  expectMentions(refusal(j), {"resting_ends", "true"});
+}
+
+// Resting ends: kept unless the model says drop (the built-in hand), and
+// written back as read.
+TEST(ModelFiles, RestingEnds) {
+  EXPECT_FALSE(topopose::io::modelFromJson(goodModel(), "toy.json").drop_resting_ends);
+  EXPECT_FALSE(topopose::io::readModel("human", dirs()).drop_resting_ends);
+  EXPECT_FALSE(topopose::io::readModel("quadruped", dirs()).drop_resting_ends);
+  const ModelTree hand = topopose::io::readModel("hand", dirs());
+  EXPECT_TRUE(hand.drop_resting_ends);
+  EXPECT_TRUE(topopose::io::modelFromJson(topopose::io::modelToJson(hand), "again").drop_resting_ends);
+  json j = goodModel();
+  j["resting_ends"] = "keep";
+  EXPECT_FALSE(topopose::io::modelFromJson(j, "toy.json").drop_resting_ends);
+  EXPECT_FALSE(topopose::io::modelToJson(topopose::io::modelFromJson(j, "toy.json")).contains("resting_ends"));
 }
 
 // The between rule: ball by default, fan as the built-in hand has it, and

@@ -395,14 +395,16 @@ TEST(TreeMatchingRegistration, AStubIsMeasuredToItsTip) {
 }
 
 // A hand on a cut end whose hull goes on past it (its tip was capped) rests
-// on the body: with drop_resting_ends it is missing, not guessed.
+// on the body: with resting ends dropped it is missing, not guessed. The
+// parameters drop or keep; by default the model decides (the human keeps,
+// a model with "resting_ends": "drop" drops).
 TEST(TreeMatchingRegistration, AHandRestingOnTheBodyIsMissing) {
   Person p;
   auto& v = p.b.tree.vertices[static_cast<std::size_t>(p.hand_l)];
   v.cut = true;
   v.tip_capped = true;
   topopose::matching::MatchingParameters drop;
-  drop.drop_resting_ends = true;
+  drop.resting_ends = topopose::matching::RestingEnds::Drop;
   const FrameResult r = match(builtin("human"), p.b.tree, drop);
   ASSERT_TRUE(r.partial) << r.message;
   ASSERT_EQ(r.missing.size(), 1u);
@@ -410,8 +412,21 @@ TEST(TreeMatchingRegistration, AHandRestingOnTheBodyIsMissing) {
   EXPECT_NE(r.message.find("rests on the body"), std::string::npos) << r.message;
   EXPECT_EQ(r.parts.size(), 6u);
   for (const auto& part : r.parts) EXPECT_NE(part.vertex, p.hand_l) << part.name;
-  // A cut end whose tip was not capped, or the rule off: matched.
+  // The rule off (the human model's default, or Keep), or a cut end whose
+  // tip was not capped: matched.
+  EXPECT_FALSE(builtin("human").drop_resting_ends);
   EXPECT_TRUE(match(builtin("human"), p.b.tree).matched);
+  topopose::ModelTree dropping = builtin("human");
+  dropping.drop_resting_ends = true;
+  const FrameResult by_model = match(dropping, p.b.tree);
+  EXPECT_TRUE(by_model.partial) << by_model.message;
+  EXPECT_EQ(by_model.missing, r.missing);
+  topopose::matching::MatchingParameters keep;
+  keep.resting_ends = topopose::matching::RestingEnds::Keep;
+  EXPECT_TRUE(match(dropping, p.b.tree, keep).matched);
+  EXPECT_TRUE(topopose::matching::dropsRestingEnds({}, dropping));
+  EXPECT_FALSE(topopose::matching::dropsRestingEnds(keep, dropping));
+  EXPECT_TRUE(topopose::matching::dropsRestingEnds(drop, builtin("human")));
   v.tip_capped = false;
   EXPECT_TRUE(match(builtin("human"), p.b.tree, drop).matched);
 }

@@ -255,6 +255,12 @@ void readSymmetry(const json& j, const std::string& source, ModelTree& m) {
     if (!ch) throw jsonError(source, "chirality", "expected \"left\" or \"right\", got " + c.dump());
     m.chirality = *ch;
   }
+  if (j.contains("resting_ends")) {
+    const json& r = j["resting_ends"];
+    if (r != "keep" && r != "drop")
+      throw jsonError(source, "resting_ends", "expected \"keep\" or \"drop\", got " + r.dump());
+    m.drop_resting_ends = r == "drop";
+  }
 }
 
 }  // namespace
@@ -332,6 +338,7 @@ json modelToJson(const ModelTree& m) {
   j["symmetric"] = groups(m.symmetric);
   if (!m.facing.empty()) j["facing"] = groups({m.facing})[0];
   if (m.chirality != Chirality::None) j["chirality"] = toString(m.chirality);
+  if (m.drop_resting_ends) j["resting_ends"] = "drop";
   return j;
 }
 

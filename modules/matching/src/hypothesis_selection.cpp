@@ -30,7 +30,7 @@ HypothesisSelection::HypothesisSelection(const ModelTree& model, const MatchingP
   // winner is checked in report().
   MatchingParameters ranking = params;
   ranking.min_limb_ratio = 0;
-  ranking.drop_resting_ends = false;
+  ranking.resting_ends = RestingEnds::Keep;
   ranking.confidence = false;  // for the winner only
   reg_.setParameters(ranking);
 }

@@ -92,6 +92,11 @@ double finiteTotal(const SkeletonTree& t) {
 
 }  // namespace
 
+bool dropsRestingEnds(const MatchingParameters& params, const ModelTree& model) {
+  return params.resting_ends == RestingEnds::Model ? model.drop_resting_ends
+                                                   : params.resting_ends == RestingEnds::Drop;
+}
+
 TreeMatchingRegistration::BranchStart TreeMatchingRegistration::branchStart(
     const SkeletonTree& tree, int vertex) {
   const auto inc = tree.incidentEdges();
@@ -955,7 +960,7 @@ std::vector<std::string> TreeMatchingRegistration::dropStubs(FrameResult& result
 
 std::vector<std::string> TreeMatchingRegistration::dropRestingEnds(FrameResult& result) const {
   std::vector<std::string> resting;
-  if (!params_.drop_resting_ends) return resting;
+  if (!dropsRestingEnds(params_, model_)) return resting;
   const auto deg = model_.degrees();
   for (const LabelledPart& p : result.parts) {
     const int m = model_.partIndex(p.name);

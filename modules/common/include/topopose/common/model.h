@@ -85,6 +85,12 @@ struct ModelTree {
    * the sequence pass reads the subject's left from them. */
   std::vector<int> facing;
   Chirality chirality = Chirality::None;  ///< which hand a hand model is (None: not a hand)
+  /** \brief The model's default for an extremity on a capped cut end (the
+   * limb rests on the body: where it ends is unknown): reported missing
+   * (true, `"resting_ends": "drop"`: the hand, whose fingers curl onto
+   * the palm) or labelled there (false, the default: a person's hand on
+   * the hip). matching::MatchingParameters::resting_ends may override it. */
+  bool drop_resting_ends = false;
   std::string source;  ///< file it was read from, or "built-in"/"bvh:<file>"
 
   /** \brief Index of a part by name, -1 when there is none. */

@@ -28,6 +28,14 @@ namespace topopose::matching {
  * own and the best alternatives its confidences were measured against). */
 constexpr std::size_t kMaxLabellings = 8;
 
+/** \brief What becomes of an extremity on a capped cut end
+ * (MatchingParameters::resting_ends). */
+enum class RestingEnds {
+  Model,  ///< the model's choice (ModelTree::drop_resting_ends)
+  Keep,   ///< labelled there
+  Drop    ///< reported missing
+};
+
 /** \brief Parameters of the matching stage. */
 struct MatchingParameters {
   double threshold = 2.0;  ///< T_d on the normalised distance (the paper uses 0.4 and 2.0)
@@ -59,8 +67,10 @@ struct MatchingParameters {
   double min_limb_ratio = 0.65;
   /** \brief An extremity on a cut end whose tip was capped (the hull goes on
    * past it: the limb rests on the body, TreeVertex::tip_capped) is reported
-   * missing, and the frame partial. */
-  bool drop_resting_ends = false;
+   * missing, and the frame partial (Drop), or labelled there (Keep); by
+   * default the model says (dropsRestingEnds(): the built-in hand drops,
+   * the human and quadruped keep; docs/ALGORITHMS.md sections 5 and 7). */
+  RestingEnds resting_ends = RestingEnds::Model;
   double min_confidence = 0.0;    ///< a frame less confident aborts as `ambiguous`
   /** \brief An extremity less confident than this is not reported: it is
    * missing and the frame partial (`... ambiguous` in the message). Off (0)
@@ -92,6 +102,10 @@ struct MatchingParameters {
   bool fan_whole = true;
   AlignmentLimits limits;  ///< largest trees aligned (larger: aborted, tree_too_large)
 };
+
+/** \brief Whether extremities on capped cut ends are dropped: the
+ * parameters' choice, or the model's when they leave it to the model. */
+bool dropsRestingEnds(const MatchingParameters& params, const ModelTree& model);
 
 /** \brief How the between constraints were settled (for messages and tests). */
 struct BetweenReport {
