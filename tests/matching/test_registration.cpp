@@ -8,6 +8,8 @@
 
 #include <gtest/gtest.h>
 
+#include <sstream>
+
 #include <algorithm>
 #include <cmath>
 #include <map>
@@ -242,6 +244,38 @@ TEST(TreeMatchingRegistration, ChainOrdersFourIdenticalFingers) {
     EXPECT_TRUE(up || down) << order[0] << " " << order[1] << " " << order[2] << " " << order[3];
   } while (std::next_permutation(angles.begin(), angles.end()));
   EXPECT_GT(changed, 0) << "the optimum alone was always in order: the chain was not exercised";
+}
+
+// Fingers of four lengths whose lengths put the cheapest labelling out of
+// the fan's order: the chain's order costs more, within between_tolerance
+// it is taken, beyond it the frame aborts saying what that order costs.
+TEST(TreeMatchingRegistration, AChainOrderTooCostlyIsReportedWithItsCost) {
+  ModelTree m = fourFingers();
+  for (int f = 1; f <= 4; ++f) m.edges[static_cast<std::size_t>(f)].length = 0.5 + 0.5 * f;
+  TreeBuilder b;
+  const int palm = b.vertex({0, 0, 0});
+  b.edge(palm, b.leaf({0, 0, -1}));
+  const std::vector<std::pair<double, double>> fingers = {{50, 1.0}, {75, 2.0}, {100, 1.5}, {125, 2.5}};
+  for (const auto& [a, len] : fingers) {
+    const double r = a * M_PI / 180;
+    b.edge(palm, b.leaf({len * std::cos(r), 0, len * std::sin(r)}), len);
+  }
+  TreeMatchingRegistration loose;
+  loose.setModel(m);
+  loose.setInputTree(b.tree);
+  FrameResult ok;
+  ASSERT_TRUE(loose.align(ok)) << ok.message;
+  EXPECT_TRUE(loose.getBetweenReport().changed) << ok.message;
+  topopose::matching::MatchingParameters strict;
+  strict.between_tolerance = 0.0;
+  const FrameResult r = match(m, b.tree, strict);
+  EXPECT_EQ(r.reason, AbortReason::ConstraintsUnsatisfiable) << r.message;
+  std::ostringstream cost;
+  cost.precision(4);
+  cost << *ok.distance;
+  EXPECT_NE(r.message.find("kept, the best of them at distance " + cost.str() + ")"),
+            std::string::npos)
+      << r.message;
 }
 
 TEST(TreeMatchingRegistration, BrokenChainIsReported) {

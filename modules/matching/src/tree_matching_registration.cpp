@@ -545,7 +545,13 @@ void TreeMatchingRegistration::settleBetween(FrameResult& result) {
                                               : "") +
       " within " + fmt(params_.between_tolerance) + " of the optimal distance " +
       fmt(alignment_.distance) + " (" + std::to_string(between_.orders_tried) + " orders tried, " +
-      std::to_string(kept.size()) + " kept)";
+      std::to_string(kept.size()) + " kept" +
+      (kept.empty() ? std::string()
+       : std::isfinite(best.distance)
+           ? ", the best of them at distance " + fmt(best.distance) +
+                 (best.distance > params_.threshold ? ", above the threshold" : "")
+           : ", none of them alignable") +
+      ")";
   if (params_.keep_best_when_unsatisfiable) {
     result.message = why + "; kept the optimal alignment";
   } else {
