@@ -230,5 +230,30 @@ TEST(FrameTitle, NamesTheMissingPartsOfAPartialFrame) {
             "partial: hand_l, hand_r not found");
 }
 
+// A long message is broken at spaces into lines of the width; short lines,
+// line breaks of its own and words longer than the width are kept apart.
+TEST(FrameTitle, LongLinesAreBrokenAtSpaces) {
+  EXPECT_EQ(render::wrapLines("", 10), "");
+  EXPECT_EQ(render::wrapLines("short", 10), "short");
+  EXPECT_EQ(render::wrapLines("one two three four", 9), "one two\nthree\nfour");
+  EXPECT_EQ(render::wrapLines("first line\nsecond one here", 10), "first line\nsecond one\nhere");
+  EXPECT_EQ(render::wrapLines("abcdefghijkl mn", 5), "abcde\nfghij\nkl mn");
+  EXPECT_EQ(render::wrapLines("ends in spaces   ", 6), "ends\nin\nspaces");
+  EXPECT_EQ(render::wrapLines("a\n\nb", 3), "a\n\nb");
+  // Every line of a long message fits, and no word is lost.
+  const std::string msg =
+      "partial: thumb not found: the branch labelled so is shorter than 0.65 of the model's limb "
+      "(a stub: the limb may lie along the body); distance 0.7177; index, middle, ring, little: "
+      "not named";
+  const std::string w = render::wrapLines(msg, 40);
+  std::stringstream lines(w);
+  std::string joined;
+  for (std::string line; std::getline(lines, line);) {
+    EXPECT_LE(line.size(), 40u) << line;
+    joined += (joined.empty() ? "" : " ") + line;
+  }
+  EXPECT_EQ(joined, msg);
+}
+
 }  // namespace
 }  // namespace topopose

@@ -6,6 +6,7 @@
 
 #include "topopose/common/error.h"
 
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <cstdio>
@@ -101,6 +102,34 @@ std::string frameTitle(const FrameResult& r) {
   }
   if (!r.matched && !r.message.empty()) t << "\n" << r.message;
   return t.str();
+}
+
+std::string wrapLines(const std::string& text, std::size_t width) {
+  width = std::max<std::size_t>(1, width);
+  std::string out;
+  std::size_t start = 0;
+  while (start <= text.size()) {
+    const std::size_t end = std::min(text.find('\n', start), text.size());
+    std::string line = text.substr(start, end - start);
+    if (start > 0) out += '\n';
+    while (line.size() > width) {
+      // The last space that keeps the line within the width, else a cut.
+      std::size_t cut = line.rfind(' ', width);
+      const bool at_space = cut != std::string::npos && cut > 0;
+      if (!at_space) cut = width;
+      const std::size_t next = at_space ? line.find_first_not_of(' ', cut) : cut;
+      if (next == std::string::npos) {  // only spaces past the cut
+        line.resize(cut);
+        break;
+      }
+      out += line.substr(0, cut) + '\n';
+      line = line.substr(next);
+    }
+    out += line;
+    if (end == text.size()) break;
+    start = end + 1;
+  }
+  return out;
 }
 
 Scene sceneOf(const FrameResult& result, const Eigen::Vector3d& up) {

@@ -504,6 +504,7 @@ vtkSmartPointer<vtkRenderWindow> offscreenWindow(const DisplayGuard& display,
 struct TitleLayout {
   int font = 0;
   int lines = 0;
+  std::string text;  // the title broken into lines that fit the width
 };
 
 TitleLayout titleLayout(const std::string& title, const SnapshotOptions& options) {
@@ -511,17 +512,30 @@ TitleLayout titleLayout(const std::string& title, const SnapshotOptions& options
   t.font =
       std::clamp(static_cast<int>(std::lround(std::min(options.width, options.height) * 0.026)),
                  11, 48);
-  // The title's longest line must fit the width (about 0.6 em per character
-  // of bold Arial): shrink the font rather than cut the text.
-  std::size_t longest = 0;
-  std::stringstream lines(title);
-  for (std::string line; std::getline(lines, line);) {
-    ++t.lines;
-    longest = std::max(longest, line.size());
+  // Every line must fit the width (about 0.62 em per character of bold
+  // Arial): a long first line shrinks the font, down to a readable 11 px;
+  // beyond, and for a long message, the lines are broken at spaces (a
+  // shrunk font, down to 8 px, keeps them to six or fewer).
+  std::size_t first = 0;
+  {
+    std::stringstream lines(title);
+    std::string line;
+    if (std::getline(lines, line)) first = line.size();
   }
-  if (longest > 0)
-    t.font = std::clamp(
-        static_cast<int>((options.width - 24) / (0.62 * static_cast<double>(longest))), 8, t.font);
+  auto fits = [&](int font) {
+    return static_cast<std::size_t>(
+        std::max(1.0, (options.width - 24) / (0.62 * static_cast<double>(font))));
+  };
+  if (first > 0) t.font = std::clamp(static_cast<int>(t.font * std::min(1.0, static_cast<double>(fits(t.font)) / static_cast<double>(first))), 11, t.font);
+  auto layout = [&] {
+    t.text = wrapLines(title, fits(t.font));
+    t.lines = static_cast<int>(std::count(t.text.begin(), t.text.end(), '\n')) + (t.text.empty() ? 0 : 1);
+  };
+  layout();
+  while (t.lines > 6 && t.font > 8) {
+    --t.font;
+    layout();
+  }
   return t;
 }
 
@@ -649,7 +663,7 @@ void renderSnapshot(const Scene& scene, const SnapshotOptions& options,
   title_layer->SetLayer(1);
   title_layer->InteractiveOff();
   if (!scene.title.empty()) {
-    title_layer->AddActor2D(textAt(scene.title, 10, options.height - 8, title.font, kTextColour,
+    title_layer->AddActor2D(textAt(title.text, 10, options.height - 8, title.font, kTextColour,
                                    true, VTK_TEXT_LEFT, VTK_TEXT_TOP));
   }
   window->AddRenderer(title_layer);

@@ -73,6 +73,11 @@ Eigen::Vector3d partColour(const std::string& name);
  * second line, its message. */
 std::string frameTitle(const FrameResult& result);
 
+/** \brief `text` with each line broken at spaces into lines of at most
+ * `width` characters (a word longer than that is cut): how a picture's
+ * title fits its width. */
+std::string wrapLines(const std::string& text, std::size_t width);
+
 /** \brief A scene of a frame's result: its parts, its tree (pointing into
  * `result`, which must outlive the scene) and its title; add the volumes. */
 Scene sceneOf(const FrameResult& result, const Eigen::Vector3d& up = Eigen::Vector3d::UnitZ());
