@@ -492,11 +492,9 @@ bool TreeMatchingRegistration::orderAdmissible(const std::vector<int>& m2d) cons
   return std::any_of(kept.begin(), kept.end(), [](const ChainOrder& c) { return c.identity; });
 }
 
-bool TreeMatchingRegistration::settleAlternative(
-    Alignment& alt, const std::vector<std::vector<int>>& forbidden) const {
-  const std::vector<int> members = chainMembers(alt.model_to_data);
-  BetweenReport scratch;
-  const std::vector<ChainOrder> kept = keptOrders(alt.model_to_data, members, scratch);
+Alignment TreeMatchingRegistration::cheapestOrder(
+    const std::vector<ChainOrder>& kept, const std::vector<int>& members,
+    const std::vector<std::vector<int>>& forbidden) const {
   Alignment best;
   for (std::size_t k = 0; k < kept.size() && k < kMaxOrderRuns; ++k) {
     std::vector<int> pins(model_.parts.size(), -1);
@@ -508,6 +506,15 @@ bool TreeMatchingRegistration::settleAlternative(
         a.distance < best.distance)
       best = std::move(a);
   }
+  return best;
+}
+
+bool TreeMatchingRegistration::settleAlternative(
+    Alignment& alt, const std::vector<std::vector<int>>& forbidden) const {
+  const std::vector<int> members = chainMembers(alt.model_to_data);
+  BetweenReport scratch;
+  const std::vector<ChainOrder> kept = keptOrders(alt.model_to_data, members, scratch);
+  Alignment best = cheapestOrder(kept, members, forbidden);
   if (!std::isfinite(best.distance)) return false;
   alt = std::move(best);
   return true;
@@ -521,17 +528,7 @@ void TreeMatchingRegistration::settleBetween(FrameResult& result) {
   const std::vector<ChainOrder> kept = keptOrders(alignment_.model_to_data, members, between_);
   for (const ChainOrder& c : kept)
     if (c.identity) return;  // the optimum itself satisfies everything
-  Alignment best;
-  for (std::size_t k = 0; k < kept.size() && k < kMaxOrderRuns; ++k) {
-    std::vector<int> pins(model_.parts.size(), -1);
-    for (int m : members)
-      pins[static_cast<std::size_t>(m)] = kept[k].m2d[static_cast<std::size_t>(m)];
-    Alignment a;
-    std::string why;
-    if (run(pins, params_.coordinate_constraints, a, why) != HomeomorphicAlignment::Status::Ok)
-      continue;
-    if (a.distance < best.distance) best = std::move(a);
-  }
+  Alignment best = cheapestOrder(kept, members, {});
   const double limit = std::min(alignment_.distance + params_.between_tolerance, params_.threshold);
   if (std::isfinite(best.distance) && best.distance <= limit) {
     alignment_ = std::move(best);

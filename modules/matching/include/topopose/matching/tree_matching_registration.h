@@ -256,6 +256,11 @@ class TreeMatchingRegistration {
    * when the last align() did not apply them): an alternative labelling
    * that breaks them is not one the frame may report. */
   bool orderAdmissible(const std::vector<int>& m2d) const;
+  /** \brief The cheapest alignment with `members` pinned as one of the
+   * first 24 orders of `kept` places them, within `forbidden`
+   * (an infinite distance when none aligns). */
+  Alignment cheapestOrder(const std::vector<ChainOrder>& kept, const std::vector<int>& members,
+                          const std::vector<std::vector<int>>& forbidden) const;
   /** \brief Replaces `alt` (an alternative labelling, `forbidden` its
    * banned pairs) by the cheapest alignment, within the same bans, that
    * puts its between-constrained branches in an order the rules keep;
