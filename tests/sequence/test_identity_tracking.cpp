@@ -374,6 +374,14 @@ TEST(IdentityTracking, TheMotionChoosesAmongAFramesLabellings) {
   EXPECT_TRUE(a[6].track->changed);
   EXPECT_TRUE(straight(a[6], "hand_r"));
   EXPECT_DOUBLE_EQ(*a[6].distance, 0.31);
+  const std::string note = "; the sequence pass reports labelling 1 (distance 0.31)";
+  auto count = [](const std::string& text, const std::string& what) {
+    int n = 0;
+    for (std::size_t at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
+    return n;
+  };
+  EXPECT_EQ(count(a[6].message, note), 1) << a[6].message;
+  EXPECT_EQ(a[5].message.find("sequence pass"), std::string::npos) << a[5].message;
   for (const FrameResult& r : a) {
     ASSERT_TRUE(r.track);
     if (r.frame != 6) {
@@ -386,6 +394,7 @@ TEST(IdentityTracking, TheMotionChoosesAmongAFramesLabellings) {
   EXPECT_EQ(again.changed, 1);
   EXPECT_EQ(a[6].track->labelling, 1);
   EXPECT_TRUE(straight(a[6], "hand_r"));
+  EXPECT_EQ(count(a[6].message, note), 1) << a[6].message;
   // The same frames moved 2 m apart from one another are not a take: frame 6
   // goes back to its own labelling, parts and distance with it.
   for (FrameResult& r : a) {
@@ -399,6 +408,7 @@ TEST(IdentityTracking, TheMotionChoosesAmongAFramesLabellings) {
   EXPECT_EQ(a[6].track->why, "independent");
   EXPECT_DOUBLE_EQ(*a[6].distance, 0.30);
   EXPECT_NEAR(part(a[6], "hand_r").position.z(), 1.4, 1e-9);  // its own: 0.5 m up
+  EXPECT_EQ(a[6].message.find("sequence pass"), std::string::npos) << a[6].message;
 
   sequence::TrackOptions own;
   own.alignment_weight = 0;

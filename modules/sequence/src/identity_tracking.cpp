@@ -89,6 +89,9 @@ struct Candidate {
   bool current = false;  // the parts the frame reports now
 };
 
+// How a frame's message says the pass reports another of its labellings.
+constexpr const char* kReportsNote = "; the sequence pass reports labelling ";
+
 // The frame's candidates, the labelling it reports now first.
 std::vector<Candidate> candidates(const FrameResult& r, const ModelTree& model, bool others) {
   const Pose now = poseOf(r.parts, model);
@@ -409,11 +412,18 @@ class Pass {
       ft.labelling = cand[t][c].labelling;
       if (!cand[t][c].current) {
         reportCandidate(results_[i], cand[t][c], model_);
-        std::ostringstream note;
-        note.precision(4);
-        note << "; the sequence pass reports labelling " << cand[t][c].labelling << " (distance "
-             << results_[i].distance.value_or(0.0) << ")";
-        results_[i].message += note.str();
+        // The message says which labelling the frame reports when it is not
+        // its own (an earlier pass's note replaced).
+        std::string& message = results_[i].message;
+        const std::size_t earlier = message.find(kReportsNote);
+        if (earlier != std::string::npos) message.erase(earlier);
+        if (cand[t][c].labelling != 0) {
+          std::ostringstream note;
+          note.precision(4);
+          note << kReportsNote << cand[t][c].labelling << " (distance "
+               << results_[i].distance.value_or(0.0) << ")";
+          message += note.str();
+        }
       }
       if (pattern != 0) rename(results_[i], model_, pairs_, pattern);
       applied_[i] = pattern;
