@@ -526,7 +526,10 @@ TitleLayout titleLayout(const std::string& title, const SnapshotOptions& options
     return static_cast<std::size_t>(
         std::max(1.0, (options.width - 24) / (0.62 * static_cast<double>(font))));
   };
-  if (first > 0) t.font = std::clamp(static_cast<int>(t.font * std::min(1.0, static_cast<double>(fits(t.font)) / static_cast<double>(first))), 11, t.font);
+  if (first > fits(t.font))
+    t.font = std::clamp(static_cast<int>(t.font * static_cast<double>(fits(t.font)) /
+                                         static_cast<double>(first)),
+                        11, t.font);
   auto layout = [&] {
     t.text = wrapLines(title, fits(t.font));
     t.lines = static_cast<int>(std::count(t.text.begin(), t.text.end(), '\n')) + (t.text.empty() ? 0 : 1);
