@@ -134,6 +134,78 @@ TEST(DepthHull, TwoOpposedCamerasCarveTheBoxWithALargeThickness) {
   expectBox(g, 0.0, g.voxelSize());
 }
 
+// The carving rule of depth_hull.h, voxel by voxel, against compute() (which
+// tests only the voxels of a row within the depths the images hold): two
+// oblique cameras, so that every lattice axis changes a voxel's depth, each
+// pixel its own thickness. A voxel the rule puts clearly inside (or outside:
+// by more than a micrometre of depth and a thousandth of a pixel) must be so
+// in the hull.
+TEST(DepthHull, EveryVoxelFollowsTheCarvingRule) {
+  DepthRig rig = boxRig();
+  rig.cameras.clear();
+  const Eigen::Vector3d centre = 0.5 * (kBoxMin + kBoxMax), up(0, -1, 0);
+  const Eigen::Vector3d at[2] = {{1.2, -0.5, 0.4}, {-1.0, 0.7, 0.6}};
+  for (int k = 0; k < 2; ++k) {
+    DepthCamera dc = frontCamera();
+    dc.camera = test::lookAt("oblique" + std::to_string(k), at[k], centre, up, 320, 240, 900);
+    dc.thickness = 0.06;
+    rig.cameras.push_back(dc);
+  }
+  hull::DepthHullSource src;
+  src.setDepthRig(rig);
+  src.setGridSize(70);
+  std::vector<cv::Mat> raw, depth, thick;
+  for (const DepthCamera& dc : rig.cameras) {
+    raw.push_back(boxDepth(dc.camera));
+    cv::Mat f;
+    raw.back().convertTo(f, CV_32F, kScale);
+    depth.push_back(hull::filterDepth(f));
+    thick.push_back(hull::shapedThickness(depth.back(), dc.camera, *dc.thickness));
+  }
+  src.setDepthImages(raw);
+  VoxelGrid g;
+  src.compute(g);
+  const double half = 0.5 * g.voxelSize(), eps = 1e-6, px = 1e-3;
+  std::size_t in = 0, out = 0, wrong = 0;
+  for (std::size_t i = 0; i < g.size(); ++i) {
+    const Eigen::Vector3d p = g.toWorld(i);
+    bool surely_in = true, surely_out = false;
+    for (std::size_t k = 0; k < rig.cameras.size() && !surely_out; ++k) {
+      const Camera& c = rig.cameras[k].camera;
+      const Eigen::Vector3d xc = c.R * p + c.t;
+      const Eigen::Vector3d h = c.K * xc;
+      const double u = h.x() / h.z(), v = h.y() / h.z();
+      const double iu = std::floor(u + 0.5), iv = std::floor(v + 0.5);
+      const bool clear = std::abs(u + 0.5 - std::round(u + 0.5)) > px &&
+                         std::abs(v + 0.5 - std::round(v + 0.5)) > px;
+      if (!clear) {
+        surely_in = false;
+        continue;
+      }
+      if (iu < 0 || iv < 0 || iu >= c.width || iv >= c.height) {
+        surely_out = true;
+        break;
+      }
+      const double d = depth[k].at<float>(static_cast<int>(iv), static_cast<int>(iu));
+      const double t = thick[k].at<float>(static_cast<int>(iv), static_cast<int>(iu));
+      if (!(d > 0) || xc.z() < d - half - eps || xc.z() > d + t + eps)
+        surely_out = true;
+      else if (xc.z() < d - half + eps || xc.z() > d + t - eps)
+        surely_in = false;
+    }
+    if (surely_out) {
+      ++out;
+      if (g[i] && wrong++ < 3) ADD_FAILURE() << "occupied, yet outside: " << p.transpose();
+    } else if (surely_in) {
+      ++in;
+      if (!g[i] && wrong++ < 3) ADD_FAILURE() << "empty, yet inside: " << p.transpose();
+    }
+  }
+  EXPECT_EQ(wrong, 0u);
+  EXPECT_GT(in, 2000u);  // the cameras' slabs meet in the box
+  EXPECT_GT(out, g.size() / 2);
+}
+
 namespace {
 
 // A cylinder of radius 5 cm along y (|y| <= 8 cm), axis 2.55 m in front of

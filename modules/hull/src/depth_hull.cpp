@@ -229,6 +229,7 @@ void DepthHullSource::compute(VoxelGrid& output) {
     const Camera* cam;
     const cv::Mat* depth;
     const cv::Mat* thick;  // per pixel (shaped), or none: `thickness` everywhere
+    double z_lo = 0, z_hi = 0;  // camera depths a voxel centre may have and still be inside
   };
   std::vector<Table> tabs;
   std::vector<cv::Mat> thick(rig_.cameras.size());
@@ -252,6 +253,43 @@ void DepthHullSource::compute(VoxelGrid& output) {
     tabs.push_back(t);
   }
   const double half = 0.5 * s;
+  // The depths of the measured pixels bound where an inside voxel can be:
+  // a row of voxels is tested only where its camera depth lies within them.
+  for (Table& t : tabs) {
+    double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+    for (int v = 0; v < t.depth->rows; ++v) {
+      const float* dp = t.depth->ptr<float>(v);
+      const float* tp = t.thick ? t.thick->ptr<float>(v) : nullptr;
+      for (int u = 0; u < t.depth->cols; ++u) {
+        if (!(dp[u] > 0.0f)) continue;
+        lo = std::min(lo, static_cast<double>(dp[u]) - half);
+        hi = std::max(hi, static_cast<double>(dp[u]) +
+                              (tp ? static_cast<double>(tp[u]) : t.thickness));
+      }
+    }
+    t.z_lo = lo;
+    t.z_hi = hi;
+  }
+  // [x0, x1) of a row (y, z) outside which no camera sees a voxel centre
+  // within its depths; one voxel of margin either side for rounding, the
+  // test itself (inside) decides every voxel in the range.
+  auto rowRange = [&](int y, int z, int& x0, int& x1) {
+    const double n = g.nx();
+    double lo = 0.0, hi = n;
+    for (const Table& t : tabs) {
+      const double a = ((t.c0 + z * t.cz) + y * t.cy).z(), b = t.cx.z();
+      if (std::abs(b) < 1e-12) {
+        if (!(a >= t.z_lo && a <= t.z_hi)) hi = lo;
+        continue;
+      }
+      const double f0 = (t.z_lo - a) / b, f1 = (t.z_hi - a) / b;
+      lo = std::max(lo, std::floor(std::min(f0, f1)) - 1.0);
+      hi = std::min(hi, std::ceil(std::max(f0, f1)) + 2.0);
+    }
+    x0 = static_cast<int>(std::clamp(lo, 0.0, n));
+    x1 = std::max(x0, static_cast<int>(std::clamp(hi, 0.0, n)));
+  };
+
   auto inside = [&](const Table& t, int x, int y, int z) {
     const Eigen::Vector3d xc = ((t.c0 + z * t.cz) + y * t.cy) + x * t.cx;
     if (!(xc.z() > 0.0)) return false;
@@ -277,12 +315,15 @@ void DepthHullSource::compute(VoxelGrid& output) {
   std::uint8_t* out = output.data().data();
   auto work = [&](int tid) {
     for (int z = tid; z < g.nz(); z += nthreads)
-      for (int y = 0; y < g.ny(); ++y)
+      for (int y = 0; y < g.ny(); ++y) {
+        int x0, x1;
+        rowRange(y, z, x0, x1);
         for (int x = 0; x < g.nx(); ++x) {
-          bool in = true;
+          bool in = x >= x0 && x < x1;
           for (std::size_t k = 0; k < tabs.size() && in; ++k) in = inside(tabs[k], x, y, z);
           out[g.index(x, y, z)] = in ? 1 : 0;
         }
+      }
   };
   runOnThreads(nthreads, work);
 }

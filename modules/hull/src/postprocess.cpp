@@ -44,30 +44,9 @@ void filterAxis(VoxelGrid& grid, int axis, int k, bool dilation) {
     }
 }
 
-
 std::size_t closeWhole(VoxelGrid& grid, int k);
 std::pair<std::size_t, std::size_t> keepLargestWhole(VoxelGrid& grid);
 std::pair<std::size_t, std::size_t> fillWhole(VoxelGrid& grid);
-
-// The bounding box of the occupied voxels; false when there is none.
-bool objectBox(const VoxelGrid& g, Eigen::Vector3i& lo, Eigen::Vector3i& hi) {
-  lo = g.dims();
-  hi = Eigen::Vector3i::Constant(-1);
-  for (int z = 0; z < g.nz(); ++z)
-    for (int y = 0; y < g.ny(); ++y) {
-      const std::uint8_t* row = g.data().data() + g.index(0, y, z);
-      int first = -1, last = -1;
-      for (int x = 0; x < g.nx(); ++x)
-        if (row[x]) {
-          if (first < 0) first = x;
-          last = x;
-        }
-      if (first < 0) continue;
-      lo = lo.cwiseMin(Eigen::Vector3i(first, y, z));
-      hi = hi.cwiseMax(Eigen::Vector3i(last, y, z));
-    }
-  return hi.x() >= 0;
-}
 
 // The part [lo, hi] of a grid (same lattice), and its way back.
 VoxelGrid extract(const VoxelGrid& g, const Eigen::Vector3i& lo, const Eigen::Vector3i& hi) {
@@ -94,7 +73,7 @@ void paste(VoxelGrid& g, const VoxelGrid& sub, const Eigen::Vector3i& lo) {
 template <typename Op>
 auto onObjectBox(VoxelGrid& g, int margin, Op op) -> decltype(op(g)) {
   Eigen::Vector3i lo, hi;
-  if (!objectBox(g, lo, hi)) return op(g);
+  if (!g.occupiedBounds(lo, hi)) return op(g);
   lo = (lo - Eigen::Vector3i::Constant(margin)).cwiseMax(Eigen::Vector3i::Zero());
   hi = (hi + Eigen::Vector3i::Constant(margin)).cwiseMin(g.dims() - Eigen::Vector3i::Ones());
   if (lo == Eigen::Vector3i::Zero() && hi == g.dims() - Eigen::Vector3i::Ones()) return op(g);
