@@ -58,6 +58,15 @@ void MatchingChoices::addTo(CLI::App& app) {
                      std::string(d.fan_whole ? "whole" : "any") +
                      ", docs/ALGORITHMS.md section 5 has the measurement")
       ->check(CLI::IsMember({"whole", "any"}));
+  app.add_option("--complete-threshold", complete_threshold,
+                 "T_c: a frame labelled whole (every extremity on an ending of the tree) at a "
+                 "distance above this is too unlike the model to trust: aborted "
+                 "(distance_above_threshold), since such labellings of real motion from few "
+                 "views were mostly wrong (" +
+                     byDefault(d.complete_threshold) +
+                     "; at or above --threshold: off, the paper's rule; docs/ALGORITHMS.md "
+                     "section 7)")
+      ->check(CLI::NonNegativeNumber);
   app.add_option("--thickness-weight", thickness_weight,
                  "weight of the limb-thickness term of the alignment cost (0: the paper's cost; " +
                      byDefault(d.thickness_weight) + ", docs/ALGORITHMS.md sections 4 and 7)")
@@ -76,6 +85,7 @@ matching::MatchingParameters MatchingChoices::resolve(matching::MatchingParamete
     p.min_cut_end_confidence = unit(min_cut_confidence, "--min-cut-confidence");
   if (min_limb_ratio >= 0) p.min_limb_ratio = unit(min_limb_ratio, "--min-limb-ratio");
   if (thickness_weight >= 0) p.thickness_weight = thickness_weight;
+  if (complete_threshold >= 0) p.complete_threshold = complete_threshold;
   if (!resting_ends.empty()) {
     if (resting_ends != "keep" && resting_ends != "drop")
       throw InputError("--resting-ends: expected keep or drop, got \"" + resting_ends + "\"");

@@ -23,10 +23,11 @@ struct MatchingChoices {
   std::string resting_ends;           ///< "keep" or "drop"
   std::string fan_names;              ///< "whole" or "any"
   double thickness_weight = -1.0;     ///< lambda of the thickness term
+  double complete_threshold = -1.0;   ///< T_c: a complete labelling above it aborts
 
   /** \brief Registers --min-confidence, --min-part-confidence,
-   * --min-cut-confidence, --min-limb-ratio, --resting-ends, --fan-names
-   * and --thickness-weight on `app`. */
+   * --min-cut-confidence, --min-limb-ratio, --resting-ends, --fan-names,
+   * --thickness-weight and --complete-threshold on `app`. */
   void addTo(CLI::App& app);
   /** \brief The library's parameters with these choices applied (InputError,
    * naming the option, for a value out of range). */

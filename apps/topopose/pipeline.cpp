@@ -304,6 +304,7 @@ ResultSettings Pipeline::settings(int frame) const {
   add("grid", m.options.grid);
   add("threshold", m.options.threshold);
   const pipeline::FrameParameters& fp = m.labeller.getParameters();
+  add("complete_threshold", fp.matching.complete_threshold);
   add("closings", m.input.clouds.empty() ? fp.closings : fp.cloud_closings);
   add("pick", m.options.pick);
   add("min_confidence", fp.matching.min_confidence);

@@ -264,6 +264,9 @@ TEST_F(EndToEnd, ResumeKeepsOnlyResultsMadeWithTheSameSettings) {
   EXPECT_EQ(readJson(out + "/frames/2.json").dump(), before);
   EXPECT_EQ(runTopopose(args + " --grid 40 --min-limb-ratio 0.5", out), 1);
   EXPECT_NE(stderrOf(out).find("min_limb_ratio 0.65 (this run: 0.5)"), std::string::npos) << stderrOf(out);
+  EXPECT_EQ(result["settings"]["complete_threshold"], 0.7);
+  EXPECT_EQ(runTopopose(args + " --grid 40 --complete-threshold 2", out), 1);
+  EXPECT_NE(stderrOf(out).find("complete_threshold 0.7 (this run: 2.0)"), std::string::npos) << stderrOf(out);
 
   // A frame whose silhouette was missing is tried again once it is there.
   const std::string sil = cap + "/cam00/000001.png";

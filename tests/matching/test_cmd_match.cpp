@@ -94,6 +94,20 @@ TEST(CmdMatch, TakesTheMatchingOptionsOfRun) {
                                             " --out " + dir + "/r.json",
                                         dir),
             0);
+  // T_c: this whole labelling costs more than 0.001, so it is aborted.
+  ASSERT_EQ(topopose::test::runTopopose("match --model human --complete-threshold 0.001 --tree " +
+                                            tree + " --out " + dir + "/tc.json",
+                                        dir),
+            0)
+      << slurp(dir + "/stderr.txt");
+  const topopose::FrameResult tc = topopose::io::readResult(dir + "/tc.json");
+  EXPECT_EQ(tc.reason, topopose::AbortReason::DistanceAboveThreshold);
+  EXPECT_NE(tc.message.find("complete threshold 0.001"), std::string::npos) << tc.message;
+  EXPECT_EQ(topopose::test::runTopopose("match --model human --complete-threshold -1 --tree " +
+                                            tree + " --out " + dir + "/tc.json",
+                                        dir),
+            1);
+  EXPECT_NE(slurp(dir + "/stderr.txt").find("--complete-threshold"), std::string::npos);
   // The same option lines in both --help texts.
   auto optionLines = [&](const std::string& command) {
     EXPECT_EQ(topopose::test::runTopopose(command + " --help", dir), 0);
@@ -105,7 +119,8 @@ TEST(CmdMatch, TakesTheMatchingOptionsOfRun) {
       if (starts)
         in = line.find("--min-") != std::string::npos || line.find("--resting-ends") != std::string::npos ||
              line.find("--fan-names") != std::string::npos ||
-             line.find("--thickness-weight") != std::string::npos;
+             line.find("--thickness-weight") != std::string::npos ||
+             line.find("--complete-threshold") != std::string::npos;
       if (in) out += line + "\n";
     }
     return out;
@@ -113,6 +128,7 @@ TEST(CmdMatch, TakesTheMatchingOptionsOfRun) {
   const std::string run = optionLines("run"), match = optionLines("match");
   EXPECT_NE(run.find("--min-limb-ratio"), std::string::npos) << run;
   EXPECT_NE(run.find("--fan-names"), std::string::npos) << run;
+  EXPECT_NE(run.find("--complete-threshold"), std::string::npos) << run;
   EXPECT_EQ(run, match);
 }
 

@@ -188,6 +188,66 @@ TEST(TreeMatchingRegistration, ThresholdCycleAndSize) {
   EXPECT_NE(r.message.find("46"), std::string::npos) << r.message;
 }
 
+// T_c: a whole labelling far from the model is aborted, the distance kept;
+// at or above T_d, or above the distance, the rule is off; a partial frame
+// keeps T_d alone.
+TEST(TreeMatchingRegistration, AWholeLabellingFarFromTheModelIsAborted) {
+  // A person whose arms are six times too long (no stub rule, so that
+  // only the distance judges it).
+  TreeBuilder b;
+  const int neck = b.vertex({0, 0, 1.45});
+  const int pelvis = b.vertex({0, 0, 0.95});
+  b.edge(neck, b.leaf({0, 0, 1.72}));
+  b.edge(neck, b.leaf({5.9, 0, 1.2}), 6.0);
+  b.edge(neck, b.leaf({-5.9, 0, 1.2}), 6.0);
+  b.edge(neck, pelvis);
+  b.edge(pelvis, b.leaf({0.15, 0, 0.03}), 0.9);
+  b.edge(pelvis, b.leaf({-0.15, 0, 0.03}), 0.9);
+  topopose::matching::MatchingParameters params;
+  params.min_limb_ratio = 0;
+  EXPECT_DOUBLE_EQ(params.complete_threshold, 0.7);
+  params.complete_threshold = params.threshold;  // off
+  const FrameResult whole = match(builtin("human"), b.tree, params);
+  ASSERT_TRUE(whole.matched) << whole.message;
+  ASSERT_TRUE(whole.distance.has_value());
+  const double d = *whole.distance;
+  ASSERT_GT(d, 0.7);
+  ASSERT_LT(d, params.threshold);
+
+  params.complete_threshold = 0.7;
+  const FrameResult far = match(builtin("human"), b.tree, params);
+  EXPECT_FALSE(far.matched);
+  EXPECT_FALSE(far.partial);
+  EXPECT_EQ(far.reason, AbortReason::DistanceAboveThreshold);
+  EXPECT_TRUE(far.parts.empty());
+  ASSERT_TRUE(far.distance.has_value());
+  EXPECT_DOUBLE_EQ(*far.distance, d);
+  EXPECT_NE(far.message.find("complete threshold 0.7"), std::string::npos) << far.message;
+
+  params.complete_threshold = d + 0.01;
+  EXPECT_TRUE(match(builtin("human"), b.tree, params).matched);
+  params.complete_threshold = 0.7;
+  params.threshold = 0.7;  // T_c at T_d: off, and T_d alone aborts
+  const FrameResult td = match(builtin("human"), b.tree, params);
+  EXPECT_EQ(td.reason, AbortReason::DistanceAboveThreshold);
+  EXPECT_EQ(td.message.find("complete threshold"), std::string::npos) << td.message;
+
+  // A partial frame (no arms) is judged by T_d alone.
+  TreeBuilder armless;
+  const int n2 = armless.vertex({0, 0, 1.45});
+  const int p2 = armless.vertex({0, 0, 0.95});
+  armless.edge(n2, armless.leaf({0, 0, 1.72}));
+  armless.edge(n2, p2);
+  armless.edge(p2, armless.leaf({0.15, 0, 0.03}), 0.9);
+  armless.edge(p2, armless.leaf({-0.15, 0, 0.03}), 0.9);
+  topopose::matching::MatchingParameters strict;
+  strict.complete_threshold = 0.01;
+  const FrameResult part = match(builtin("human"), armless.tree, strict);
+  EXPECT_TRUE(part.partial) << part.message;
+  ASSERT_TRUE(part.distance.has_value());
+  EXPECT_GT(*part.distance, 0.01);
+}
+
 namespace {
 
 // A model of a palm with four identical fingers and an arm, chain f1..f4.

@@ -32,6 +32,7 @@ HypothesisSelection::HypothesisSelection(const ModelTree& model, const MatchingP
   ranking.min_limb_ratio = 0;
   ranking.resting_ends = RestingEnds::Keep;
   ranking.confidence = false;  // for the winner only
+  ranking.complete_threshold = ranking.threshold;  // likewise: off while ranking
   reg_.setParameters(ranking);
 }
 

@@ -734,6 +734,16 @@ bool TreeMatchingRegistration::align(FrameResult& result) {
                         listed(resting, model_.parts[m])))
       result.missing.push_back(model_.parts[m]);
   std::string msg;
+  // Every extremity labelled, yet far from the model: on real motion from
+  // few views such labellings were mostly wrong (T_c, ALGORITHMS.md section 7).
+  if (result.missing.empty() && params_.complete_threshold < params_.threshold &&
+      alignment_.distance > params_.complete_threshold) {
+    result.abort(AbortReason::DistanceAboveThreshold,
+                 "every extremity labelled, but at distance " + fmt(alignment_.distance) +
+                     " above the complete threshold " + fmt(params_.complete_threshold) +
+                     ": a whole labelling this unlike the model is more often wrong than right");
+    return false;
+  }
   if (result.missing.empty()) {
     result.matched = true;
     msg =

@@ -39,6 +39,12 @@ enum class RestingEnds {
 /** \brief Parameters of the matching stage. */
 struct MatchingParameters {
   double threshold = 2.0;  ///< T_d on the normalised distance (the paper uses 0.4 and 2.0)
+  /** \brief T_c: a frame that would be matched (every extremity labelled)
+   * at a distance above this is too unlike the model to trust: it is
+   * aborted (distance_above_threshold). Such labellings of real motion from
+   * few views were mostly wrong (docs/ALGORITHMS.md section 7). At or above
+   * `threshold`: off (the paper's rule). */
+  double complete_threshold = 0.7;
   Eigen::Vector3d up = Eigen::Vector3d::UnitZ();  ///< world up for the coordinate constraints (default +z)
   Chirality chirality = Chirality::None;  ///< None: the model's
   bool coordinate_constraints = true;  ///< apply the model's coordinate constraints (default true)
