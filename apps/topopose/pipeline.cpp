@@ -117,6 +117,24 @@ class Lease {
 
 }  // namespace
 
+namespace {
+
+// Below this many silhouette cameras the visual hull's phantoms make wrong
+// labels common (measured on the CMU clips, docs/ALGORITHMS.md section 7).
+constexpr std::size_t kFewViews = 8;
+
+std::string fewViewsNote(std::size_t views) {
+  return std::to_string(views) +
+         " view(s): a visual hull of so few silhouettes holds phantom volumes and swallows "
+         "limbs that touch the body, and labels are often wrong. Wrong among matched frames "
+         "on the CMU clips 131_01 and 131_03 of bench/accuracy: 23 of 35 with 4 cameras, 9 of "
+         "36 with 6, 12 of 119 with 8 in a ring, 5 of 127 with 8 and one overhead "
+         "(docs/ALGORITHMS.md section 7). More cameras help most; --resting-ends drop trades "
+         "labels for fewer wrong ones.";
+}
+
+}  // namespace
+
 struct Pipeline::Impl {
   PipelineInput input;
   PipelineOptions options;
@@ -128,6 +146,7 @@ struct Pipeline::Impl {
   double thickness = 0.3;
   std::unique_ptr<Pool<hull::VisualHullSource>> visual;
   std::unique_ptr<Pool<hull::DepthHullSource>> depth;
+  std::string caution;  ///< what the user should know of this input, or empty
 
   // Runs the library's pipeline on the frame's input, after reading its
   // files (their time counts in the hull's); a file that cannot be read
@@ -196,6 +215,7 @@ Pipeline::Pipeline(const PipelineInput& input, const PipelineOptions& options)
     m.front = rig.front;
     m.frames = io::rigFrames(rig);
     requireSomeFrame(input.rig, m.frames, [&rig](int f) { return missingRigFile(rig, f); });
+    if (rig.cameras.size() < kFewViews) m.caution = fewViewsNote(rig.cameras.size());
     // Silhouette hulls get small handles where limbs touch: the library
     // closes them at several radii (FrameParameters::closings).
     const int grid = options.grid;
@@ -279,6 +299,7 @@ Pipeline::~Pipeline() = default;
 
 std::vector<int> Pipeline::frames() const { return impl_->frames; }
 const ModelTree& Pipeline::model() const { return impl_->model; }
+const std::string& Pipeline::caution() const { return impl_->caution; }
 const Eigen::Vector3d& Pipeline::up() const { return impl_->up; }
 
 ResultSettings Pipeline::settings(int frame) const {

@@ -88,6 +88,9 @@ class Pipeline {
   const ModelTree& model() const;
   /** \brief The world up direction in use (rig, --up, or +z). */
   const Eigen::Vector3d& up() const;
+  /** \brief What a user should know of this input before trusting its labels
+   * (a silhouette rig of fewer than 8 cameras), or empty. */
+  const std::string& caution() const;
 
   /** \brief The settings a frame's result is made with (FORMATS.md section
    * 3, `settings`): the input, the model and every option that changes a

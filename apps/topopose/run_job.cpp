@@ -20,6 +20,8 @@ namespace topopose::app {
 BatchReport runJob(const PipelineInput& input, const PipelineOptions& options,
                    const BatchOptions& batch, const std::string& frame_range) {
     const Pipeline pipeline(input, options);
+    if (!batch.quiet && !pipeline.caution().empty())
+      std::cerr << "topopose run: note: " << pipeline.caution() << "\n";
     std::vector<int> frames = pipeline.frames();
     if (!frame_range.empty()) {
       const auto [a, b] = io::parseFrameRange(frame_range, "--frames");

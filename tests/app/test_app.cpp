@@ -85,6 +85,27 @@ TEST_F(EndToEnd, HumanCaptureIsLabelledWithinTolerance) {
   }
   const auto summary = readJson(out + "/summary.json");
   EXPECT_EQ(summary["frames"], 4);
+  EXPECT_EQ(stderrOf(out).find("note:"), std::string::npos) << stderrOf(out);  // 8 views
+}
+
+// A rig of fewer than 8 silhouette cameras: the run says, before its frames,
+// that such hulls are often labelled wrongly, with the measured rates (not
+// with --quiet).
+TEST_F(EndToEnd, AFewViewRigIsSaidToGiveWrongLabelsOften) {
+  const std::string cap = topopose::test::scratchDir("four");
+  ASSERT_EQ(runTopopose("synth --model human --poses 1 --cameras 4 --seed 2 --out " + cap, cap), 0)
+      << stderrOf(cap);
+  const std::string out = topopose::test::scratchDir("four-out");
+  const std::string args = "run --rig " + cap + "/rig.yaml --model human --grid 40 --out " + out;
+  ASSERT_EQ(runTopopose(args, out), 0) << stderrOf(out);
+  const std::string said = stderrOf(out);
+  EXPECT_NE(said.find("topopose run: note: 4 view(s): a visual hull of so few silhouettes"),
+            std::string::npos)
+      << said;
+  EXPECT_NE(said.find("23 of 35 with 4 cameras"), std::string::npos) << said;
+  EXPECT_LT(said.find("note:"), said.find("frame 0"));
+  ASSERT_EQ(runTopopose(args + " --force --quiet", out), 0) << stderrOf(out);
+  EXPECT_EQ(stderrOf(out).find("note:"), std::string::npos) << stderrOf(out);
 }
 
 TEST_F(EndToEnd, HandFingersComeInTheRightOrder) {
