@@ -115,10 +115,6 @@ class Lease {
   std::unique_ptr<T> obj_;
 };
 
-}  // namespace
-
-namespace {
-
 // Below this many silhouette cameras the visual hull's phantoms make wrong
 // labels common (measured on the CMU clips, docs/ALGORITHMS.md section 7).
 constexpr std::size_t kFewViews = 8;
