@@ -6,8 +6,8 @@ name, side, state, results folder, truth folder, model, note), the
 OUT/eval.json of every run (FORMATS.md section 4) and, where eval.json lacks
 something (partial frames, real data without truth), the frame files
 OUT/frames/<frame>.json (section 3). Prints one table, the totals of the CMU
-9-view sets against their targets, and draws the plot when matplotlib is
-there.
+9-view sets against their targets, the four numbers summed over every set
+with truth, and draws the plot when matplotlib is there.
 """
 import argparse
 import fnmatch
@@ -237,6 +237,21 @@ def main():
               if t["p_lab"] else "no partial frame (n/a)")
         print("  %-6s %d sets, %d frames: fp %s; matched+partial %s; partial ext %s"
               % (s, len(ran), t["frames"], fp, fd, pe))
+
+    # The four numbers over every set with truth that ran.
+    print()
+    print("totals of every set with truth (the four numbers: matched, partial, aborted, wrong among matched):")
+    for s in sides:
+        ran = [rows[n][s] for n in order if isinstance(rows[n].get(s), dict) and rows[n][s]["truth"]]
+        if not ran:
+            print("  %-6s no set with truth ran" % s)
+            continue
+        t = {k: sum(m[k] for m in ran) for k in ("frames", "matched", "partial", "aborted", "fp", "p_lab", "p_right")}
+        print("  %-6s %d sets, %d frames: matched %d, partial %d, aborted %d; wrong among matched %d = %s; "
+              "right %d; partial ext %d/%d = %s right"
+              % (s, len(ran), t["frames"], t["matched"], t["partial"], t["aborted"], t["fp"],
+                 pct(t["fp"], t["matched"]), t["matched"] - t["fp"], t["p_right"], t["p_lab"],
+                 pct(t["p_right"], t["p_lab"])))
 
     if notes:
         print()
