@@ -224,7 +224,7 @@ BatchReport runBatch(const std::vector<int>& all_frames,
   InterruptGuard guard;
   Progress progress(static_cast<int>(todo.size()), options.quiet);
   std::atomic<std::size_t> next{0};
-  std::atomic<int> done{0}, matched{0};
+  std::atomic<int> done{0}, matched{0}, partial{0};
   std::mutex error_mutex;
   std::exception_ptr error;
   auto worker = [&] {
@@ -237,6 +237,7 @@ BatchReport runBatch(const std::vector<int>& all_frames,
         r.frame = todo[i];
         io::writeResult(r, resultPath(options.out_dir, todo[i]));
         const int m = r.matched ? ++matched : matched.load();
+        if (r.partial) ++partial;
         progress.frameDone(r, ++done, m);
       } catch (...) {
         std::lock_guard<std::mutex> lock(error_mutex);
@@ -255,6 +256,7 @@ BatchReport runBatch(const std::vector<int>& all_frames,
   for (auto& t : pool) t.join();
   report.done = done;
   report.matched = matched;
+  report.partial = partial;
   report.interrupted = g_interrupted && !error;
   if (report.interrupted) report.stop_signal = g_stop_signal;
   writeSummary(options.out_dir);

@@ -46,6 +46,7 @@ struct BatchReport {
   int skipped = 0;    ///< already had a result
   int retried = 0;    ///< had a result with an input error: computed again
   int matched = 0;    ///< among those computed
+  int partial = 0;    ///< among those computed (the others were aborted)
   bool interrupted = false;
   int stop_signal = 0;  ///< the signal that stopped it (SIGINT, SIGTERM), when interrupted
 };

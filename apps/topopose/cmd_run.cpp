@@ -109,7 +109,9 @@ TOPOPOSE_COMMAND("run", "the whole pipeline over every frame of a capture", [](C
     if (!o->shard.empty()) std::tie(o->batch.shard_index, o->batch.shard_count) = parseShard(o->shard);
     const BatchReport rep = runJob(o->input, o->pipe, o->batch, o->frames);
     if (!o->batch.quiet) {
-      std::cerr << rep.done << " frame(s) computed (" << rep.matched << " matched), "
+      std::cerr << rep.done << " frame(s) computed (" << rep.matched << " matched, "
+                << rep.partial << " partial, " << rep.done - rep.matched - rep.partial
+                << " aborted), "
                 << rep.skipped << " skipped; results in "
                 << (fs::path(o->batch.out_dir) / "frames").string() << ", summary in "
                 << (fs::path(o->batch.out_dir) / "summary.json").string() << "\n";

@@ -104,6 +104,12 @@ TEST_F(EndToEnd, AFewViewRigIsSaidToGiveWrongLabelsOften) {
       << said;
   EXPECT_NE(said.find("23 of 35 with 4 cameras"), std::string::npos) << said;
   EXPECT_LT(said.find("note:"), said.find("frame 0"));
+  // The last line counts the frames by status.
+  const auto r = topopose::io::readResult(out + "/frames/0.json");
+  const std::string counts = std::string("1 frame(s) computed (") + (r.matched ? "1" : "0") +
+                             " matched, " + (r.partial ? "1" : "0") + " partial, " +
+                             (r.matched || r.partial ? "0" : "1") + " aborted)";
+  EXPECT_NE(said.find(counts), std::string::npos) << said;
   ASSERT_EQ(runTopopose(args + " --force --quiet", out), 0) << stderrOf(out);
   EXPECT_EQ(stderrOf(out).find("note:"), std::string::npos) << stderrOf(out);
 }
