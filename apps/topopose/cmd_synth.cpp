@@ -20,6 +20,7 @@ TOPOPOSE_COMMAND("synth", "write a synthetic capture (rig.yaml, silhouettes, gro
     int poses = 4, cameras = 8, max_frames = 0, frame_step = 1, depth_cameras = 0;
     unsigned seed = 1;
     bool overhead = false, quiet = false;
+    double volume_scale = 1.0;
     synth::DepthSensorModel sensor;
   };
   auto o = std::make_shared<Opts>();
@@ -39,6 +40,10 @@ TOPOPOSE_COMMAND("synth", "write a synthetic capture (rig.yaml, silhouettes, gro
       ->needs(bvh);
   sub.add_option("--cameras", o->cameras, "number of cameras on the ring, default 8");
   sub.add_flag("--overhead", o->overhead, "add one camera above the subject, looking down");
+  sub.add_option("--volume-scale", o->volume_scale,
+                 "the volume this many times as large along each side, about its centre (a "
+                 "hand's keeps its bottom face), the cameras placed for it: a room larger than "
+                 "the subject (default 1, at most 8)");
   sub.add_option("--image-size", o->image_size, "image size WxH, default 640x480");
   sub.add_option("--seed", o->seed, "random seed; frame k uses seed + k; default 1");
   sub.add_option("--pose", o->pose,
@@ -98,6 +103,7 @@ TOPOPOSE_COMMAND("synth", "write a synthetic capture (rig.yaml, silhouettes, gro
     c.cameras = o->cameras;
     c.seed = o->seed;
     c.overhead = o->overhead;
+    c.volume_scale = o->volume_scale;
     c.pose_preset = o->pose;
     c.side = o->side;
     // "MIN:MAX" of --flexion and --spread.

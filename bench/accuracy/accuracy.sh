@@ -8,7 +8,7 @@
 # 9-view sets against their targets, and WORK/accuracy.png plots the shares.
 #
 # Usage: bench/accuracy/accuracy.sh [--before BIN] [--after BIN] [--sets a,b,...]
-#                                   [--work DIR] [--grid N] [--keep]
+#                                   [--work DIR] [--grid N|auto] [--keep]
 #                                   [--before-args ARGS] [--after-args ARGS]
 #   --before BIN  the topopose binary before the change (default: none, one
 #                 column set)
@@ -20,14 +20,16 @@
 #   --work DIR    work folder: captures (kept between calls), results, the
 #                 table (accuracy.txt) and the plot (default:
 #                 ${TMPDIR:-/tmp}/topopose-accuracy)
-#   --grid N      grid of the sets that do not give one (default 100)
+#   --grid N      grid of the sets that do not give one (default 100; auto:
+#                 `run --grid auto`, fitted to the subject)
 #   --keep        keep the results of run and eval (WORK/results); without
 #                 it they are removed once read
 #   --sets-file F another list of sets (default: sets.txt next to this script)
 #   --before-args ARGS, --after-args ARGS
 #                 more options of `topopose run` for one side (split at
 #                 spaces), e.g. the same binary on both sides and
-#                 --after-args "--check-grid 64" to measure an option
+#                 --after-args "--check-grid 64" to measure an option; a
+#                 --grid there is that side's (unless the set gives one)
 # matplotlib (Debian python3-matplotlib) draws the plot; it is installed when
 # missing: a dependency of this benchmark only, never of the tool.
 set -euo pipefail
@@ -66,7 +68,7 @@ for b in "$after" "$synth_bin" ${before:+"$before"}; do
   [ -x "$b" ] || { echo "accuracy: $b is not an executable" >&2; exit 1; }
 done
 [ -f "$sets_file" ] || { echo "accuracy: no $sets_file" >&2; exit 1; }
-case "$grid" in ''|*[!0-9]*) echo "accuracy: --grid wants a number" >&2; exit 1 ;; esac
+case "$grid" in auto) ;; ''|*[!0-9]*) echo "accuracy: --grid wants a number or auto" >&2; exit 1 ;; esac
 
 # Debian's interpreter: python3-matplotlib installs there (a pyenv or venv
 # python3 first on PATH would not see it). PYTHON overrides.
@@ -189,12 +191,18 @@ while IFS= read -r line || [ -n "$line" ]; do
     fi
     truth="$cap/truth"
   fi
-  printf '%s\n' "${rargs[@]}" | grep -qx -- '--grid' || rargs+=(--grid "$grid")
+  set_grid=0
+  printf '%s\n' "${rargs[@]}" | grep -qx -- '--grid' && set_grid=1
 
   for side in "${sides[@]}"; do
     bin="$after"; extra="$after_args"
     [ "$side" = before ] && bin="$before" && extra="$before_args"
     read -r -a xargs_side <<<"$extra"
+    # --grid: the set's, else the side's own (--after-args "--grid auto"),
+    # else this script's.
+    if [ "$set_grid" = 0 ] && ! printf '%s\n' "${xargs_side[@]}" | grep -qx -- '--grid'; then
+      xargs_side+=(--grid "$grid")
+    fi
     out="$work/results/$name/$side"
     rm -rf "$out"; mkdir -p "$out"
     say "$name: $side: run ${rargs[*]} ${xargs_side[*]}"

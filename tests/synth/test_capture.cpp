@@ -202,6 +202,45 @@ TEST(Capture, BadOptionsAreRefused) {
   }
 }
 
+// volume_scale: the volume that many times as large about its centre (a
+// hand's bottom face kept, so that the forearm still leaves through it), and
+// the subject is still inside every silhouette; a scale below 1 or above 8
+// is refused naming the option.
+TEST(Capture, AScaledVolumeIsARoomAboutTheSameSubject) {
+  namespace fs = std::filesystem;
+  for (SubjectKind k : {SubjectKind::Human, SubjectKind::Hand}) {
+    CaptureOptions o;
+    o.kind = k;
+    o.poses = 1;
+    o.width = 200;
+    o.height = 150;
+    o.progress = false;
+    o.volume_scale = 2.0;
+    const std::string dir = test::scratchDir(k == SubjectKind::Human ? "room-human" : "room-hand");
+    writeCapture(o, dir);
+    const Rig rig = io::readRig(dir + "/rig.yaml");
+    const Eigen::AlignedBox3d v = defaultVolume(k);
+    Eigen::Vector3d lo = v.center() - v.sizes(), hi = v.center() + v.sizes();
+    if (k == SubjectKind::Hand) lo.z() = v.min().z();
+    EXPECT_TRUE(rig.volume_min.isApprox(lo, 1e-9)) << rig.volume_min.transpose();
+    EXPECT_TRUE(rig.volume_max.isApprox(hi, 1e-9)) << rig.volume_max.transpose();
+    const cv::Mat sil = cv::imread(dir + "/cam00/000000.png", cv::IMREAD_GRAYSCALE);
+    ASSERT_FALSE(sil.empty());
+    EXPECT_GT(cv::countNonZero(sil), 0);
+  }
+  CaptureOptions bad;
+  bad.progress = false;
+  for (double scale : {0.5, 9.0}) {
+    bad.volume_scale = scale;
+    try {
+      writeCapture(bad, test::scratchDir("room-bad"));
+      ADD_FAILURE() << scale;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("--volume-scale"), std::string::npos) << e.what();
+    }
+  }
+}
+
 TEST(CaptureRealData, BvhHumanCaptureContainsTheTruth) {
   TOPOPOSE_REQUIRE_SHARED_DATA("bvh/mixamo_fingers.bvh");
   const std::string dir = test::scratchDir("bvh");

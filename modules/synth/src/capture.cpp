@@ -117,6 +117,8 @@ void writeCapture(const CaptureOptions& o, const std::string& out_dir) {
     throw InputError("--flexion: expected MIN:MAX with 0 <= MIN <= MAX <= 1 (a fraction of a fist)");
   if (!(o.spread_min >= 0 && o.spread_min <= o.spread_max && o.spread_max <= 1))
     throw InputError("--spread: expected MIN:MAX with 0 <= MIN <= MAX <= 1 (a fraction of the open hand's)");
+  if (!(o.volume_scale >= 1 && o.volume_scale <= 8))
+    throw InputError("--volume-scale: expected 1 to 8 (how many times the volume's sides)");
   if (!(o.tilt_max >= 0 && o.tilt_max <= 90))
     throw InputError("--tilt: expected 0 to 90 degrees (the forearm must still leave the volume)");
   const bool hand_options = o.flexion_min != PoseOptions{}.flexion_min ||
@@ -162,8 +164,14 @@ void writeCapture(const CaptureOptions& o, const std::string& out_dir) {
     pose.tilt_max = o.tilt_max;
     for (int k = 0; k < o.poses; ++k) subjects.push_back(makeSubject(o.kind, pose, frameSeed(o.seed, k)));
   }
-  const Eigen::AlignedBox3d vol =
+  Eigen::AlignedBox3d vol =
       captureVolume(o.kind, subjects, !o.bvh.empty() && o.kind == SubjectKind::Human);
+  if (o.volume_scale != 1.0) {
+    const Eigen::Vector3d centre = vol.center(), half = 0.5 * o.volume_scale * vol.sizes();
+    const double bottom = vol.min().z();
+    vol = Eigen::AlignedBox3d(centre - half, centre + half);
+    if (o.kind == SubjectKind::Hand) vol.min().z() = bottom;  // it still cuts the forearm
+  }
   if (o.kind == SubjectKind::Hand)
     for (Subject& s : subjects) setForearmTruth(s, vol);
 

@@ -30,6 +30,10 @@ struct CaptureOptions {
   ///@}
   unsigned seed = 1;  ///< seed of the random poses (frame k uses frameSeed(seed, k))
   bool overhead = false;    ///< add a camera above the subject
+  /** \brief The volume this many times as large along each side, about its
+   * centre (a hand's keeps its bottom face, which cuts the forearm), with
+   * the cameras placed for it: a room larger than the subject (default 1). */
+  double volume_scale = 1.0;
   std::string pose_preset = "random";  ///< see PoseOptions::preset
   std::string side = "right";          ///< hand chirality
   /** \brief Hand, random poses: finger flexion as a fraction of a fist, drawn in [min, max]. */
@@ -52,9 +56,10 @@ struct CaptureOptions {
  * for a BVH human: the subject is centred per frame (BvhPoseOptions::centre)
  * and the volume is the box of all its frames with kBvhVolumeMargin on
  * every side, so that it holds every frame and the voxels are as small as
- * that allows (a BVH hand keeps the hand's default volume).
- * Every file is written atomically. Throws InputError for bad options
- * (cameras < 1, image size < 16, poses < 1, unreadable BVH, ...). */
+ * that allows (a BVH hand keeps the hand's default volume); then scaled by
+ * volume_scale. Every file is written atomically. Throws InputError for bad options
+ * (cameras < 1, image size < 16, poses < 1, volume_scale outside 1..8,
+ * unreadable BVH, ...). */
 void writeCapture(const CaptureOptions& options, const std::string& out_dir);
 
 /** \brief Metres per raw unit of the depth PNGs a capture writes (0.1 mm:
