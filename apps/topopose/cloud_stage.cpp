@@ -1,11 +1,14 @@
 #include "cloud_stage.h"
 
+#include "stage_options.h"
+
 #include "topopose/io/cloud_io.h"
+#include "topopose/pipeline/grid_fit.h"
 
 namespace topopose::app {
 
 void configureVoxelizer(hull::CloudVoxelizer& vox, const CloudChoices& choices) {
-  vox.setGridSize(choices.grid);
+  vox.setGridSize(sourceGrid(choices.grid));
   vox.setThickness(choices.thickness);
   if (choices.box) vox.setCropBox(choices.box->first, choices.box->second);
   vox.setDropPlanes(choices.drop_planes);
@@ -18,6 +21,7 @@ CloudHull cloudHull(const std::vector<std::string>& files, const CloudChoices& c
   vox.setInputCloud(cloud);
   configureVoxelizer(vox, choices);
   CloudHull out;
+  if (choices.grid == kAutoGrid) out.fit = describeFit(pipeline::fitSourceGrid(vox, choices.incomplete));
   vox.compute(out.grid);
   out.points = cloud->size();
   out.depth = vox.usedDepthCarving();

@@ -18,13 +18,15 @@ namespace topopose::app {
 
 /** \brief The cloud options run and hull share. */
 struct CloudChoices {
-  int grid = 100;          ///< voxels along the longest side of the volume
+  int grid = 100;          ///< voxels along the longest side of the volume (kAutoGrid: fitted to the subject, in cloudHull)
   double thickness = 0.3;  ///< organized clouds: inside thickness behind the surface
   /** \brief --box: the points kept, and then the volume. */
   std::optional<std::pair<Eigen::Vector3d, Eigen::Vector3d>> box;
   /** \brief --drop-planes: drop the room's large planes, then voxelise the
    * largest subject the edge of the view does not cut in a box of its own. */
   bool drop_planes = false;
+  /** \brief --grid auto: the subject leaves the volume (border anchors on the probe). */
+  bool incomplete = false;
 };
 
 /** \brief One frame's hull from its cloud files (merged). */
@@ -34,6 +36,7 @@ struct CloudHull {
   bool depth = false;      ///< organized: carved as a depth image
   int closing = 0;         ///< unorganized: the closing radius that bridged the samples
   std::string note;        ///< --drop-planes: the planes and the subject taken ("" otherwise)
+  std::string fit;         ///< --grid auto: what fitting the grid did ("" otherwise)
 };
 
 /** \brief Sets `vox`'s grid, thickness, box and scene options from `choices`. */

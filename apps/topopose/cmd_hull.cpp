@@ -16,6 +16,7 @@
 #include "topopose/io/frame_io.h"
 #include "topopose/io/rig_io.h"
 #include "topopose/io/volume_io.h"
+#include "topopose/pipeline/grid_fit.h"
 
 #include <chrono>
 #include <cstdio>
@@ -42,7 +43,7 @@ std::vector<std::string> splitCommas(const std::vector<std::string>& items) {
 struct HullOptions {
   std::string rig, depth_rig, box, out, model;
   std::vector<std::string> clouds;
-  int frame = -1, grid = kDefaultGrid, threads = 1, close = -1;
+  int frame = -1, grid = kAutoGrid, threads = 1, close = -1;
   double thickness = 0.0;
   bool drop_planes = false;
   bool incomplete = false, raw = false, ascii = false;
@@ -54,6 +55,7 @@ struct SourcedHull {
   VoxelGrid grid;
   int closing = 0;
   std::string what;
+  std::string fit;  // --grid auto: what fitting the grid did
 };
 
 // --frame, or the first frame a rig has every file for.
@@ -68,9 +70,10 @@ int frameToRead(int frame, const std::vector<int>& frames, const std::string& ri
 // grid and threads of the options, closing 1 unless --close says otherwise.
 template <typename Source>
 SourcedHull rigHull(Source& src, const HullOptions& o, std::string what) {
-  src.setGridSize(o.grid);
+  src.setGridSize(sourceGrid(o.grid));
   src.setThreads(o.threads);
   SourcedHull h;
+  if (o.grid == kAutoGrid) h.fit = describeFit(pipeline::fitSourceGrid(src, o.incomplete));
   src.compute(h.grid);
   h.closing = o.close >= 0 ? o.close : 1;
   h.what = std::move(what);
@@ -108,9 +111,11 @@ SourcedHull cloudsHull(const HullOptions& o, double thickness) {
     c.box = std::make_pair(Eigen::Vector3d(b[0], b[1], b[2]), Eigen::Vector3d(b[3], b[4], b[5]));
   }
   c.drop_planes = o.drop_planes;
+  c.incomplete = o.incomplete;
   const CloudHull ch = cloudHull(splitCommas(o.clouds), c);
   SourcedHull h;
   h.grid = ch.grid;
+  h.fit = ch.fit;
   h.closing = o.close >= 0 ? o.close : 0;
   h.what = "cloud of " + std::to_string(ch.points) + " points" +
            (ch.depth ? " (organized: carved as a depth image)"
@@ -157,6 +162,7 @@ int runHull(const HullOptions& o) {
   VoxelGrid& grid = h.grid;
   std::ostringstream msg;
   msg << h.what << ": grid " << grid.nx() << "x" << grid.ny() << "x" << grid.nz()
+      << (h.fit.empty() ? "" : " (" + h.fit + ")")
       << ", voxel size " << grid.voxelSize() << ", origin " << grid.origin().x() << ","
       << grid.origin().y() << "," << grid.origin().z() << ", " << grid.count() << " voxels";
   if (!o.raw) msg << postprocess(grid, h.closing, o.incomplete);

@@ -173,7 +173,7 @@ struct Pipeline::Impl {
         io::readClouds(input.clouds[static_cast<std::size_t>(frame)])));
     read_ms = msSince(t0);
     CloudChoices c;
-    c.grid = options.grid;
+    c.grid = sourceGrid(options.grid);
     c.thickness = thickness;
     c.box = options.box;
     c.drop_planes = options.drop_planes;
@@ -187,7 +187,7 @@ Pipeline::Pipeline(const PipelineInput& input, const PipelineOptions& options)
   Impl& m = *impl_;
   m.input = input;
   m.options = options;
-  VoxelGrid::checkGridSize(options.grid, "--grid");
+  if (options.grid != kAutoGrid) VoxelGrid::checkGridSize(options.grid, "--grid");
   if (!(options.threshold >= 0))
     throw InputError("--threshold: expected a non-negative number");
   m.model = loadModel(options.model);
@@ -214,7 +214,7 @@ Pipeline::Pipeline(const PipelineInput& input, const PipelineOptions& options)
     if (rig.cameras.size() < kFewViews) m.caution = fewViewsNote(rig.cameras.size());
     // Silhouette hulls get small handles where limbs touch: the library
     // closes them at several radii (FrameParameters::closings).
-    const int grid = options.grid;
+    const int grid = sourceGrid(options.grid);
     m.visual = std::make_unique<Pool<hull::VisualHullSource>>([rig, grid] {
       auto s = std::make_unique<hull::VisualHullSource>();
       s->setRig(rig);
@@ -230,7 +230,7 @@ Pipeline::Pipeline(const PipelineInput& input, const PipelineOptions& options)
     m.front = rig.front;
     m.frames = io::depthRigFrames(rig);
     requireSomeFrame(input.depth_rig, m.frames, [&rig](int f) { return missingDepthRigFile(rig, f); });
-    const int grid = options.grid;
+    const int grid = sourceGrid(options.grid);
     const double thickness = m.thickness;
     m.depth = std::make_unique<Pool<hull::DepthHullSource>>([rig, grid, thickness] {
       auto s = std::make_unique<hull::DepthHullSource>();
@@ -269,6 +269,7 @@ Pipeline::Pipeline(const PipelineInput& input, const PipelineOptions& options)
   frame_params.bump_factor = options.bump_factor;
   if (options.check_grid != 0) VoxelGrid::checkGridSize(options.check_grid, "--check-grid");
   frame_params.check_grid = options.check_grid;
+  frame_params.fit_grid = options.grid == kAutoGrid;
   frame_params.abort_on_cycle = options.abort_on_cycle;
   frame_params.matching = options.matching.resolve();
   frame_params.matching.threshold = options.threshold;
@@ -318,7 +319,7 @@ ResultSettings Pipeline::settings(int frame) const {
   auto add = [&s](const std::string& name, const json& value) { s.emplace_back(name, value.dump()); };
   add("input", input);
   add("model", model_file ? absolutePath(m.options.model) : m.options.model);
-  add("grid", m.options.grid);
+  add("grid", m.options.grid == kAutoGrid ? json("auto") : json(m.options.grid));
   add("threshold", m.options.threshold);
   const pipeline::FrameParameters& fp = m.labeller.getParameters();
   add("complete_threshold", fp.matching.complete_threshold);

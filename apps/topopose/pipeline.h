@@ -28,7 +28,7 @@ namespace topopose::app {
 
 struct PipelineOptions {
   std::string model = "human";  ///< built-in name or model file
-  int grid = kDefaultGrid;      ///< voxels along the longest side of the volume
+  int grid = kAutoGrid;         ///< voxels along the longest side of the volume, or kAutoGrid (the default): fitted to the subject
   double threshold = 2.0;       ///< T_d: a larger alignment distance aborts the frame
   /** \brief World up (default: the rig's; for clouds, the sensor's up, -y
    * turned by its VIEWPOINT, when the first frame is one organized cloud,

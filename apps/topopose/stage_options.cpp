@@ -1,15 +1,69 @@
 #include "stage_options.h"
 
 #include "topopose/common/voxel_grid.h"
+#include "topopose/pipeline/grid_fit.h"
 
 #include <CLI/CLI.hpp>
+
+#include <exception>
+#include <sstream>
+#include <string>
 
 namespace topopose::app {
 
 void addGridOption(CLI::App& app, int& grid) {
-  app.add_option("--grid", grid, "voxels along the longest side of the volume")
-      ->check(CLI::Range(VoxelGrid::kMinGridSize, VoxelGrid::kMaxGridSize))
-      ->capture_default_str();
+  std::ostringstream radius, thin, thick;
+  radius << pipeline::kLimbRadiusVoxels;
+  thin << pipeline::kThinLimbs;
+  thick << pipeline::kThickLimbs;
+  const std::string range = std::to_string(VoxelGrid::kMinGridSize) + ".." +
+                            std::to_string(VoxelGrid::kMaxGridSize);
+  CLI::Validator auto_or_n(
+      [range](std::string& v) -> std::string {
+        if (v == "auto") return {};
+        std::size_t used = 0;
+        int n = 0;
+        try {
+          n = std::stoi(v, &used);
+        } catch (const std::exception&) {
+          used = 0;
+        }
+        if (used != v.size() || n < VoxelGrid::kMinGridSize || n > VoxelGrid::kMaxGridSize)
+          return "expected auto or a whole number in " + range + ", got \"" + v + "\"";
+        return {};
+      },
+      "auto|N");
+  app.add_option_function<std::string>(
+         "--grid",
+         [&grid](const std::string& v) { grid = v == "auto" ? kAutoGrid : std::stoi(v); },
+         "voxels along the longest side of the volume (" + range +
+             "), or auto: each frame at " + std::to_string(kDefaultGrid) +
+             " first, and again at a grid fitted to the subject when its end limbs (fingers, "
+             "arms and legs, a tail) are thinner than " + thin.str() + " or thicker than " +
+             thick.str() + " voxels in radius: the grid that makes them " + radius.str() +
+             " (a volume much larger or smaller than the subject; at most " +
+             std::to_string(pipeline::kMaxFittedGrid) + "; docs/ALGORITHMS.md section 1)")
+      ->check(auto_or_n)
+      ->default_str(grid == kAutoGrid ? "auto" : std::to_string(grid));
+}
+
+int sourceGrid(int grid) { return grid == kAutoGrid ? kDefaultGrid : grid; }
+
+std::string describeFit(const pipeline::GridFit& fit) {
+  std::ostringstream m;
+  m << "auto: ";
+  if (!fit.limb_radius) {
+    m << "no end limb to measure, grid " << fit.first_grid << " kept";
+    return m.str();
+  }
+  m.precision(2);
+  m << std::fixed << "end limbs " << *fit.limb_radius << " voxels in radius at grid "
+    << fit.first_grid;
+  if (fit.grid == fit.first_grid)
+    m << ", kept";
+  else
+    m << ", made again at grid " << fit.grid;
+  return m.str();
 }
 
 void addClosingOption(CLI::App& app, int& closing) {

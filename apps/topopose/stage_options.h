@@ -9,13 +9,31 @@ namespace CLI {
 class App;
 }
 
+namespace topopose::pipeline {
+struct GridFit;
+}
+
 namespace topopose::app {
 
-/** \brief The grid of run and of the stage commands when none is given. */
+/** \brief The first grid of `--grid auto` (the default of run and hull):
+ * each frame is made at it, and again at a grid fitted to its subject only
+ * when its end limbs are too thin or too thick in voxels
+ * (pipeline/grid_fit.h). */
 constexpr int kDefaultGrid = 100;
 
-/** \brief --grid: voxels along the longest side of the volume. */
+/** \brief `--grid auto`: each frame's grid fitted to its subject. */
+constexpr int kAutoGrid = 0;
+
+/** \brief --grid: voxels along the longest side of the volume, or auto
+ * (kAutoGrid). */
 void addGridOption(CLI::App& app, int& grid);
+/** \brief The grid a source is set to: `grid`, or for auto its first grid
+ * (kDefaultGrid). */
+int sourceGrid(int grid);
+/** \brief What `--grid auto` did, for a message: "auto: end limbs 2.3
+ * voxels in radius at grid 100, kept" (or "made again at grid N", or "no
+ * end limb to measure, grid 100 kept"). */
+std::string describeFit(const pipeline::GridFit& fit);
 /** \brief --closing: the tunnel closing radius in voxels (-1: the default
  * of the input kind, which the help says). */
 void addClosingOption(CLI::App& app, int& closing);

@@ -1,7 +1,7 @@
 # End-to-end tests of the topopose command line on synthetic captures, and on
 # the real captures of ../shared/data when present.
 topopose_add_test(test_app SOURCES test_app.cpp
-  DEPS topopose::io nlohmann_json::nlohmann_json LABELS e2e)
+  DEPS topopose::io topopose::pipeline nlohmann_json::nlohmann_json LABELS e2e)
 add_dependencies(test_app topopose)
 topopose_add_test(test_app_real SOURCES test_app_real.cpp
   DEPS topopose::io nlohmann_json::nlohmann_json LABELS e2e shared_data)

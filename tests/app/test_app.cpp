@@ -3,6 +3,7 @@
 #include "topopose/io/result_io.h"
 
 #include "test_support.h"
+#include "topopose/pipeline/grid_fit.h"
 
 #include <gtest/gtest.h>
 #include <pcl/common/common.h>
@@ -255,12 +256,68 @@ TEST_F(EndToEnd, RunRefusesAnInputItCannotStartFrom) {
        "--frames 2:9: beyond the capture: the capture's frames are 0..3 (4 frames)"},
       {"run --rig " + cap + "/rig.yaml", "--model is required"},
       {"demo --grid 7", "--grid: Value 7 not in range 8 to 1024"},
+      {"run --rig " + cap + "/rig.yaml --model human --grid fine",
+       "--grid: expected auto or a whole number in 8..1024, got \"fine\""},
+      {"run --rig " + cap + "/rig.yaml --model human --grid 7",
+       "--grid: expected auto or a whole number in 8..1024, got \"7\""},
   };
   for (const auto& c : cases) {
     EXPECT_EQ(runTopopose(c.args + " --out " + dir + "/o", dir), 1) << c.args;
     EXPECT_NE(stderrOf(dir).find(c.needle), std::string::npos) << c.args << "\n" << stderrOf(dir);
     EXPECT_FALSE(fs::exists(dir + "/o/frames")) << c.args;
   }
+}
+
+// The default grid is auto: each frame at grid 100 first, fitted again only
+// when its end limbs come out too thin or too thick. A capture whose volume
+// is drawn around the subject keeps grid 100 (the same results as --grid
+// 100, which records no fit); in a room 2.5 times as large the limbs are too
+// thin at 100, so each frame is made again on a finer grid, and labelled as
+// well as in the tight volume.
+TEST_F(EndToEnd, TheDefaultGridIsFittedToTheSubject) {
+  const std::string tight = capture("human");
+  const std::string room = topopose::test::scratchDir("room");
+  ASSERT_EQ(runTopopose("synth --model human --poses 4 --cameras 8 --seed 5 --volume-scale 2.5 --quiet --out " +
+                            room + "/cap",
+                        room),
+            0)
+      << stderrOf(room);
+  auto runOn = [&](const std::string& cap, const std::string& extra, const std::string& out) {
+    EXPECT_EQ(runTopopose("run --rig " + cap + "/rig.yaml --model human --quiet --no-track " + extra +
+                              " --out " + out,
+                          room),
+              0)
+        << stderrOf(room);
+  };
+  runOn(tight, "", room + "/auto");
+  runOn(tight, "--grid 100", room + "/100");
+  runOn(room + "/cap", "", room + "/room");
+  int tight_matched = 0, room_matched = 0;
+  for (int f = 0; f < 4; ++f) {
+    const std::string name = "/frames/" + std::to_string(f) + ".json";
+    const auto a = readJson(room + "/auto" + name), fixed = readJson(room + "/100" + name),
+               r = readJson(room + "/room" + name);
+    EXPECT_EQ(a["settings"]["grid"], "auto");
+    EXPECT_EQ(fixed["settings"]["grid"], 100);
+    EXPECT_FALSE(fixed["grid"].contains("fitted"));
+    ASSERT_TRUE(a["grid"].contains("fitted")) << a["grid"].dump();
+    EXPECT_EQ(a["grid"]["fitted"]["first_grid"], 100);
+    const double radius = a["grid"]["fitted"]["limb_radius"].get<double>();
+    EXPECT_GE(radius, topopose::pipeline::kThinLimbs) << "frame " << f;
+    EXPECT_LE(radius, topopose::pipeline::kThickLimbs) << "frame " << f;
+    EXPECT_EQ(a["grid"]["dims"], fixed["grid"]["dims"]);
+    EXPECT_EQ(a["parts"], fixed["parts"]) << "frame " << f;
+    EXPECT_EQ(r["grid"]["fitted"]["first_grid"], 100);
+    EXPECT_LT(r["grid"]["fitted"]["limb_radius"].get<double>(), topopose::pipeline::kThinLimbs);
+    const int dims = std::max({r["grid"]["dims"][0].get<int>(), r["grid"]["dims"][1].get<int>(),
+                               r["grid"]["dims"][2].get<int>()});
+    EXPECT_GT(dims, 180) << "frame " << f;
+    EXPECT_TRUE(r["timings_ms"].contains("first"));
+    tight_matched += a["status"] == "matched";
+    room_matched += r["status"] == "matched";
+  }
+  EXPECT_GE(tight_matched, 3);
+  EXPECT_GE(room_matched, tight_matched);
 }
 
 // Every result records the settings that made it; a resume keeps only the

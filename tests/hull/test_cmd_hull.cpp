@@ -59,6 +59,19 @@ TEST(CmdHull, RigGivesTheSphere) {
       << readAll(dir + "/stdout.txt");
 }
 
+// Without --grid, the grid is auto: a ball has no end limb to fit it to, so
+// it keeps the first grid, 100, and the message says so.
+TEST(CmdHull, TheDefaultGridIsAutoAndSaysWhatItDid) {
+  const std::string dir = test::scratchDir("rig-auto");
+  const std::string rig = writeSphereCapture(dir);
+  ASSERT_EQ(test::runTopopose("hull --rig \"" + rig + "\" --out \"" + dir + "/hull.pcd\"", dir), 0)
+      << readAll(dir + "/stderr.txt");
+  const std::string out = readAll(dir + "/stdout.txt");
+  EXPECT_NE(out.find("grid 100x100x100 (auto: no end limb to measure, grid 100 kept), voxel size 0.016"),
+            std::string::npos)
+      << out;
+}
+
 TEST(CmdHull, DepthRigAndCloudInputs) {
   const std::string dir = test::scratchDir("depth");
   // A flat-fronted slab seen by one depth camera 1 m away.

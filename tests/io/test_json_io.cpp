@@ -197,6 +197,43 @@ TEST(ResultIo, RoundTripOfAMatchedAndAnAbortedFrame) {
   EXPECT_EQ(files, 2);
 }
 
+// `--grid auto`: the grid's fit is written as grid.fitted (a radius of 0,
+// nothing measured, as null) and read back; a grid given writes none.
+TEST(ResultIo, TheGridsFitRoundTrips) {
+  const std::string dir = topopose::test::scratchDir("result-fit");
+  topopose::FrameResult r;
+  r.frame = 1;
+  r.model = "human";
+  r.grid = topopose::GridInfo{{187, 149, 118}, 0.018, {-1.3, -1.1, -0.9}};
+  r.grid->first_grid = 100;
+  r.grid->limb_radius = 1.18;
+  io::writeResult(r, dir + "/1.json");
+  const auto j = io::readJsonFile(dir + "/1.json");
+  EXPECT_EQ(j["grid"]["fitted"]["first_grid"], 100);
+  EXPECT_EQ(j["grid"]["fitted"]["limb_radius"], 1.18);
+  const topopose::FrameResult back = io::readResult(dir + "/1.json");
+  ASSERT_TRUE(back.grid);
+  EXPECT_EQ(back.grid->first_grid, 100);
+  EXPECT_DOUBLE_EQ(back.grid->limb_radius, 1.18);
+  r.grid->limb_radius = 0;
+  io::writeResult(r, dir + "/1.json");
+  EXPECT_TRUE(io::readJsonFile(dir + "/1.json")["grid"]["fitted"]["limb_radius"].is_null());
+  EXPECT_EQ(io::readResult(dir + "/1.json").grid->limb_radius, 0.0);
+  r.grid->first_grid = 0;
+  io::writeResult(r, dir + "/1.json");
+  EXPECT_FALSE(io::readJsonFile(dir + "/1.json")["grid"].contains("fitted"));
+  // A bad fit names its key.
+  auto j2 = j;
+  j2["grid"]["fitted"]["first_grid"] = 2.5;
+  std::ofstream(dir + "/2.json") << j2.dump();
+  try {
+    io::readResult(dir + "/2.json");
+    ADD_FAILURE() << "a first_grid of 2.5 was read";
+  } catch (const topopose::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("grid.fitted.first_grid"), std::string::npos) << e.what();
+  }
+}
+
 TEST(VolumeIo, RoundTripSnapsToTheLatticeAndRefusesCorruptFiles) {
   const std::string dir = topopose::test::scratchDir("volume");
   topopose::VoxelGrid g({10, 8, 6}, {0.5, -0.25, 1.0}, 0.05);

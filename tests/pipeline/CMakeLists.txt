@@ -1,4 +1,4 @@
-topopose_add_test(test_pipeline SOURCES test_frame_pipeline.cpp DEPS topopose::pipeline topopose::io)
+topopose_add_test(test_pipeline SOURCES test_frame_pipeline.cpp test_grid_fit.cpp DEPS topopose::pipeline topopose::io)
 target_include_directories(test_pipeline PRIVATE ${PROJECT_SOURCE_DIR}/tests/thinning)
 if(TARGET topopose_synth)
   # A synthetic room seen by one depth sensor: the cloud voxelizer's subject

@@ -12,6 +12,7 @@
 #include "topopose/io/frame_io.h"
 #include "topopose/io/model_io.h"
 #include "topopose/io/rig_io.h"
+#include "topopose/pipeline/grid_fit.h"
 #include "topopose/synth/capture.h"
 
 #include <gtest/gtest.h>
@@ -40,6 +41,18 @@ void expectSameLabels(const FrameResult& a, const FrameResult& b) {
     EXPECT_EQ(a.parts[i].position, b.parts[i].position) << a.parts[i].name;
   }
   EXPECT_EQ(a.missing, b.missing);
+}
+
+// The same part, or its mirror (one symmetric group of the model).
+bool sameOrMirror(const ModelTree& model, const std::string& a, const std::string& b) {
+  if (a == b) return true;
+  for (const auto& group : model.symmetric) {
+    auto in = [&](const std::string& n) {
+      return std::find(group.begin(), group.end(), model.partIndex(n)) != group.end();
+    };
+    if (in(a) && in(b)) return true;
+  }
+  return false;
 }
 
 // A synthetic capture of a few random human poses, written once.
@@ -176,16 +189,7 @@ TEST(FrameInputs, ACheckGridKeepsOnlyTheExtremitiesBothGridsPutAlike) {
   EXPECT_THROW(checked.setParameters(bad), InputError);
   EXPECT_EQ(checked.getParameters().check_grid, 32);
   const ModelTree& model = labeller.getModel();
-  auto alike = [&model](const std::string& a, const std::string& b) {  // same part, or mirrors
-    if (a == b) return true;
-    for (const auto& group : model.symmetric) {
-      auto in = [&](const std::string& n) {
-        return std::find(group.begin(), group.end(), model.partIndex(n)) != group.end();
-      };
-      if (in(a) && in(b)) return true;
-    }
-    return false;
-  };
+  auto alike = [&model](const std::string& a, const std::string& b) { return sameOrMirror(model, a, b); };
   const auto degree = model.degrees();
   auto isEnd = [&](const std::string& name) {
     return degree[static_cast<std::size_t>(model.partIndex(name))] == 1;
@@ -236,4 +240,67 @@ TEST(FrameInputs, ACheckGridKeepsOnlyTheExtremitiesBothGridsPutAlike) {
   // move some labels): the check keeps some and drops some.
   EXPECT_GE(kept, 1);
   EXPECT_GE(dropped, 1);
+}
+
+// fit_grid (`--grid auto`): the grid follows the subject, not the volume.
+// The same frames in the rig's volume and in a room twice as large, each
+// first at grid 64: in the room the limbs come out too thin, so the frame is
+// made again on a grid about twice as fine, and both get voxels of about the
+// same size (a fixed grid would double them) and extremities within a few
+// voxels of each other. The grid of each is the one fittedGrid gives for the
+// first labelling's tree.
+TEST(FrameInputs, AGridFittedToTheSubjectIsTheSameInARoomTwiceAsLarge) {
+  Views v;
+  auto& [rig, src, labeller] = v;
+  Rig room = rig;
+  const Eigen::Vector3d centre = 0.5 * (rig.volume_min + rig.volume_max);
+  room.volume_min = centre + 2.0 * (rig.volume_min - centre);
+  room.volume_max = centre + 2.0 * (rig.volume_max - centre);
+  hull::VisualHullSource in_room;
+  in_room.setRig(room);
+  in_room.setGridSize(64);
+  pipeline::FramePipeline fitted;
+  fitted.setModel(human());
+  pipeline::FrameParameters p;
+  p.fit_grid = true;
+  fitted.setParameters(p);
+  int labelled = 0;
+  for (int f = 0; f < 3; ++f) {
+    const auto images = io::readFrameImages(rig, f);
+    src.setFrameImages(images);
+    in_room.setFrameImages(images);
+    const FrameResult a = fitted.process(src);
+    const FrameResult b = fitted.process(in_room);
+    EXPECT_EQ(src.getGridSize(), 64) << "the source's own grid is restored";
+    EXPECT_EQ(in_room.getGridSize(), 64);
+    ASSERT_TRUE(a.grid && b.grid);
+    for (auto* s : {&src, &in_room}) {
+      const FrameResult first = labeller.process(*s);  // at 64, not fitted
+      ASSERT_TRUE(first.tree && first.grid);
+      const double radius =
+          pipeline::endLimbRadius(*first.tree, first.grid->voxel_size).value_or(0) / first.grid->voxel_size;
+      const FrameResult& r = s == &src ? a : b;
+      EXPECT_EQ(r.grid->first_grid, 64);
+      EXPECT_DOUBLE_EQ(r.grid->limb_radius, radius);
+      EXPECT_EQ(r.grid->dims.maxCoeff(), pipeline::fittedGrid(64, radius)) << "frame " << f;
+    }
+    EXPECT_LT(b.grid->limb_radius, pipeline::kThinLimbs) << "frame " << f;
+    EXPECT_EQ(b.timings_ms.count("first"), 1u);
+    EXPECT_NEAR(b.grid->voxel_size / a.grid->voxel_size, 1.0, 0.2) << "frame " << f;
+    EXPECT_EQ(a.status(), std::string(b.status())) << "frame " << f;
+    if (!a.matched) continue;
+    ++labelled;
+    const auto degree = labeller.getModel().degrees();
+    for (const auto& part : a.parts) {
+      // The extremities (junctions such as the neck move along the skeleton
+      // with the lattice).
+      if (degree[static_cast<std::size_t>(labeller.getModel().partIndex(part.name))] != 1) continue;
+      bool near = false;
+      for (const auto& q : b.parts)
+        near = near || (sameOrMirror(labeller.getModel(), q.name, part.name) &&
+                        (q.position - part.position).norm() <= 3 * b.grid->voxel_size);
+      EXPECT_TRUE(near) << "frame " << f << ": " << part.name;
+    }
+  }
+  EXPECT_GE(labelled, 2);
 }

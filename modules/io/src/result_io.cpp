@@ -100,6 +100,10 @@ json resultToJson(const FrameResult& r) {
     j["grid"] = {{"dims", {r.grid->dims.x(), r.grid->dims.y(), r.grid->dims.z()}},
                  {"voxel_size", r.grid->voxel_size},
                  {"origin", detail::toJson(r.grid->origin)}};
+    if (r.grid->first_grid > 0)
+      j["grid"]["fitted"] = {{"first_grid", r.grid->first_grid},
+                             {"limb_radius", r.grid->limb_radius > 0 ? json(r.grid->limb_radius)
+                                                                     : json(nullptr)}};
   } else {
     j["grid"] = nullptr;
   }
@@ -188,6 +192,17 @@ FrameResult resultFromJson(const json& j, const std::string& source) {
     gi.voxel_size =
         detail::number(need(g, "voxel_size", source, "grid"), source, "grid.voxel_size");
     gi.origin = detail::vec3(need(g, "origin", source, "grid"), source, "grid.origin");
+    if (g.contains("fitted") && g["fitted"].is_object()) {
+      const json& fit = g["fitted"];
+      const double first =
+          detail::number(need(fit, "first_grid", source, "grid.fitted"), source, "grid.fitted.first_grid");
+      if (!(first >= 1 && first <= 1e6) || first != std::floor(first))
+        throw jsonError(source, "grid.fitted.first_grid", "expected an integer 1..1000000");
+      gi.first_grid = static_cast<int>(first);
+      const json& radius = need(fit, "limb_radius", source, "grid.fitted");
+      if (!radius.is_null())
+        gi.limb_radius = detail::number(radius, source, "grid.fitted.limb_radius");
+    }
     r.grid = gi;
   }
   if (j.contains("timings_ms") && j["timings_ms"].is_object())

@@ -7,6 +7,7 @@
 #include "topopose/hull/visual_hull.h"
 #include "topopose/hull/postprocess.h"
 #include "topopose/matching/hypothesis_selection.h"
+#include "topopose/pipeline/grid_fit.h"
 #include "topopose/thinning/thinning.h"
 
 #include <chrono>
@@ -196,19 +197,48 @@ FrameResult FramePipeline::processHull(const std::function<void(VoxelGrid&, int)
     }
     t_check = msSince(t0);
   }
-  t0 = Clock::now();
-  VoxelGrid raw;
-  try {
-    compute(raw, 0);
-  } catch (const InputError& e) {
-    FrameResult r = emptyResult();
-    r.abort(AbortReason::InputError, e.what());
-    r.timings_ms["hull"] = msSince(t0);
-    return r;
+  // The frame's hull at the source's grid (0) or at `grid`, labelled.
+  auto labelAt = [&](int grid) {
+    const auto t_start = Clock::now();
+    VoxelGrid raw;
+    try {
+      compute(raw, grid);
+    } catch (const InputError& e) {
+      FrameResult failed = emptyResult();
+      failed.abort(AbortReason::InputError, e.what());
+      failed.timings_ms["hull"] = msSince(t_start);
+      return failed;
+    }
+    const double t_hull = msSince(t_start);
+    FrameResult out = processRaw(std::move(raw), closings, stages, check ? &*check : nullptr);
+    out.timings_ms["hull"] += t_hull;
+    return out;
+  };
+  FrameResult r = labelAt(0);
+  if (params_.fit_grid && r.grid && r.grid->voxel_size > 0) {
+    // A frame without a tree (an empty hull, a border contact) keeps its grid.
+    const int first = r.grid->dims.maxCoeff();
+    const std::optional<double> radius =
+        r.tree ? endLimbRadius(*r.tree, r.grid->voxel_size) : std::nullopt;
+    const double radius_voxels = radius ? *radius / r.grid->voxel_size : 0.0;
+    const int grid = radius ? fittedGrid(first, radius_voxels) : first;
+    if (grid != first) {
+      double t_first = 0;
+      for (const char* stage : {"hull", "thinning", "graph", "matching"})
+        if (r.timings_ms.count(stage)) t_first += r.timings_ms.at(stage);
+      FrameResult again = labelAt(grid);
+      // A source that cannot make the finer hull (memory, a camera's
+      // bounds) leaves the first labelling.
+      if (again.reason != AbortReason::InputError) {
+        r = std::move(again);
+        r.timings_ms["first"] = t_first;
+      }
+    }
+    if (r.grid) {
+      r.grid->first_grid = first;
+      r.grid->limb_radius = radius_voxels;
+    }
   }
-  const double t_hull = msSince(t0);
-  FrameResult r = processRaw(std::move(raw), closings, stages, check ? &*check : nullptr);
-  r.timings_ms["hull"] += t_hull;
   if (check) r.timings_ms["check"] = t_check;
   return r;
 }

@@ -89,6 +89,12 @@ struct GridInfo {
   Eigen::Vector3i dims = Eigen::Vector3i::Zero();  ///< voxels along x, y, z
   double voxel_size = 0.0;  ///< voxel edge (world units, metres)
   Eigen::Vector3d origin = Eigen::Vector3d::Zero();  ///< centre of voxel (0,0,0)
+  /** \brief `--grid auto`: the grid the frame was first made at, whose end
+   * limbs decided this grid (0: a grid given, not fitted). */
+  int first_grid = 0;
+  /** \brief `--grid auto`: the end limbs' radius on the first grid, in its
+   * voxels (0: no end limb to measure, the first grid kept). */
+  double limb_radius = 0.0;
 };
 
 /** \brief The settings a result was made with (FORMATS.md section 3,

@@ -75,6 +75,14 @@ struct FrameParameters {
   /** \brief How far apart the two grids may put an extremity: this share of
    * the extent of the labelled extremities (default 0.15). */
   double check_tolerance = 0.15;
+  /** \brief With a hull source (`--grid auto`): after labelling the frame
+   * at the source's grid, when its tree's end limbs are thinner than
+   * kThinLimbs or thicker than kThickLimbs voxels in radius, the frame is
+   * made and labelled again at the grid that puts them at
+   * kLimbRadiusVoxels (pipeline/grid_fit.h); the first labelling's time
+   * counts in timings "first", and the result's grid records the first
+   * grid and the radius (default false). */
+  bool fit_grid = false;
   /** \brief The alignment's parameters (threshold, up, confidences, stubs,
    * ...). Stubs, resting ends and confidences judge the winner only. */
   matching::MatchingParameters matching;
@@ -108,6 +116,8 @@ struct FrameStages {
  * - bump_factor: prune branches shorter than this many body radii (default 0: off).
  * - check_grid: label again at this grid and keep only the extremities both
  *   put within check_tolerance (default 0.15) x their extent (default 0: off).
+ * - fit_grid: make the frame again at a grid fitted to its subject's end
+ *   limbs when they are too thin or too thick in voxels (default false).
  * - matching: the MatchingParameters (threshold default 2.0, up default +z, ...).
  *
  * \code
