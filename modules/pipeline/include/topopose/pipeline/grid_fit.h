@@ -24,8 +24,8 @@ namespace topopose::pipeline {
  * the median over the bench's captures at their grids. */
 constexpr double kLimbRadiusVoxels = 2.2;
 /** \brief Limbs thinner than this many voxels make the frame again on a
- * finer grid (at the bench's grids, 2% of frames read below it; with a
- * volume twice as large, 98%). */
+ * finer grid (at the bench's grids, about 1% of frames read below it; at
+ * half those grids, as in a volume twice as large, 95%). */
 constexpr double kThinLimbs = 1.4;
 /** \brief Limbs thicker than this many voxels make the frame again on a
  * coarser grid. */
@@ -36,8 +36,9 @@ constexpr int kMaxFittedGrid = 256;
 
 /** \brief The median radius (world units) of the end limbs of `tree`:
  * its edges to an ending (not to a border anchor) longer than 4 voxels of
- * `voxel_size`, each by its mean hull radius; none when there is no such
- * edge or the tree has no radii. */
+ * `voxel_size`, each by its mean hull radius (of an even count, the upper
+ * middle one); none when there is no such edge, the tree has no radii or
+ * an edge names a vertex it does not have. */
 std::optional<double> endLimbRadius(const SkeletonTree& tree, double voxel_size);
 
 /** \brief The grid fitted to limbs `radius_voxels` voxels in radius on a
