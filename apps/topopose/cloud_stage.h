@@ -25,7 +25,7 @@ struct CloudChoices {
   /** \brief --drop-planes: drop the room's large planes, then voxelise the
    * largest subject the edge of the view does not cut in a box of its own. */
   bool drop_planes = false;
-  /** \brief --grid auto: the subject leaves the volume (border anchors on the probe). */
+  /** \brief --grid auto: the subject leaves the volume (border anchors on the hull the grid is fitted on). */
   bool incomplete = false;
 };
 

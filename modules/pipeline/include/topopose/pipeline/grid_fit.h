@@ -3,8 +3,8 @@
  * subject's thin limbs (fingers, arms and legs, a tail) does not change with
  * its pose or with the volume drawn around it, and at the grids where the
  * pipeline's rules were measured (bench/accuracy: 100, or 64 for the animal
- * scans) those limbs are 1.7-2.8 voxels in radius on every capture (median
- * per set; 2.2 over them). So a frame is labelled at a first grid, its
+ * scans) those limbs are 1.7-2.8 voxels in radius on every set but one scan
+ * (3.3; the median per set, 2.2 over them). So a frame is labelled at a first grid, its
  * tree's end limbs give their radius in voxels, and when that lies outside
  * [kThinLimbs, kThickLimbs] (a volume much larger than the subject, or much
  * smaller), the frame is made again at the grid that puts the limbs at
