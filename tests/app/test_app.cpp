@@ -25,10 +25,12 @@ using topopose::test::runTopopose;
 
 namespace {
 
-std::string stderrOf(const std::string& dir) {
-  std::ifstream in(dir + "/stderr.txt");
+std::string readText(const std::string& path) {
+  std::ifstream in(path);
   return std::string(std::istreambuf_iterator<char>(in), {});
 }
+std::string stderrOf(const std::string& dir) { return readText(dir + "/stderr.txt"); }
+std::string stdoutOf(const std::string& dir) { return readText(dir + "/stdout.txt"); }
 
 // One synthetic capture per model and test process (ctest runs every test
 // in its own process, several at once: they must not share a folder).
@@ -221,11 +223,6 @@ TEST_F(EndToEnd, ShardsRunWithGnuParallelUnionToASingleRun) {
 
 namespace {
 
-std::string readText(const std::string& path) {
-  std::ifstream in(path);
-  return std::string(std::istreambuf_iterator<char>(in), {});
-}
-
 std::string replaceAll(std::string text, const std::string& from, const std::string& to) {
   for (std::size_t at = text.find(from); at != std::string::npos; at = text.find(from, at + to.size()))
     text.replace(at, from.size(), to);
@@ -318,6 +315,17 @@ TEST_F(EndToEnd, TheDefaultGridIsFittedToTheSubject) {
   }
   EXPECT_GE(tight_matched, 3);
   EXPECT_GE(room_matched, tight_matched);
+  // And right: every matched frame of the room within tolerance of the truth.
+  ASSERT_EQ(runTopopose("eval --results " + room + "/room --truth " + room + "/cap/truth", room), 0)
+      << stderrOf(room);
+  const auto scores = readJson(room + "/room/eval.json");
+  EXPECT_EQ(scores["matched"], room_matched);
+  EXPECT_EQ(scores["false_positives"], 0) << scores.dump();
+  // The hull command fits its grid alike, and says so.
+  ASSERT_EQ(runTopopose("hull --rig " + room + "/cap/rig.yaml --frame 0 --out " + room + "/hull.pcd", room), 0)
+      << stderrOf(room);
+  EXPECT_NE(stdoutOf(room).find("voxels in radius at grid 100, made again at grid"), std::string::npos)
+      << stdoutOf(room);
 }
 
 // Every result records the settings that made it; a resume keeps only the

@@ -79,6 +79,11 @@ TEST(GridFit, TheEndLimbsRadiusIsTheMedianOfTheLongEnoughEndEdges) {
   chain.edges.push_back({2, 3, 1.0, false, 0.05});
   chain.edges.push_back({2, 4, 1.0, false, 0.07});
   EXPECT_EQ(pipeline::endLimbRadius(chain, 0.01), 0.05);  // of 0.03, 0.05, 0.07
+  // A tree too large to align (more than 40 vertices) is noise: not measured.
+  std::vector<std::pair<double, double>> comb(39, {0.5, 0.01});
+  EXPECT_EQ(pipeline::endLimbRadius(star(comb), 0.001), 0.01);  // 40 vertices
+  comb.emplace_back(0.5, 0.01);
+  EXPECT_FALSE(pipeline::endLimbRadius(star(comb), 0.001));  // 41
   // No radius, no edge long enough, no edge: nothing to measure.
   EXPECT_FALSE(pipeline::endLimbRadius(star({{0.5, 0.0}}), 0.01));
   EXPECT_FALSE(pipeline::endLimbRadius(star({{0.03, 0.05}}), 0.01));

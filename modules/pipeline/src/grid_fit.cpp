@@ -2,6 +2,7 @@
 
 #include "topopose/graph/skeleton_graph.h"
 #include "topopose/hull/postprocess.h"
+#include "topopose/matching/homeomorphic_alignment.h"
 #include "topopose/thinning/thinning.h"
 
 #include <algorithm>
@@ -12,6 +13,10 @@
 namespace topopose::pipeline {
 
 std::optional<double> endLimbRadius(const SkeletonTree& tree, double voxel_size) {
+  // A tree too large to align is a comb of noise branches (a scan's rough
+  // surface at too fine a grid): its ends are not the subject's limbs.
+  if (tree.vertices.size() > static_cast<std::size_t>(matching::AlignmentLimits{}.max_data_vertices))
+    return std::nullopt;
   std::vector<int> degree(tree.vertices.size(), 0);
   for (const TreeEdge& e : tree.edges) {
     if (e.a < 0 || e.b < 0 || static_cast<std::size_t>(std::max(e.a, e.b)) >= degree.size())

@@ -37,8 +37,11 @@ constexpr int kMaxFittedGrid = 256;
 /** \brief The median radius (world units) of the end limbs of `tree`:
  * its edges to an ending (not to a border anchor) longer than 4 voxels of
  * `voxel_size`, each by its mean hull radius (of an even count, the upper
- * middle one); none when there is no such edge, the tree has no radii or
- * an edge names a vertex it does not have. */
+ * middle one); none when there is no such edge, the tree has no radii, an
+ * edge names a vertex it does not have, or the tree has more vertices than
+ * the alignment takes (matching::AlignmentLimits, 40): such a tree is a
+ * comb of noise branches, whose ends are not the subject's limbs (a PCL
+ * scan at grid 100 reads 1.0 voxel on 58 of them). */
 std::optional<double> endLimbRadius(const SkeletonTree& tree, double voxel_size);
 
 /** \brief The grid fitted to limbs `radius_voxels` voxels in radius on a
