@@ -449,11 +449,11 @@ TEST(GraphSynthetic, ABumpyCylinderIsOneEdge) {
 }
 
 // Fingers are limbs, not bumps: on open and flexed hands (solid and visual
-// hull, grids 64 and 100) the rule removes no ending within two voxels of
-// a fingertip, and an open hand keeps its five.
-TEST(GraphSynthetic, AHandKeepsItsFingers) {
+// hull, grids 64 and 100) a rule removes at most `max_lost` endings within
+// two voxels of a fingertip, and an open hand that loses none keeps its five.
+void handKeepsItsFingers(double kBumpFactor, double kSlenderness, int max_lost) {
   const std::vector<std::string> fingers = {"thumb", "index", "middle", "ring", "little"};
-  int poses = 0, fingertips = 0;
+  int poses = 0, fingertips = 0, lost = 0;
   for (int n : kGrids)
     for (unsigned seed = 1; seed <= 8; ++seed) {
       SCOPED_TRACE("grid " + std::to_string(n) + ", seed " + std::to_string(seed));
@@ -474,7 +474,8 @@ TEST(GraphSynthetic, AHandKeepsItsFingers) {
         TreeOptions o;
         o.hull = &hull_grid;
         o.anchors = report.anchors;
-        o.bump_factor = 2.0;
+        o.bump_factor = kBumpFactor;
+        o.end_slenderness = kSlenderness;
         std::vector<SkeletonTree> kept;
         const SkeletonTree t = buildTreeAlternatives(skeleton, o, 1, &kept).front();
         ASSERT_EQ(kept.size(), 1u);
@@ -488,8 +489,12 @@ TEST(GraphSynthetic, AHandKeepsItsFingers) {
           return near;
         };
         const std::set<std::string> before = nearTips(kept.front()), after = nearTips(t);
-        EXPECT_EQ(after, before) << (visual ? "visual hull" : "solid");
-        if (seed <= 4) {
+        for (const std::string& f : after) EXPECT_TRUE(before.count(f)) << f;
+        const int lost_here = int(before.size()) - int(after.size());
+        lost += lost_here;
+        if (lost_here > 0) std::cout << "  lost " << lost_here << " fingertip(s): grid " << n << ", seed "
+                                     << seed << (visual ? ", visual hull" : ", solid") << "\n";
+        if (seed <= 4 && lost_here == 0) {
           EXPECT_EQ(after.size(), 5u) << (visual ? "visual hull" : "solid");
         }
         ++poses;
@@ -497,7 +502,18 @@ TEST(GraphSynthetic, AHandKeepsItsFingers) {
       }
     }
   EXPECT_GE(fingertips, 4 * poses) << "fingertips found, on average at least 4 of 5";
+  EXPECT_LE(lost, max_lost) << "fingertip endings the rule removed";
 }
+
+TEST(GraphSynthetic, AHandKeepsItsFingers) { handKeepsItsFingers(2.0, 0.0, 0); }
+
+// The stubby-end rule at the hand model's slenderness (5): fingers are
+// slender, but not always in voxels: at grid 64 the visual hull of one
+// open hand (seed 3) loses its little finger and that of a flexed one
+// (seed 7) a finger, both a few voxels long past the palm; the other 30 of
+// the 32 hulls keep every fingertip. Hence a check in the frame pipeline,
+// not a pruning: a frame whose label needs such a finger is partial.
+TEST(GraphSynthetic, AHandKeepsMostFingersAsSlenderEnds) { handKeepsItsFingers(0.0, 5.0, 2); }
 
 }  // namespace
 

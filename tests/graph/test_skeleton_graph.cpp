@@ -887,6 +887,51 @@ TEST(Bumps, ABumpIsPrunedAndALimbKeptByTheirSizeAgainstTheJunction) {
   EXPECT_EQ(c.tree(4.5).bumps_pruned, 2);
 }
 
+// Stubby ends (end_slenderness S): a branch to a free ending whose
+// skeleton length is less than S x its mean distance to the background.
+// The bump's branch is 5 voxels long through a body about 4.6 voxels
+// thick (slenderness about 1.1); the limb's 16 voxels, mostly of radius
+// 2.5, stays at S = 5. A thick body's short end is as stubby as a bump:
+// the axis's end past the limb (12 voxels of radius up to 5) goes from
+// S = 3 on, once the bump's junction has merged away. So the rule is for
+// models whose every extremity is slender (the hand), not for a body's head.
+TEST(Bumps, AStubbyEndIsPrunedAndASlenderLimbKeptByTheirShape) {
+  BumpyCylinder c;
+  c.bump(16, V3i(0, 1, 0));
+  c.limb(30);
+  auto stubby = [&](double s) {
+    TreeOptions o;
+    o.hull = &c.hull;
+    o.end_slenderness = s;
+    return buildTree(c.skel, o);
+  };
+  auto hasEnd = [&](const SkeletonTree& t, const V3i& v) {
+    return std::any_of(t.vertices.begin(), t.vertices.end(), [&](const TreeVertex& u) {
+      return u.kind == VertexKind::Ending && (u.position - world(c.skel, v)).norm() < 1e-9;
+    });
+  };
+  EXPECT_EQ(stubby(0.0).bumps_pruned, 0);
+  EXPECT_EQ(stubby(0.9).bumps_pruned, 0);
+  const SkeletonTree one = stubby(1.5);
+  EXPECT_EQ(one.bumps_pruned, 1);
+  EXPECT_FALSE(hasEnd(one, V3i(16, 29, 24))) << "the bump's end is gone";
+  EXPECT_TRUE(hasEnd(one, V3i(42, 24, 24)));
+  for (double s : {3.0, 5.0}) {
+    SCOPED_TRACE("S = " + std::to_string(s));
+    const SkeletonTree t = stubby(s);
+    EXPECT_EQ(t.bumps_pruned, 2);
+    EXPECT_EQ(countKind(t, VertexKind::Ending), 2) << "the two branches a junction keeps";
+    EXPECT_TRUE(hasEnd(t, V3i(30, 40, 24))) << "the limb's end is kept";
+    EXPECT_TRUE(hasEnd(t, V3i(6, 24, 24)));
+    EXPECT_FALSE(hasEnd(t, V3i(16, 29, 24)));
+    EXPECT_FALSE(hasEnd(t, V3i(42, 24, 24))) << "the stubby end of the axis goes";
+  }
+  // Without a hull there is no radius: nothing goes.
+  TreeOptions bare;
+  bare.end_slenderness = 5.0;
+  EXPECT_EQ(buildTree(c.skel, bare).bumps_pruned, 0);
+}
+
 // A comb of bumps on every side: all go, the junctions merge away, and the
 // tree is the cylinder's axis alone, of the same weight as without them.
 TEST(Bumps, ACombOfBumpsLeavesTheAxisAlone) {

@@ -146,7 +146,11 @@ class Builder {
   void splitLoops();
   void pruneBumps();
   // The bump rule applies: a hull, a factor, and a tree (no cycle kept).
-  bool bumpsMayGo() const { return hull_ && opt_.bump_factor > 0.0 && !tree_.has_cycle; }
+  bool bumpsMayGo() const {
+    return hull_ && (opt_.bump_factor > 0.0 || opt_.end_slenderness > 0.0) && !tree_.has_cycle;
+  }
+  // How far a free end branch is below the rules (< 1: it goes; the least goes first).
+  double bumpRatio(const Node& end, const Node& root, const Arc& arc) const;
   SkeletonTree output() const;
   void setRadii(const std::vector<std::size_t>& path, TreeEdge& e) const;
   void computeTips();
@@ -563,6 +567,28 @@ void Builder::splitLoops() {
 // Bumps (the rule is in the header): one branch at a time, the smallest
 // against its junction first, since removing a branch may merge its
 // junction away and change what its neighbours leave.
+double Builder::bumpRatio(const Node& end, const Node& root, const Arc& arc) const {
+  double ratio = std::numeric_limits<double>::infinity();
+  const double length = polylineLength(skel_, arc.path);
+  if (opt_.bump_factor > 0.0) {
+    double r2 = 0.0;
+    for (std::size_t v : root.voxels) r2 = std::max(r2, dt2(v));
+    if (r2 > 0.0)
+      ratio = (length + std::sqrt(dt2(end.voxels.front()))) / (opt_.bump_factor * std::sqrt(r2));
+  }
+  if (opt_.end_slenderness > 0.0) {
+    // The mean radius along the branch, its two end voxels left out when
+    // there is more (the junction's voxel reads the body's radius).
+    const std::size_t first = arc.path.size() > 2 ? 1 : 0;
+    const std::size_t last = arc.path.size() > 2 ? arc.path.size() - 1 : arc.path.size();
+    double sum = 0.0;
+    for (std::size_t i = first; i < last; ++i) sum += std::sqrt(dt2(arc.path[i]));
+    const double radius = last > first ? sum / static_cast<double>(last - first) : 0.0;
+    if (radius > 0.0) ratio = std::min(ratio, length / (opt_.end_slenderness * radius));
+  }
+  return ratio;
+}
+
 void Builder::pruneBumps() {
   if (!bumpsMayGo()) return;
   for (;;) {
@@ -577,11 +603,7 @@ void Builder::pruneBumps() {
       const std::size_t root_id = static_cast<std::size_t>(arc.a == static_cast<int>(n) ? arc.b : arc.a);
       const Node& root = nodes_[root_id];
       if (root.kind != VertexKind::Junction || root.anchor || inc_[root_id].size() < 3) continue;
-      double r2 = 0.0;
-      for (std::size_t v : root.voxels) r2 = std::max(r2, dt2(v));
-      if (r2 <= 0.0) continue;
-      const double limb = polylineLength(skel_, arc.path) + std::sqrt(dt2(end.voxels.front()));
-      const double ratio = limb / (opt_.bump_factor * std::sqrt(r2));
+      const double ratio = bumpRatio(end, root, arc);
       if (ratio < best_ratio) best_ratio = ratio, best_arc = e, best_end = static_cast<int>(n);
     }
     if (best_arc < 0) return;

@@ -68,6 +68,12 @@ struct TreeOptions {
    * this many times the radius of the body at their junction; 0 (the
    * default): keep them. 2 is the value measured in docs/ALGORITHMS.md. */
   double bump_factor = 0.0;
+  /** \brief Remove stubby ends: branches from a junction to a free ending
+   * whose skeleton length is less than this many times their mean radius
+   * (a ridge or knob of the hull, not a limb; docs/ALGORITHMS.md section
+   * 3); counted with the bumps. 0 (the default): keep them. The built-in
+   * hand model's check uses 5. */
+  double end_slenderness = 0.0;
   /** \brief Voxels of mean thickness by which one side of a cycle's thin
    * stretch must be thinner than the other for the cut to move to its end. */
   double taper_margin = 0.2;
