@@ -87,6 +87,14 @@ TOPOPOSE_COMMAND("run", "the whole pipeline over every frame of a capture", [](C
                "see topopose track --help)");
   addPersistenceOption(sub, o->pipe.persistence);
   addBumpFactorOption(sub, o->pipe.bump_factor);
+  sub.add_option("--end-slenderness", o->pipe.end_slenderness,
+                 "the stub check: an extremity is reported only where the tree without its "
+                 "stubby end branches (skeleton length below S times their mean radius: knobs "
+                 "and ridges of the hull) puts it too, else it is missing and the frame "
+                 "partial. Default: the model's end_slenderness (the built-in hand: 5; the "
+                 "others: 0, off, since a head is as stubby as a knob); 0 turns it off "
+                 "(docs/ALGORITHMS.md section 5)")
+      ->check(CLI::Range(0.0, 100.0));
   sub.add_option("--check-grid", o->pipe.check_grid,
                  "label each frame again on a hull of this grid and report an extremity only "
                  "where both grids put it (within 15% of the extremities' extent): a label that "

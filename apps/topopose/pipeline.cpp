@@ -267,6 +267,7 @@ Pipeline::Pipeline(const PipelineInput& input, const PipelineOptions& options)
   frame_params.pick = options.pick == "closing" ? pipeline::Pick::Closing : pipeline::Pick::Distance;
   frame_params.persistence = options.persistence;
   frame_params.bump_factor = options.bump_factor;
+  frame_params.end_slenderness = options.end_slenderness;
   if (options.check_grid != 0) VoxelGrid::checkGridSize(options.check_grid, "--check-grid");
   frame_params.check_grid = options.check_grid;
   frame_params.fit_grid = options.grid == kAutoGrid;
@@ -334,6 +335,8 @@ ResultSettings Pipeline::settings(int frame) const {
   add("thickness_weight", fp.matching.thickness_weight);
   add("persistence", m.options.persistence);
   if (fp.bump_factor > 0) add("bump_factor", fp.bump_factor);
+  const double slenderness = fp.end_slenderness < 0 ? m.model.end_slenderness : fp.end_slenderness;
+  if (slenderness > 0) add("end_slenderness", slenderness);
   if (fp.check_grid > 0) add("check_grid", fp.check_grid);
   add("on_cycle", m.options.abort_on_cycle ? "abort" : "break");
   add("chirality", m.model.chirality == Chirality::None ? json(nullptr) : json(toString(m.model.chirality)));

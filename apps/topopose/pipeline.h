@@ -56,6 +56,7 @@ struct PipelineOptions {
   int track_max_gap = 5;  ///< its gap bridged, in frame numbers
   int persistence = 0;          ///< ACK3p persistence (0: ACK3a)
   double bump_factor = 0.0;     ///< skeleton branches shorter than this many body radii are bumps (0: kept)
+  double end_slenderness = -1.0;  ///< the stub check's slenderness (< 0: the model's; 0: off)
   int check_grid = 0;           ///< label again at this grid, keep the extremities both put alike (0: off)
   bool abort_on_cycle = false;  ///< the paper's behaviour: a cyclic skeleton aborts the frame
   std::string chirality;        ///< "left"/"right": overrides the model's

@@ -198,6 +198,26 @@ TEST(ModelFiles, RestingEnds) {
   EXPECT_FALSE(topopose::io::modelToJson(topopose::io::modelFromJson(j, "toy.json")).contains("resting_ends"));
 }
 
+// The stub check's slenderness: off (0) unless the model gives one (the
+// built-in hand: 5), written back as read; a bad value names the key.
+TEST(ModelFiles, EndSlenderness) {
+  EXPECT_EQ(topopose::io::modelFromJson(goodModel(), "toy.json").end_slenderness, 0.0);
+  EXPECT_EQ(topopose::io::readModel("human", dirs()).end_slenderness, 0.0);
+  EXPECT_EQ(topopose::io::readModel("quadruped", dirs()).end_slenderness, 0.0);
+  const ModelTree hand = topopose::io::readModel("hand", dirs());
+  EXPECT_EQ(hand.end_slenderness, 5.0);
+  EXPECT_EQ(topopose::io::modelFromJson(topopose::io::modelToJson(hand), "again").end_slenderness, 5.0);
+  EXPECT_FALSE(topopose::io::modelToJson(topopose::io::modelFromJson(goodModel(), "toy.json"))
+                   .contains("end_slenderness"));
+  json j = goodModel();
+  j["end_slenderness"] = 3.5;
+  EXPECT_EQ(topopose::io::modelFromJson(j, "toy.json").end_slenderness, 3.5);
+  j["end_slenderness"] = -1;
+  expectMentions(refusal(j), {"toy.json", "end_slenderness", "a number >= 0", "-1"});
+  j["end_slenderness"] = "thin";
+  expectMentions(refusal(j), {"end_slenderness", "\"thin\""});
+}
+
 // The between rule: ball by default, fan as the built-in hand has it, and
 // written back as read.
 TEST(ModelFiles, BetweenRule) {

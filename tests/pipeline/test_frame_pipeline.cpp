@@ -139,3 +139,33 @@ TEST(FramePipeline, BumpsOfTheHullArePrunedAndCounted) {
   ASSERT_TRUE(k.tree.has_value());
   EXPECT_GT(k.tree->vertices.size(), r.tree->vertices.size());
 }
+
+// The stub check (FrameParameters::end_slenderness, the model's by
+// default: 0 for the human): the winner keeps an extremity only where the
+// tree without its stubby end branches puts it too. The stick person's
+// head (a branch about 13 voxels long and 5 thick) is stubby at S = 5, its
+// limbs (12-13 lengths per radius) are not: the head is reported missing,
+// the frame partial, the note says why, and the others keep their places.
+// Below the head's slenderness nothing changes.
+TEST(FramePipeline, TheStubCheckReportsALabelOnAStubbyEndMissing) {
+  FramePipeline labeller;
+  labeller.setModel(human());
+  const FrameResult plain = labeller.process(stickPerson());
+  ASSERT_TRUE(plain.matched) << plain.message;
+  topopose::pipeline::FrameParameters check;
+  check.end_slenderness = 5.0;
+  labeller.setParameters(check);
+  const FrameResult r = labeller.process(stickPerson());
+  EXPECT_TRUE(r.partial) << r.message;
+  EXPECT_EQ(r.missing, std::vector<std::string>{"head"});
+  EXPECT_NE(r.message.find("end_slenderness"), std::string::npos) << r.message;
+  EXPECT_EQ(r.bumps_pruned, 0) << "the reported tree keeps its branches";
+  const auto at = positions(r), was = positions(plain);
+  for (const char* part : {"hand_l", "hand_r", "foot_l", "foot_r"})
+    EXPECT_LT((at.at(part) - was.at(part)).norm(), 1e-9) << part;
+  check.end_slenderness = 1.5;
+  labeller.setParameters(check);
+  const FrameResult low = labeller.process(stickPerson());
+  EXPECT_TRUE(low.matched) << low.message;
+  EXPECT_EQ(positions(low).size(), was.size());
+}

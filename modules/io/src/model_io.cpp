@@ -4,6 +4,7 @@
 #include "topopose/common/error.h"
 #include "topopose/io/result_io.h"
 
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <map>
@@ -261,6 +262,12 @@ void readSymmetry(const json& j, const std::string& source, ModelTree& m) {
       throw jsonError(source, "resting_ends", "expected \"keep\" or \"drop\", got " + r.dump());
     m.drop_resting_ends = r == "drop";
   }
+  if (j.contains("end_slenderness")) {
+    const json& e = j["end_slenderness"];
+    if (!e.is_number() || !(e.get<double>() >= 0.0) || !std::isfinite(e.get<double>()))
+      throw jsonError(source, "end_slenderness", "expected a number >= 0, got " + e.dump());
+    m.end_slenderness = e.get<double>();
+  }
 }
 
 }  // namespace
@@ -339,6 +346,7 @@ json modelToJson(const ModelTree& m) {
   if (!m.facing.empty()) j["facing"] = groups({m.facing})[0];
   if (m.chirality != Chirality::None) j["chirality"] = toString(m.chirality);
   if (m.drop_resting_ends) j["resting_ends"] = "drop";
+  if (m.end_slenderness > 0.0) j["end_slenderness"] = m.end_slenderness;
   return j;
 }
 

@@ -55,7 +55,8 @@ void HypothesisSelection::addAborted(const HypothesisSource& source, AbortReason
 
 void HypothesisSelection::addTrees(const std::vector<SkeletonTree>& trees,
                                    std::vector<SkeletonTree> with_bumps,
-                                   const HypothesisSource& source) {
+                                   const HypothesisSource& source,
+                                   std::vector<SkeletonTree> without_stubs) {
   const auto t0 = Clock::now();
   for (std::size_t i = 0; i < trees.size(); ++i) {
     reg_.setInputTree(trees[i]);
@@ -67,6 +68,8 @@ void HypothesisSelection::addTrees(const std::vector<SkeletonTree>& trees,
     h.result.cycles_broken = trees[i].cycles_broken;
     h.source = source;
     if (trees[i].bumps_pruned > 0 && i < with_bumps.size()) h.with_bumps = std::move(with_bumps[i]);
+    if (i < without_stubs.size() && without_stubs[i].bumps_pruned > trees[i].bumps_pruned)
+      h.without_stubs = std::move(without_stubs[i]);
     h.entry = tried_.size();
     tried_.push_back({trees.size() > 1 ? source.name + ", cut " + std::to_string(i) : source.name,
                       h.result.status(), h.result.distance});
@@ -108,12 +111,19 @@ FrameResult HypothesisSelection::realign(const Aligned& win) {
   // The same skeleton with its bumps kept: a short branch the rule removed
   // may have been a real limb's stub, so a label is kept only where both
   // trees put it.
-  std::optional<FrameResult> with_bumps;
-  if (win.with_bumps) {
-    reg_.setInputTree(*win.with_bumps);
-    with_bumps = frame_;
-    reg_.align(*with_bumps);
-  }
+  // Likewise the tree without its stubby end branches, when the model asks
+  // (ModelTree::end_slenderness): a knob or ridge of the hull must not
+  // carry a label that its removal moves. Both go before the winner's
+  // alignment, whose distance the notes quote.
+  auto alignOn = [&](const std::optional<SkeletonTree>& tree) -> std::optional<FrameResult> {
+    if (!tree) return std::nullopt;
+    reg_.setInputTree(*tree);
+    FrameResult r = frame_;
+    reg_.align(r);
+    return r;
+  };
+  const std::optional<FrameResult> with_bumps = alignOn(win.with_bumps);
+  const std::optional<FrameResult> without_stubs = alignOn(win.without_stubs);
   reg_.setInputTree(*win.result.tree);
   FrameResult out = frame_;
   reg_.align(out);
@@ -122,6 +132,12 @@ FrameResult HypothesisSelection::realign(const Aligned& win) {
                                "labelled elsewhere when the skeleton's " +
                                    std::to_string(win.result.tree->bumps_pruned) +
                                    " bump(s) are kept, so not clear");
+  if (without_stubs)
+    reg_.keepAgreedExtremities(
+        out, *without_stubs, win.source.voxel_size,
+        "labelled elsewhere or not at all when the skeleton's " +
+            std::to_string(win.without_stubs->bumps_pruned - win.result.tree->bumps_pruned) +
+            " stubby end branch(es) are removed, so not clear (end_slenderness)");
   if (confirmation_)  // before the note below, which a demotion would overwrite
     keepConfirmed(out, confirmation_->other, confirmation_->relative_tolerance, confirmation_->why);
   out.cycles_broken = win.result.cycles_broken;

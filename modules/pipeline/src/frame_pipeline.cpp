@@ -106,6 +106,16 @@ bool HypothesisSearch::trySkeleton(VoxelGrid hull, VoxelGrid skeleton,
   std::vector<SkeletonTree> with_bumps;
   std::vector<SkeletonTree> trees = graph::buildTreeAlternatives(
       skeleton, tree_options, 9, p_.bump_factor > 0 ? &with_bumps : nullptr);
+  // The model's stub check: the same skeleton's trees without their
+  // stubby end branches (the same cuts, so in the same order).
+  const double slenderness = p_.end_slenderness < 0 ? model_.end_slenderness : p_.end_slenderness;
+  std::vector<SkeletonTree> without_stubs;
+  if (slenderness > 0) {
+    graph::TreeOptions stubs = tree_options;
+    stubs.end_slenderness = slenderness;
+    without_stubs = graph::buildTreeAlternatives(skeleton, stubs, 9);
+    if (without_stubs.size() != trees.size()) without_stubs.clear();
+  }
   t_graph_ += msSince(t0);
   if (keep_stages_) kept_.push_back({std::move(hull), std::move(skeleton)});
   source.tag = kept_.empty() ? 0 : kept_.size() - 1;
@@ -116,7 +126,7 @@ bool HypothesisSearch::trySkeleton(VoxelGrid hull, VoxelGrid skeleton,
                           std::move(trees.front()));
     return false;
   }
-  selection_.addTrees(trees, std::move(with_bumps), source);
+  selection_.addTrees(trees, std::move(with_bumps), source, std::move(without_stubs));
   return selection_.settled(source.closing);
 }
 

@@ -91,6 +91,12 @@ struct ModelTree {
    * the palm) or labelled there (false, the default: a person's hand on
    * the hip). matching::MatchingParameters::resting_ends may override it. */
   bool drop_resting_ends = false;
+  /** \brief Labels must survive the removal of stubby end branches (`"end_slenderness": S`):
+   * an extremity that the tree without its end branches shorter than S
+   * times their mean radius puts elsewhere, or nowhere, is reported missing
+   * (docs/ALGORITHMS.md section 5; the built-in hand: 5, whose fingers are
+   * slender and whose hull grows knobs and ridges). 0 (the default): no check. */
+  double end_slenderness = 0.0;
   std::string source;  ///< file it was read from, or "built-in"/"bvh:<file>"
 
   /** \brief Index of a part by name, -1 when there is none. */

@@ -71,9 +71,12 @@ class HypothesisSelection {
                   std::optional<SkeletonTree> tree = std::nullopt);
   /** \brief Aligns each tree of one hypothesis. `with_bumps[i]`, when
    * given, is tree i before its bumps were pruned: the winner keeps a label
-   * only where both put it. */
+   * only where both put it. `without_stubs[i]`, when given, is tree i
+   * without its stubby end branches (graph::TreeOptions::end_slenderness,
+   * the model's check): likewise, when it lacks any branch tree i has. */
   void addTrees(const std::vector<SkeletonTree>& trees,
-                std::vector<SkeletonTree> with_bumps, const HypothesisSource& source);
+                std::vector<SkeletonTree> with_bumps, const HypothesisSource& source,
+                std::vector<SkeletonTree> without_stubs = {});
 
   /** \brief Before report(): the winner keeps only the extremities that
    * `other` confirms (keepConfirmed(), with `relative_tolerance` and `why`). */
@@ -108,6 +111,7 @@ class HypothesisSelection {
     HypothesisSource source;
     std::size_t entry = 0;                   // into tried_
     std::optional<SkeletonTree> with_bumps;  // its tree before bumps were pruned, when any were
+    std::optional<SkeletonTree> without_stubs;  // its tree without stubby ends, when it had any
   };
   std::size_t best() const;
   FrameResult realign(const Aligned& win);

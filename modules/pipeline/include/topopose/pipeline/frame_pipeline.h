@@ -65,6 +65,12 @@ struct FrameParameters {
    * the default: kept). Where the tree with its bumps labels an extremity
    * elsewhere, it is reported missing. */
   double bump_factor = 0.0;
+  /** \brief The stub check (graph::TreeOptions::end_slenderness): the
+   * winner keeps an extremity only where its tree without the end branches
+   * shorter than this many times their mean radius puts it too. Below 0
+   * (the default): the model's (ModelTree::end_slenderness; the built-in
+   * hand's 5); 0: off. */
+  double end_slenderness = -1.0;
   /** \brief With a hull source: the frame is labelled again on a hull of
    * this grid (voxels along the volume's longest side), and an extremity is
    * reported only where both grids put it (within check_tolerance), so that
@@ -114,6 +120,7 @@ struct FrameStages {
  * - persistence: ACK3p persistence in iterations (default 0: ACK3a).
  * - abort_on_cycle: abort instead of cutting a cycle (default false).
  * - bump_factor: prune branches shorter than this many body radii (default 0: off).
+ * - end_slenderness: the stub check's slenderness (default -1: the model's).
  * - check_grid: label again at this grid and keep only the extremities both
  *   put within check_tolerance (default 0.15) x their extent (default 0: off).
  * - fit_grid: make the frame again at a grid fitted to its subject's end
