@@ -926,6 +926,21 @@ TEST(Bumps, AStubbyEndIsPrunedAndASlenderLimbKeptByTheirShape) {
     EXPECT_FALSE(hasEnd(t, V3i(16, 29, 24)));
     EXPECT_FALSE(hasEnd(t, V3i(42, 24, 24))) << "the stubby end of the axis goes";
   }
+  // Asked for apart (the frame pipeline's check), the trees keep them and
+  // the twins lack them, from one pass.
+  TreeOptions o;
+  o.hull = &c.hull;
+  o.end_slenderness = 5.0;
+  std::vector<SkeletonTree> without;
+  const std::vector<SkeletonTree> kept = buildTreeAlternatives(c.skel, o, 9, nullptr, &without);
+  ASSERT_EQ(kept.size(), 1u);
+  ASSERT_EQ(without.size(), 1u);
+  EXPECT_EQ(kept[0].bumps_pruned, 0);
+  EXPECT_EQ(countKind(kept[0], VertexKind::Ending), 4);
+  EXPECT_EQ(without[0].bumps_pruned, 2);
+  EXPECT_EQ(without[0].edges.size(), stubby(5.0).edges.size());
+  EXPECT_TRUE(hasEnd(without[0], V3i(30, 40, 24)));
+  EXPECT_FALSE(hasEnd(without[0], V3i(16, 29, 24)));
   // Without a hull there is no radius: nothing goes.
   TreeOptions bare;
   bare.end_slenderness = 5.0;

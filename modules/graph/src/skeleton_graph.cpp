@@ -122,8 +122,9 @@ class Builder {
       : skel_(skeleton), opt_(options), hull_dt2_(hull_dt2), variants_(std::move(variants)) {}
 
   // The tree; `with_bumps` (when given) gets the same tree before the
-  // bumps are pruned.
-  SkeletonTree run(SkeletonTree* with_bumps = nullptr);
+  // bumps are pruned; `without_stubs` (when given) the tree also without
+  // its stubby ends, which the returned tree then keeps.
+  SkeletonTree run(SkeletonTree* with_bumps = nullptr, SkeletonTree* without_stubs = nullptr);
 
  private:
   void selectComponent();
@@ -149,6 +150,7 @@ class Builder {
   bool bumpsMayGo() const {
     return hull_ && (opt_.bump_factor > 0.0 || opt_.end_slenderness > 0.0) && !tree_.has_cycle;
   }
+  bool stubs_ = true;  // the stubby-end rule applies in this pass
   // How far a free end branch is below the rules (< 1: it goes; the least goes first).
   double bumpRatio(const Node& end, const Node& root, const Arc& arc) const;
   SkeletonTree output() const;
@@ -576,7 +578,7 @@ double Builder::bumpRatio(const Node& end, const Node& root, const Arc& arc) con
     if (r2 > 0.0)
       ratio = (length + std::sqrt(dt2(end.voxels.front()))) / (opt_.bump_factor * std::sqrt(r2));
   }
-  if (opt_.end_slenderness > 0.0) {
+  if (stubs_ && opt_.end_slenderness > 0.0) {
     // The mean radius along the branch, its two end voxels left out when
     // there is more (the junction's voxel reads the body's radius).
     const std::size_t first = arc.path.size() > 2 ? 1 : 0;
@@ -936,14 +938,18 @@ SkeletonTree Builder::output() const {
   return out;
 }
 
-SkeletonTree Builder::run(SkeletonTree* with_bumps) {
+SkeletonTree Builder::run(SkeletonTree* with_bumps, SkeletonTree* without_stubs) {
   if (opt_.hull) {
     hull_ = opt_.hull;
     offset_ = latticeOffset(skel_, *hull_);
   }
   kinds_ = classifySkeleton(skel_);
   selectComponent();
-  if (comp_.empty()) return {};
+  if (comp_.empty()) {
+    if (with_bumps) *with_bumps = {};
+    if (without_stubs) *without_stubs = {};
+    return {};
+  }
   is_anchor_.assign(skel_.size(), 0);
   for (const Eigen::Vector3i& a : opt_.anchors)
     if (skel_.contains(a) && in_comp_[skel_.index(a)]) is_anchor_[skel_.index(a)] = 1;
@@ -958,9 +964,17 @@ SkeletonTree Builder::run(SkeletonTree* with_bumps) {
   computeTips();
   SkeletonTree before;
   if (with_bumps && bumpsMayGo()) before = output();
+  // Stubby ends asked for apart go in a second pass, on the tree as returned.
+  stubs_ = !without_stubs;
   pruneBumps();
   SkeletonTree out = output();
   if (with_bumps) *with_bumps = tree_.bumps_pruned > 0 ? std::move(before) : out;
+  if (without_stubs) {
+    const int pruned = tree_.bumps_pruned;
+    stubs_ = true;
+    pruneBumps();
+    *without_stubs = tree_.bumps_pruned > pruned ? output() : out;
+  }
   return out;
 }
 
@@ -1085,13 +1099,15 @@ class CroppedInput {
     for (Eigen::Vector3i& a : options_.anchors) a -= lo;
   }
 
-  SkeletonTree build(const std::vector<int>& variants = {}, SkeletonTree* with_bumps = nullptr) const {
+  SkeletonTree build(const std::vector<int>& variants = {}, SkeletonTree* with_bumps = nullptr,
+                     SkeletonTree* without_stubs = nullptr) const {
     if (skel_.size() == 0) {  // an empty skeleton
       if (with_bumps) *with_bumps = {};
+      if (without_stubs) *without_stubs = {};
       return {};
     }
     Builder builder(skel_, options_, dt2_, variants);
-    return builder.run(with_bumps);
+    return builder.run(with_bumps, without_stubs);
   }
 
  private:
@@ -1115,13 +1131,17 @@ SkeletonTree buildTree(const VoxelGrid& skeleton, const TreeOptions& options) {
 
 std::vector<SkeletonTree> buildTreeAlternatives(const VoxelGrid& skeleton,
                                                 const TreeOptions& options, int max_trees,
-                                                std::vector<SkeletonTree>* with_bumps) {
+                                                std::vector<SkeletonTree>* with_bumps,
+                                                std::vector<SkeletonTree>* without_stubs) {
   const CroppedInput input(skeleton, options);
-  SkeletonTree twin;
+  SkeletonTree twin, bare;
   SkeletonTree* twin_out = with_bumps ? &twin : nullptr;
+  SkeletonTree* bare_out = without_stubs ? &bare : nullptr;
   if (with_bumps) with_bumps->clear();
-  std::vector<SkeletonTree> out{input.build({}, twin_out)};
+  if (without_stubs) without_stubs->clear();
+  std::vector<SkeletonTree> out{input.build({}, twin_out, bare_out)};
   if (with_bumps) with_bumps->push_back(std::move(twin));
+  if (without_stubs) without_stubs->push_back(std::move(bare));
   const int cuts = out.front().cycles_broken;
   if (cuts == 0 || !options.hull || options.on_cycle == CyclePolicy::Abort) return out;
   // Every combination of the three places per cut, while they are few. A
@@ -1138,11 +1158,12 @@ std::vector<SkeletonTree> buildTreeAlternatives(const VoxelGrid& skeleton,
   }
   for (const auto& plan : plans) {
     if (static_cast<int>(out.size()) >= max_trees) break;
-    SkeletonTree t = input.build(plan, twin_out);
+    SkeletonTree t = input.build(plan, twin_out, bare_out);
     const bool seen = std::any_of(out.begin(), out.end(), [&](const SkeletonTree& u) { return sameCuts(u, t); });
     if (seen) continue;
     out.push_back(std::move(t));
     if (with_bumps) with_bumps->push_back(std::move(twin));
+    if (without_stubs) without_stubs->push_back(std::move(bare));
   }
   return out;
 }

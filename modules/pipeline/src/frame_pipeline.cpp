@@ -103,19 +103,13 @@ bool HypothesisSearch::trySkeleton(VoxelGrid hull, VoxelGrid skeleton,
   tree_options.anchors = anchors;
   tree_options.bump_factor = p_.bump_factor;
   tree_options.on_cycle = p_.abort_on_cycle ? graph::CyclePolicy::Abort : graph::CyclePolicy::Break;
-  std::vector<SkeletonTree> with_bumps;
+  // The model's stub check: the same trees without their stubby end
+  // branches, in the same pass.
+  tree_options.end_slenderness = p_.end_slenderness < 0 ? model_.end_slenderness : p_.end_slenderness;
+  std::vector<SkeletonTree> with_bumps, without_stubs;
   std::vector<SkeletonTree> trees = graph::buildTreeAlternatives(
-      skeleton, tree_options, 9, p_.bump_factor > 0 ? &with_bumps : nullptr);
-  // The model's stub check: the same skeleton's trees without their
-  // stubby end branches (the same cuts, so in the same order).
-  const double slenderness = p_.end_slenderness < 0 ? model_.end_slenderness : p_.end_slenderness;
-  std::vector<SkeletonTree> without_stubs;
-  if (slenderness > 0) {
-    graph::TreeOptions stubs = tree_options;
-    stubs.end_slenderness = slenderness;
-    without_stubs = graph::buildTreeAlternatives(skeleton, stubs, 9);
-    if (without_stubs.size() != trees.size()) without_stubs.clear();
-  }
+      skeleton, tree_options, 9, p_.bump_factor > 0 ? &with_bumps : nullptr,
+      tree_options.end_slenderness > 0 ? &without_stubs : nullptr);
   t_graph_ += msSince(t0);
   if (keep_stages_) kept_.push_back({std::move(hull), std::move(skeleton)});
   source.tag = kept_.empty() ? 0 : kept_.size() - 1;

@@ -103,7 +103,10 @@ SkeletonTree buildTree(const VoxelGrid& skeleton, const TreeOptions& options = {
  * with CyclePolicy::Abort. `with_bumps`, when given, gets each tree as it was
  * before its bumps were pruned, in the same order (the same tree when
  * `bumps_pruned` is 0): a caller can check that a labelling does not hang
- * on what the rule removed.
+ * on what the rule removed. `without_stubs`, when given, gets each tree
+ * also without its stubby ends (TreeOptions::end_slenderness), in the same
+ * order, and the returned trees then keep them: one pass gives both (the
+ * frame pipeline's stub check).
  *
  * Why: where a hand rests on the hip the visual hull is thin all along the
  * arm, and whether the arm stays whole on the shoulder (cut at the hand) or
@@ -111,7 +114,8 @@ SkeletonTree buildTree(const VoxelGrid& skeleton, const TreeOptions& options = {
  * alone; a model tree decides it at once. */
 std::vector<SkeletonTree> buildTreeAlternatives(const VoxelGrid& skeleton,
                                                 const TreeOptions& options, int max_trees = 9,
-                                                std::vector<SkeletonTree>* with_bumps = nullptr);
+                                                std::vector<SkeletonTree>* with_bumps = nullptr,
+                                                std::vector<SkeletonTree>* without_stubs = nullptr);
 
 /** \brief Anchors for an incomplete model, when only the hull and the
  * skeleton are known (not the acquisition box): the ending points of the
