@@ -168,4 +168,14 @@ TEST(FramePipeline, TheStubCheckReportsALabelOnAStubbyEndMissing) {
   const FrameResult low = labeller.process(stickPerson());
   EXPECT_TRUE(low.matched) << low.message;
   EXPECT_EQ(positions(low).size(), was.size());
+  // A threshold that the tree without the head does not meet: that tree
+  // cannot be aligned, so every extremity rests on the stub.
+  ASSERT_TRUE(plain.distance.has_value());
+  check.end_slenderness = 5.0;
+  check.matching.threshold = *plain.distance + 1e-6;
+  labeller.setParameters(check);
+  const FrameResult tight = labeller.process(stickPerson());
+  EXPECT_TRUE(tight.partial) << tight.message;
+  EXPECT_EQ(tight.missing.size(), 5u) << tight.message;
+  EXPECT_NE(tight.message.find("not at all"), std::string::npos) << tight.message;
 }

@@ -123,7 +123,12 @@ FrameResult HypothesisSelection::realign(const Aligned& win) {
     return r;
   };
   const std::optional<FrameResult> with_bumps = alignOn(win.with_bumps);
-  const std::optional<FrameResult> without_stubs = alignOn(win.without_stubs);
+  std::optional<FrameResult> without_stubs = alignOn(win.without_stubs);
+  if (without_stubs && !(without_stubs->matched || without_stubs->partial)) {
+    // Not aligned at all without them: every label rests on them.
+    without_stubs->partial = true;
+    without_stubs->parts.clear();
+  }
   reg_.setInputTree(*win.result.tree);
   FrameResult out = frame_;
   reg_.align(out);
