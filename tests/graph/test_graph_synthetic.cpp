@@ -16,6 +16,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <iostream>
 #include <limits>
 #include <map>
 #include <set>

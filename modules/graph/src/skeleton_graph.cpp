@@ -145,14 +145,18 @@ class Builder {
   std::size_t thinnestCut(const std::vector<std::size_t>& path, int variant) const;
   void mergeDegreeTwo();
   void splitLoops();
-  void pruneBumps();
+  // Which rules a pass of pruneBumps applies.
+  struct PruneRules {
+    bool bumps;  // bump_factor
+    bool stubs;  // end_slenderness
+  };
+  void pruneBumps(PruneRules rules);
   // The bump rule applies: a hull, a factor, and a tree (no cycle kept).
   bool bumpsMayGo() const {
     return hull_ && (opt_.bump_factor > 0.0 || opt_.end_slenderness > 0.0) && !tree_.has_cycle;
   }
-  bool stubs_ = true;  // the stubby-end rule applies in this pass
   // How far a free end branch is below the rules (< 1: it goes; the least goes first).
-  double bumpRatio(const Node& end, const Node& root, const Arc& arc) const;
+  double bumpRatio(const Node& end, const Node& root, const Arc& arc, PruneRules rules) const;
   SkeletonTree output() const;
   void setRadii(const std::vector<std::size_t>& path, TreeEdge& e) const;
   void computeTips();
@@ -569,16 +573,17 @@ void Builder::splitLoops() {
 // Bumps (the rule is in the header): one branch at a time, the smallest
 // against its junction first, since removing a branch may merge its
 // junction away and change what its neighbours leave.
-double Builder::bumpRatio(const Node& end, const Node& root, const Arc& arc) const {
+double Builder::bumpRatio(const Node& end, const Node& root, const Arc& arc,
+                          PruneRules rules) const {
   double ratio = std::numeric_limits<double>::infinity();
   const double length = polylineLength(skel_, arc.path);
-  if (opt_.bump_factor > 0.0) {
+  if (rules.bumps && opt_.bump_factor > 0.0) {
     double r2 = 0.0;
     for (std::size_t v : root.voxels) r2 = std::max(r2, dt2(v));
     if (r2 > 0.0)
       ratio = (length + std::sqrt(dt2(end.voxels.front()))) / (opt_.bump_factor * std::sqrt(r2));
   }
-  if (stubs_ && opt_.end_slenderness > 0.0) {
+  if (rules.stubs && opt_.end_slenderness > 0.0) {
     // The mean radius along the branch, its two end voxels left out when
     // there is more (the junction's voxel reads the body's radius).
     const std::size_t first = arc.path.size() > 2 ? 1 : 0;
@@ -591,7 +596,7 @@ double Builder::bumpRatio(const Node& end, const Node& root, const Arc& arc) con
   return ratio;
 }
 
-void Builder::pruneBumps() {
+void Builder::pruneBumps(PruneRules rules) {
   if (!bumpsMayGo()) return;
   for (;;) {
     int best_arc = -1, best_end = -1;
@@ -605,7 +610,7 @@ void Builder::pruneBumps() {
       const std::size_t root_id = static_cast<std::size_t>(arc.a == static_cast<int>(n) ? arc.b : arc.a);
       const Node& root = nodes_[root_id];
       if (root.kind != VertexKind::Junction || root.anchor || inc_[root_id].size() < 3) continue;
-      const double ratio = bumpRatio(end, root, arc);
+      const double ratio = bumpRatio(end, root, arc, rules);
       if (ratio < best_ratio) best_ratio = ratio, best_arc = e, best_end = static_cast<int>(n);
     }
     if (best_arc < 0) return;
@@ -965,14 +970,12 @@ SkeletonTree Builder::run(SkeletonTree* with_bumps, SkeletonTree* without_stubs)
   SkeletonTree before;
   if (with_bumps && bumpsMayGo()) before = output();
   // Stubby ends asked for apart go in a second pass, on the tree as returned.
-  stubs_ = !without_stubs;
-  pruneBumps();
+  pruneBumps({true, !without_stubs});
   SkeletonTree out = output();
   if (with_bumps) *with_bumps = tree_.bumps_pruned > 0 ? std::move(before) : out;
   if (without_stubs) {
     const int pruned = tree_.bumps_pruned;
-    stubs_ = true;
-    pruneBumps();
+    pruneBumps({false, true});
     *without_stubs = tree_.bumps_pruned > pruned ? output() : out;
   }
   return out;
