@@ -406,3 +406,60 @@ TEST(SyntheticHands, ListedLabellingsKeepTheOrderOfTheBetweenRules) {
   EXPECT_GE(changed, 5);
   EXPECT_GE(listed, 5);
 }
+
+// Nor do they give one finger's branch another finger's name. To put a
+// finger elsewhere, an alternative may take a spare ending (a knob of the
+// hull) and settle the rest anew, naming the ring finger "little", say; the
+// sequence pass, weighing motion, then reported that (the tool's own
+// synthetic hands, frame 1 of `synth --model hand --poses 10` at the default grid).
+// The fan rule reads the order from the hand's geometry, so a listed
+// labelling keeps every finger on its own branch or on a branch the frame's
+// own labelling leaves unnamed.
+TEST(SyntheticHands, ListedLabellingsNameNoFingerByAnother) {
+  auto model = topopose::io::readModel("hand", {std::string(TOPOPOSE_DATA_DIR) + "/models"});
+  int listed = 0, reordering = 0;
+  for (int k = 0; k < 40; ++k) {
+    HandCase hc = handTree("right", 5000u + static_cast<unsigned>(k), 0.6, k % 2 == 0);
+    giveRadii(hc);
+    // A knob: a short end branch off the busiest junction (the palm's),
+    // across the palm from it.
+    SkeletonTree& t = hc.tree;
+    std::vector<int> degree(t.vertices.size(), 0);
+    for (const TreeEdge& e : t.edges) ++degree[e.a], ++degree[e.b];
+    const int palm = static_cast<int>(std::max_element(degree.begin(), degree.end()) - degree.begin());
+    TreeVertex knob;
+    knob.id = static_cast<int>(t.vertices.size());
+    knob.kind = VertexKind::Ending;
+    const double side = (k % 3 == 0 ? 1.0 : -1.0) * 0.02 * (1.0 + 0.1 * (k % 4));
+    knob.position = t.vertices[static_cast<std::size_t>(palm)].position + V(0.0, side, 0.01);
+    knob.tip = knob.position;
+    t.vertices.push_back(knob);
+    TreeEdge e{palm, knob.id, 0.02, false};
+    e.radius = 0.008;
+    t.edges.push_back(e);
+    TreeMatchingRegistration reg;
+    reg.setModel(model);
+    reg.setInputTree(t);
+    reg.setChirality(Chirality::Right);
+    FrameResult r;
+    reg.align(r);
+    if (r.labellings.empty()) continue;
+    std::map<std::string, int> own;
+    for (const auto& p : r.labellings.front().parts) own[p.name] = p.vertex;
+    for (std::size_t l = 1; l < r.labellings.size(); ++l) {
+      ++listed;
+      bool moved = false;
+      for (const auto& p : r.labellings[l].parts)
+        for (const char* f : kFingers)
+          if (p.name != f && own.count(f) && std::count(kFingers, kFingers + 5, p.name) &&
+              own[f] == p.vertex)
+            moved = true;
+      reordering += moved;
+      EXPECT_FALSE(moved) << "pose " << k << ": labelling " << l
+                          << " names a finger's branch by another finger";
+    }
+  }
+  std::cout << "[ hands    ] " << listed << " alternatives listed, " << reordering
+            << " naming a finger by another\n";
+  EXPECT_GE(listed, 10);
+}

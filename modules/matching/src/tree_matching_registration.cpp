@@ -1011,6 +1011,18 @@ void TreeMatchingRegistration::keepSymmetricNames(Alignment& alt) const {
   }
 }
 
+bool TreeMatchingRegistration::reordersChain(const std::vector<int>& m2d) const {
+  if (!params_.between_constraints) return false;
+  for (const auto& chain : model_.between_constraints)
+    for (int p : chain)
+      for (int q : chain) {
+        const int there = m2d[static_cast<std::size_t>(p)];
+        if (p != q && there >= 0 && there == alignment_.model_to_data[static_cast<std::size_t>(q)])
+          return true;
+      }
+  return false;
+}
+
 void TreeMatchingRegistration::computeConfidence(FrameResult& result) const {
   // The parts a part may trade places with without being "elsewhere": its
   // symmetric group, or its between chain (whose order the chain decides).
@@ -1071,12 +1083,15 @@ void TreeMatchingRegistration::computeConfidence(FrameResult& result) const {
       // frame's own alignment was (the cheapest order the between rules
       // keep, the part still elsewhere): the sequence pass may report a
       // listed labelling, and an unsettled one would undo settleBetween().
-      // Unsettled, it is not listed, and only bounds the confidence.
+      // Unsettled, it is not listed; nor is one that names a chain part's
+      // own branch by another part of the chain (the order is the between
+      // rules' to decide, from the geometry, not the motion's). Unlisted,
+      // it only bounds the confidence.
       const bool admissible =
           orderAdmissible(alt.model_to_data) || settleAlternative(alt, forbidden);
       c = alt.distance > 0 ? std::clamp(1.0 - d / alt.distance, 0.0, 1.0) : 0.0;
       std::vector<int> k = key(alt);
-      if (admissible &&
+      if (admissible && !reordersChain(alt.model_to_data) &&
           std::none_of(weighed.begin(), weighed.end(),
                        [&](const auto& w) { return w.first == k; })) {
         keepSymmetricNames(alt);

@@ -288,6 +288,9 @@ class TreeMatchingRegistration {
   /** \brief With fan_whole: the chain's parts after the first go to
    * `missing` when one of them is missing. */
   void dropIncompleteFan(FrameResult& result) const;
+  /** \brief Whether alignment m2d names a data vertex of a between chain's
+   * part by another part of that chain than the frame's own alignment does. */
+  bool reordersChain(const std::vector<int>& m2d) const;
   /** \brief Moves the named parts to `missing`; the smallest confidence of
    * the extremities left (none when none has one). */
   std::optional<double> moveToMissing(FrameResult& result, const std::vector<std::string>& names) const;
