@@ -971,6 +971,64 @@ TEST(Bumps, ACombOfBumpsLeavesTheAxisAlone) {
 // What the rule leaves alone: an anchored branch, any branch of a tree
 // built without its hull, and the last two branches of a junction (a Y of
 // three bumps keeps a line).
+// A limb that leaves the volume ends in a flat face on the hull's box, and
+// thinning may leave spurs from the anchor's junction towards its rim (the
+// thumb of one depth camera's hands and of real depth frames was put on
+// one). An end branch that ends within face_fork_voxels (3) of a face an
+// anchor lies on goes; the same branch ending farther in, or a tree
+// without anchors, keeps it.
+TEST(Bumps, AForkOfTheFaceWhereALimbLeavesTheVolumeIsPruned) {
+  struct Forearm {
+    VoxelGrid hull = grid(48), skel = grid(48);
+    explicit Forearm(const V3i& spur_end) {
+      // A cylinder of radius 5 cut by the box's face x = 0, its axis to
+      // x = 40, a limb from x = 30, and a spur from x = 8.
+      drawCapsule(hull, V3d(-6, 24, 24), V3d(40, 24, 24), 5.0);
+      drawCapsule(hull, V3d(30, 24, 24), V3d(30, 40, 24), 2.5);
+      drawLine(skel, V3i(0, 24, 24), V3i(40, 24, 24));
+      drawLine(skel, V3i(30, 24, 24), V3i(30, 40, 24));
+      drawLine(skel, V3i(8, 24, 24), spur_end);
+    }
+    SkeletonTree tree(int reach, bool anchored = true) const {
+      TreeOptions o;
+      o.hull = &hull;
+      o.face_fork_voxels = reach;
+      if (anchored) o.anchors = {V3i(0, 24, 24)};
+      return buildTree(skel, o);
+    }
+  };
+  auto hasEnd = [](const SkeletonTree& t, const VoxelGrid& g, const V3i& v) {
+    return std::any_of(t.vertices.begin(), t.vertices.end(), [&](const TreeVertex& u) {
+      return u.kind == VertexKind::Ending && (u.position - world(g, v)).norm() < 1e-9;
+    });
+  };
+  EXPECT_EQ(TreeOptions{}.face_fork_voxels, 3);
+  const Forearm near(V3i(3, 27, 24));  // ends 3 voxels from the face
+  const SkeletonTree pruned = near.tree(3);
+  EXPECT_EQ(pruned.bumps_pruned, 1);
+  EXPECT_FALSE(hasEnd(pruned, near.skel, V3i(3, 27, 24)));
+  EXPECT_TRUE(hasEnd(pruned, near.skel, V3i(30, 40, 24))) << "the limb stays";
+  EXPECT_TRUE(hasEnd(pruned, near.skel, V3i(40, 24, 24)));
+  EXPECT_EQ(countKind(pruned, VertexKind::Junction), 1) << "the spur's junction merged away";
+  EXPECT_EQ(near.tree(2).bumps_pruned, 0) << "3 voxels from the face, beyond a reach of 2";
+  EXPECT_EQ(near.tree(0).bumps_pruned, 0);
+  EXPECT_EQ(near.tree(3, false).bumps_pruned, 0) << "no anchor, no cut face";
+  const Forearm far(V3i(8, 28, 24));  // ends 8 voxels in
+  EXPECT_EQ(far.tree(3).bumps_pruned, 0);
+  // The trees asked for apart lack it too: it is no limb's stub.
+  TreeOptions o;
+  o.hull = &near.hull;
+  o.anchors = {V3i(0, 24, 24)};
+  o.bump_factor = 2.0;
+  o.end_slenderness = 5.0;
+  std::vector<SkeletonTree> with_bumps, without_stubs;
+  const auto trees = buildTreeAlternatives(near.skel, o, 9, &with_bumps, &without_stubs);
+  ASSERT_EQ(trees.size(), 1u);
+  for (const SkeletonTree* t : std::vector<const SkeletonTree*>{&trees[0], &with_bumps[0], &without_stubs[0]})
+    EXPECT_FALSE(hasEnd(*t, near.skel, V3i(3, 27, 24)));
+  EXPECT_EQ(with_bumps[0].bumps_pruned, 1);
+}
+
 TEST(Bumps, AnchorsTreesWithoutAHullAndTheLastTwoBranchesStay) {
   BumpyCylinder c;
   c.bump(24, V3i(0, 1, 0));

@@ -149,12 +149,22 @@ class Builder {
   struct PruneRules {
     bool bumps;  // bump_factor
     bool stubs;  // end_slenderness
+    bool forks;  // face_fork_voxels
   };
   void pruneBumps(PruneRules rules);
   // The bump rule applies: a hull, a factor, and a tree (no cycle kept).
   bool bumpsMayGo() const {
-    return hull_ && (opt_.bump_factor > 0.0 || opt_.end_slenderness > 0.0) && !tree_.has_cycle;
+    return hull_ && (opt_.bump_factor > 0.0 || opt_.end_slenderness > 0.0 || !faces_.empty()) &&
+           !tree_.has_cycle;
   }
+  // The faces of the hull's box that anchors lie on, and whether a voxel
+  // is within face_fork_voxels of one.
+  struct Face {
+    int axis;
+    int at;  // hull lattice coordinate
+  };
+  void findCutFaces();
+  bool nearCutFace(std::size_t skel_index) const;
   // How far a free end branch is below the rules (< 1: it goes; the least goes first).
   double bumpRatio(const Node& end, const Node& root, const Arc& arc, PruneRules rules) const;
   SkeletonTree output() const;
@@ -232,6 +242,7 @@ class Builder {
   const VoxelGrid& skel_;
   const TreeOptions& opt_;
   const VoxelGrid* hull_ = nullptr;
+  std::vector<Face> faces_;
   Eigen::Vector3i offset_ = Eigen::Vector3i::Zero();
   const std::vector<std::uint32_t>& hull_dt2_;
 
@@ -575,6 +586,7 @@ void Builder::splitLoops() {
 // junction away and change what its neighbours leave.
 double Builder::bumpRatio(const Node& end, const Node& root, const Arc& arc,
                           PruneRules rules) const {
+  if (rules.forks && nearCutFace(end.voxels.front())) return 0.0;
   double ratio = std::numeric_limits<double>::infinity();
   const double length = polylineLength(skel_, arc.path);
   if (rules.bumps && opt_.bump_factor > 0.0) {
@@ -594,6 +606,29 @@ double Builder::bumpRatio(const Node& end, const Node& root, const Arc& arc,
     if (radius > 0.0) ratio = std::min(ratio, length / (opt_.end_slenderness * radius));
   }
   return ratio;
+}
+
+// A limb that leaves the volume ends in a flat face on the hull's box, and
+// thinning may leave spurs from the anchor's junction towards its rim.
+void Builder::findCutFaces() {
+  faces_.clear();
+  Eigen::Vector3i lo, hi;
+  if (!hull_ || opt_.face_fork_voxels <= 0 || !hull_->occupiedBounds(lo, hi)) return;
+  for (std::size_t v = 0; v < is_anchor_.size(); ++v) {
+    if (!is_anchor_[v]) continue;
+    const Eigen::Vector3i a = skel_.coords(v) + offset_;
+    for (int i = 0; i < 3; ++i) {
+      if (a[i] <= lo[i] + 1) faces_.push_back({i, lo[i]});
+      if (a[i] >= hi[i] - 1) faces_.push_back({i, hi[i]});
+    }
+  }
+}
+
+bool Builder::nearCutFace(std::size_t skel_index) const {
+  const Eigen::Vector3i h = skel_.coords(skel_index) + offset_;
+  return std::any_of(faces_.begin(), faces_.end(), [&](const Face& f) {
+    return std::abs(h[f.axis] - f.at) <= opt_.face_fork_voxels;
+  });
 }
 
 void Builder::pruneBumps(PruneRules rules) {
@@ -967,15 +1002,19 @@ SkeletonTree Builder::run(SkeletonTree* with_bumps, SkeletonTree* without_stubs)
   // Tips first: a bump's part of the hull stays its own, whether or not
   // its branch is pruned, so both trees put every limb's tip in one place.
   computeTips();
+  // Forks of a cut face go from every tree (they are no limb's stub).
+  findCutFaces();
+  pruneBumps({false, false, true});
+  const int forks = tree_.bumps_pruned;
   SkeletonTree before;
   if (with_bumps && bumpsMayGo()) before = output();
   // Stubby ends asked for apart go in a second pass, on the tree as returned.
-  pruneBumps({true, !without_stubs});
+  pruneBumps({true, !without_stubs, false});
   SkeletonTree out = output();
-  if (with_bumps) *with_bumps = tree_.bumps_pruned > 0 ? std::move(before) : out;
+  if (with_bumps) *with_bumps = tree_.bumps_pruned > forks ? std::move(before) : out;
   if (without_stubs) {
     const int pruned = tree_.bumps_pruned;
-    pruneBumps({false, true});
+    pruneBumps({false, true, false});
     *without_stubs = tree_.bumps_pruned > pruned ? output() : out;
   }
   return out;

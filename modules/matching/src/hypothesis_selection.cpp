@@ -67,7 +67,8 @@ void HypothesisSelection::addTrees(const std::vector<SkeletonTree>& trees,
     reg_.align(h.result);
     h.result.cycles_broken = trees[i].cycles_broken;
     h.source = source;
-    if (trees[i].bumps_pruned > 0 && i < with_bumps.size()) h.with_bumps = std::move(with_bumps[i]);
+    if (i < with_bumps.size() && trees[i].bumps_pruned > with_bumps[i].bumps_pruned)
+      h.with_bumps = std::move(with_bumps[i]);
     if (i < without_stubs.size() && without_stubs[i].bumps_pruned > trees[i].bumps_pruned)
       h.without_stubs = std::move(without_stubs[i]);
     h.entry = tried_.size();
@@ -135,7 +136,8 @@ FrameResult HypothesisSelection::realign(const Aligned& win) {
   if (with_bumps)
     reg_.keepAgreedExtremities(out, *with_bumps, win.source.voxel_size,
                                "labelled elsewhere when the skeleton's " +
-                                   std::to_string(win.result.tree->bumps_pruned) +
+                                   std::to_string(win.result.tree->bumps_pruned -
+                                                  win.with_bumps->bumps_pruned) +
                                    " bump(s) are kept, so not clear");
   if (without_stubs)
     reg_.keepAgreedExtremities(

@@ -74,6 +74,12 @@ struct TreeOptions {
    * 3); counted with the bumps. 0 (the default): keep them. The built-in
    * hand model's check uses 5. */
   double end_slenderness = 0.0;
+  /** \brief Remove forks of a cut face: branches from a junction to a free
+   * ending within this many voxels of a face of the hull's box that an
+   * anchor lies on (where a limb leaves the volume, thinning leaves spurs
+   * towards the rim of its cut face; docs/ALGORITHMS.md section 3); counted
+   * with the bumps. Needs a hull and anchors; 0: keep them. */
+  int face_fork_voxels = 3;
   /** \brief Voxels of mean thickness by which one side of a cycle's thin
    * stretch must be thinner than the other for the cut to move to its end. */
   double taper_margin = 0.2;
@@ -101,9 +107,10 @@ SkeletonTree buildTree(const VoxelGrid& skeleton, const TreeOptions& options = {
  * trees with the same cuts are given once. Only the default tree without a
  * hull, without cycles, with more cuts (a hull full of small tunnels), or
  * with CyclePolicy::Abort. `with_bumps`, when given, gets each tree as it was
- * before its bumps were pruned, in the same order (the same tree when
- * `bumps_pruned` is 0): a caller can check that a labelling does not hang
- * on what the rule removed. `without_stubs`, when given, gets each tree
+ * before its bumps were pruned (its forks of a cut face already gone,
+ * TreeOptions::face_fork_voxels), in the same order (the same tree when no
+ * bump was pruned; its `bumps_pruned` counts the forks): a caller can check
+ * that a labelling does not hang on what the rule removed. `without_stubs`, when given, gets each tree
  * also without its stubby ends (TreeOptions::end_slenderness), in the same
  * order, and the returned trees then keep them: one pass gives both (the
  * frame pipeline's stub check).
