@@ -110,10 +110,10 @@ SkeletonTree buildTree(const VoxelGrid& skeleton, const TreeOptions& options = {
  * before its bumps were pruned (its forks of a cut face already gone,
  * TreeOptions::face_fork_voxels), in the same order (the same tree when no
  * bump was pruned; its `bumps_pruned` counts the forks): a caller can check
- * that a labelling does not hang on what the rule removed. `without_stubs`, when given, gets each tree
- * also without its stubby ends (TreeOptions::end_slenderness), in the same
- * order, and the returned trees then keep them: one pass gives both (the
- * frame pipeline's stub check).
+ * that a labelling does not hang on what the rule removed. `without_stubs`,
+ * when given, gets each tree also without its stubby ends
+ * (TreeOptions::end_slenderness), in the same order, and the returned trees
+ * then keep them: one pass gives both (the frame pipeline's stub check).
  *
  * Why: where a hand rests on the hip the visual hull is thin all along the
  * arm, and whether the arm stays whole on the shoulder (cut at the hand) or
