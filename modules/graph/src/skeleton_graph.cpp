@@ -102,6 +102,13 @@ struct Node {
   bool alive = true;
 };
 
+// A face of the hull's box that an anchor lies on: where a limb leaves the
+// volume (hull lattice coordinates).
+struct CutFace {
+  int axis;
+  int at;
+};
+
 struct Arc {
   int a = 0;
   int b = 0;
@@ -116,10 +123,13 @@ class Builder {
   // variants: per cut (in cut order), where in its thin stretch (kCut*);
   // missing entries: the default rule.
   // hull_dt2: the squared distance transform of options.hull (same index),
-  // computed once by the caller for all the variants of a skeleton.
+  // and faces: the faces of its box that anchors lie on, both computed once
+  // by the caller for all the variants of a skeleton.
   Builder(const VoxelGrid& skeleton, const TreeOptions& options,
-          const std::vector<std::uint32_t>& hull_dt2, std::vector<int> variants = {})
-      : skel_(skeleton), opt_(options), hull_dt2_(hull_dt2), variants_(std::move(variants)) {}
+          const std::vector<std::uint32_t>& hull_dt2, const std::vector<CutFace>& faces,
+          std::vector<int> variants = {})
+      : skel_(skeleton), opt_(options), faces_(faces), hull_dt2_(hull_dt2),
+        variants_(std::move(variants)) {}
 
   // The tree; `with_bumps` (when given) gets the same tree before the
   // bumps are pruned; `without_stubs` (when given) the tree also without
@@ -157,13 +167,7 @@ class Builder {
     return hull_ && (opt_.bump_factor > 0.0 || opt_.end_slenderness > 0.0 || !faces_.empty()) &&
            !tree_.has_cycle;
   }
-  // The faces of the hull's box that anchors lie on, and whether a voxel
-  // is within face_fork_voxels of one.
-  struct Face {
-    int axis;
-    int at;  // hull lattice coordinate
-  };
-  void findCutFaces();
+  // Whether a voxel is within face_fork_voxels of a face in faces_.
   bool nearCutFace(std::size_t skel_index) const;
   // How far a free end branch is below the rules (< 1: it goes; the least goes first).
   double bumpRatio(const Node& end, const Node& root, const Arc& arc, PruneRules rules) const;
@@ -242,7 +246,7 @@ class Builder {
   const VoxelGrid& skel_;
   const TreeOptions& opt_;
   const VoxelGrid* hull_ = nullptr;
-  std::vector<Face> faces_;
+  const std::vector<CutFace>& faces_;
   Eigen::Vector3i offset_ = Eigen::Vector3i::Zero();
   const std::vector<std::uint32_t>& hull_dt2_;
 
@@ -610,23 +614,9 @@ double Builder::bumpRatio(const Node& end, const Node& root, const Arc& arc,
 
 // A limb that leaves the volume ends in a flat face on the hull's box, and
 // thinning may leave spurs from the anchor's junction towards its rim.
-void Builder::findCutFaces() {
-  faces_.clear();
-  Eigen::Vector3i lo, hi;
-  if (!hull_ || opt_.face_fork_voxels <= 0 || !hull_->occupiedBounds(lo, hi)) return;
-  for (std::size_t v = 0; v < is_anchor_.size(); ++v) {
-    if (!is_anchor_[v]) continue;
-    const Eigen::Vector3i a = skel_.coords(v) + offset_;
-    for (int i = 0; i < 3; ++i) {
-      if (a[i] <= lo[i] + 1) faces_.push_back({i, lo[i]});
-      if (a[i] >= hi[i] - 1) faces_.push_back({i, hi[i]});
-    }
-  }
-}
-
 bool Builder::nearCutFace(std::size_t skel_index) const {
   const Eigen::Vector3i h = skel_.coords(skel_index) + offset_;
-  return std::any_of(faces_.begin(), faces_.end(), [&](const Face& f) {
+  return std::any_of(faces_.begin(), faces_.end(), [&](const CutFace& f) {
     return std::abs(h[f.axis] - f.at) <= opt_.face_fork_voxels;
   });
 }
@@ -1003,7 +993,6 @@ SkeletonTree Builder::run(SkeletonTree* with_bumps, SkeletonTree* without_stubs)
   // its branch is pruned, so both trees put every limb's tip in one place.
   computeTips();
   // Forks of a cut face go from every tree (they are no limb's stub).
-  findCutFaces();
   pruneBumps({false, false, true});
   const int forks = tree_.bumps_pruned;
   SkeletonTree before;
@@ -1126,7 +1115,8 @@ class CroppedInput {
         options.hull ? latticeOffset(skeleton, *options.hull) : Eigen::Vector3i::Zero();
     if (!skeleton.occupiedBounds(lo, hi)) return;
     Eigen::Vector3i hlo, hhi;
-    if (options.hull && options.hull->occupiedBounds(hlo, hhi)) {
+    const bool hull_box = options.hull && options.hull->occupiedBounds(hlo, hhi);
+    if (hull_box) {
       lo = lo.cwiseMin(hlo - offset);
       hi = hi.cwiseMax(hhi - offset);
     }
@@ -1139,6 +1129,16 @@ class CroppedInput {
       dt2_ = squaredDistanceToBackground(hull_);
     }
     for (Eigen::Vector3i& a : options_.anchors) a -= lo;
+    // The faces of the hull's box that anchors lie on (the cropped skeleton
+    // and hull share one lattice).
+    if (hull_box && options.face_fork_voxels > 0)
+      for (const Eigen::Vector3i& a : options_.anchors) {
+        if (!skel_.contains(a) || !skel_.at(a)) continue;  // not a skeleton voxel: ignored
+        for (int i = 0; i < 3; ++i) {
+          if (a[i] <= hlo[i] - offset[i] - lo[i] + 1) faces_.push_back({i, hlo[i] - offset[i] - lo[i]});
+          if (a[i] >= hhi[i] - offset[i] - lo[i] - 1) faces_.push_back({i, hhi[i] - offset[i] - lo[i]});
+        }
+      }
   }
 
   SkeletonTree build(const std::vector<int>& variants = {}, SkeletonTree* with_bumps = nullptr,
@@ -1148,7 +1148,7 @@ class CroppedInput {
       if (without_stubs) *without_stubs = {};
       return {};
     }
-    Builder builder(skel_, options_, dt2_, variants);
+    Builder builder(skel_, options_, dt2_, faces_, variants);
     return builder.run(with_bumps, without_stubs);
   }
 
@@ -1156,6 +1156,7 @@ class CroppedInput {
   TreeOptions options_;
   VoxelGrid skel_, hull_;
   std::vector<std::uint32_t> dt2_;
+  std::vector<CutFace> faces_;
 };
 
 bool sameCuts(const SkeletonTree& a, const SkeletonTree& b) {
