@@ -968,9 +968,6 @@ TEST(Bumps, ACombOfBumpsLeavesTheAxisAlone) {
   EXPECT_GT(c.tree(0.0).edges.size(), 5u);
 }
 
-// What the rule leaves alone: an anchored branch, any branch of a tree
-// built without its hull, and the last two branches of a junction (a Y of
-// three bumps keeps a line).
 // A limb that leaves the volume ends in a flat face on the hull's box, and
 // thinning may leave spurs from the anchor's junction towards its rim (the
 // thumb of one depth camera's hands and of real depth frames was put on
@@ -1024,11 +1021,15 @@ TEST(Bumps, AForkOfTheFaceWhereALimbLeavesTheVolumeIsPruned) {
   std::vector<SkeletonTree> with_bumps, without_stubs;
   const auto trees = buildTreeAlternatives(near.skel, o, 9, &with_bumps, &without_stubs);
   ASSERT_EQ(trees.size(), 1u);
-  for (const SkeletonTree* t : std::vector<const SkeletonTree*>{&trees[0], &with_bumps[0], &without_stubs[0]})
-    EXPECT_FALSE(hasEnd(*t, near.skel, V3i(3, 27, 24)));
+  EXPECT_FALSE(hasEnd(trees[0], near.skel, V3i(3, 27, 24)));
+  EXPECT_FALSE(hasEnd(with_bumps[0], near.skel, V3i(3, 27, 24)));
+  EXPECT_FALSE(hasEnd(without_stubs[0], near.skel, V3i(3, 27, 24)));
   EXPECT_EQ(with_bumps[0].bumps_pruned, 1);
 }
 
+// What the rule leaves alone: an anchored branch, any branch of a tree
+// built without its hull, and the last two branches of a junction (a Y of
+// three bumps keeps a line).
 TEST(Bumps, AnchorsTreesWithoutAHullAndTheLastTwoBranchesStay) {
   BumpyCylinder c;
   c.bump(24, V3i(0, 1, 0));

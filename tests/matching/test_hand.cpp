@@ -11,6 +11,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <iostream>
 #include <random>
@@ -411,7 +412,7 @@ TEST(SyntheticHands, ListedLabellingsKeepTheOrderOfTheBetweenRules) {
 // finger elsewhere, an alternative may take a spare ending (a knob of the
 // hull) and settle the rest anew, naming the ring finger "little", say; the
 // sequence pass, weighing motion, then reported that (the tool's own
-// synthetic hands, frame 1 of `synth --model hand --poses 10` at the default grid).
+// synthetic hands: frame 1 of `synth --model hand --poses 10`, default grid).
 // The fan rule reads the order from the hand's geometry, so a listed
 // labelling keeps every finger on its own branch or on a branch the frame's
 // own labelling leaves unnamed.
@@ -444,16 +445,19 @@ TEST(SyntheticHands, ListedLabellingsNameNoFingerByAnother) {
     FrameResult r;
     reg.align(r);
     if (r.labellings.empty()) continue;
-    std::map<std::string, int> own;
-    for (const auto& p : r.labellings.front().parts) own[p.name] = p.vertex;
+    // Which finger the frame's own labelling puts on each vertex.
+    std::map<int, std::string> finger_at;
+    for (const auto& p : r.labellings.front().parts)
+      if (std::find(kFingers, kFingers + 5, p.name) != kFingers + 5) finger_at[p.vertex] = p.name;
     for (std::size_t l = 1; l < r.labellings.size(); ++l) {
       ++listed;
       bool moved = false;
-      for (const auto& p : r.labellings[l].parts)
-        for (const char* f : kFingers)
-          if (p.name != f && own.count(f) && std::count(kFingers, kFingers + 5, p.name) &&
-              own[f] == p.vertex)
-            moved = true;
+      for (const auto& p : r.labellings[l].parts) {
+        const auto it = finger_at.find(p.vertex);
+        if (it != finger_at.end() && it->second != p.name &&
+            std::find(kFingers, kFingers + 5, p.name) != kFingers + 5)
+          moved = true;
+      }
       reordering += moved;
       EXPECT_FALSE(moved) << "pose " << k << ": labelling " << l
                           << " names a finger's branch by another finger";
