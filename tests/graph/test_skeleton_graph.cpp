@@ -431,6 +431,45 @@ TEST(LimbTips, HullOnAnotherOriginOfTheSameLattice) {
   EXPECT_THROW(buildTree(skel, o), std::invalid_argument);
 }
 
+TEST(LimbTips, ATipTurnedBackAlongTheLimbIsItsSkeletonEnd) {
+  // A limb along x, its skeleton from x = 12 to 30 in a hull of radius 2.
+  // Past its end the hull turns at a right angle (a foot, at x = 32 to
+  // y = 29); with a sleeve it turns back too, from the foot's end along the
+  // limb to x = 12, two voxels of background between them (an arm hanging
+  // against the body, fused with it at the hand in a hull of few views).
+  auto endTip = [](bool sleeve, double max_turn) {
+    VoxelGrid hull = grid(48), skel = grid(48);
+    drawLine(skel, V3i(12, 20, 20), V3i(30, 20, 20));
+    drawCapsule(hull, V3d(12, 20, 20), V3d(30, 20, 20), 2.0);
+    drawCapsule(hull, V3d(32, 20, 20), V3d(32, 27, 20), 2.0);
+    if (sleeve) drawCapsule(hull, V3d(32, 27, 20), V3d(14, 27, 20), 2.0);
+    TreeOptions o;
+    o.hull = &hull;
+    o.tip_max_turn_degrees = max_turn;
+    const SkeletonTree t = buildTree(skel, o);
+    EXPECT_EQ(t.vertices.size(), 2u);
+    for (const auto& v : t.vertices)
+      if ((v.position - hull.toWorld(V3i(30, 20, 20))).norm() < 1e-9) {
+        EXPECT_TRUE(v.tip.has_value());
+        return std::make_pair(v.position, v.tip.value_or(v.position));
+      }
+    ADD_FAILURE() << "no ending at x = 30";
+    return std::make_pair(V3d(V3d::Zero()), V3d(V3d::Zero()));
+  };
+  // The foot: its tip is where it ends (x 32, y 29.5), about 80 degrees off
+  // the limb, kept.
+  const auto [end, foot] = endTip(false, 120.0);
+  EXPECT_NEAR((foot - end).y(), 9.5 * kS, kS);
+  EXPECT_NEAR((foot - end).x(), 2.0 * kS, kS);
+  // The sleeve: the hull farthest from the limb's end is back at x = 12, a
+  // turn of about 160 degrees. Found there with the rule off (180); the
+  // skeleton's end with it.
+  const auto [end_off, back] = endTip(true, 180.0);
+  EXPECT_LT((back - end_off).x(), -16.0 * kS);
+  const auto [end_on, tip] = endTip(true, 120.0);
+  EXPECT_LT((tip - end_on).norm(), 1e-9);
+}
+
 // A square ring skeleton in a hull of radius 3 that narrows to radius 1
 // within `narrow` voxels of `thin`.
 struct NarrowRing {

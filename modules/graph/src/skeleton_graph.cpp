@@ -809,12 +809,25 @@ void Builder::placeTip(const EndInfo& end) {
   if (!tip) return;
   Eigen::Vector3d world = hull_->origin() + hull_->voxelSize() * *tip;
   const Node& node = nodes_[static_cast<std::size_t>(end.node)];
+  const Eigen::Vector3d from = nodePosition(node);
+  {
+    // A limb ends at or beyond its skeleton's end. A tip that turns back
+    // from the branch's direction (its last k voxels) by more than
+    // tip_max_turn_degrees was found in hull beside the limb (an arm
+    // hanging against the body, fused with it in a visual hull of few
+    // views): the limb's end is its skeleton's end.
+    const Eigen::Vector3d along = from - (hull_->origin() + hull_->voxelSize() * end.back);
+    const Eigen::Vector3d beyond = world - from;
+    const double turn_cos = std::cos(opt_.tip_max_turn_degrees * EIGEN_PI / 180.0);
+    if (along.norm() > 0.0 && beyond.norm() > 0.0 &&
+        along.dot(beyond) < turn_cos * along.norm() * beyond.norm())
+      world = from;
+  }
   if (node.cut) {
     // A cut end is where a limb touched the body: the hull beyond it may
     // be the body, through which the cap is found far away. A free limb
     // end's tip is 1-2 of its radii beyond the skeleton's end (measured on
     // hands, feet and heads): a cut end's is kept within 2.
-    const Eigen::Vector3d from = nodePosition(node);
     const double reach = kCutTipRadii * skel_.voxelSize() * std::sqrt(dt2(node.voxels.front()));
     const double d = (world - from).norm();
     if (d > reach) {

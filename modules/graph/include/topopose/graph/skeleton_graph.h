@@ -93,6 +93,11 @@ struct TreeOptions {
   /** \brief Voxels: the band below the farthest geodesic distance whose
    * voxels make a limb's cap seen from its cross-section (see above). */
   double tip_band_geodesic = 1.2;
+  /** \brief Degrees: a tip that turns back from its branch's direction (the
+   * branch point tip_direction_voxels or a radius back to the ending) by
+   * more than this lies in hull beside the limb, not at its end: the tip is
+   * then the skeleton's end (docs/ALGORITHMS.md section 3). 180: off. */
+  double tip_max_turn_degrees = 120.0;
 };
 
 /** \brief The data tree of a skeleton; see the file comment for the rules.
