@@ -810,19 +810,6 @@ void Builder::placeTip(const EndInfo& end) {
   Eigen::Vector3d world = hull_->origin() + hull_->voxelSize() * *tip;
   const Node& node = nodes_[static_cast<std::size_t>(end.node)];
   const Eigen::Vector3d from = nodePosition(node);
-  {
-    // A limb ends at or beyond its skeleton's end. A tip that turns back
-    // from the branch's direction (its last k voxels) by more than
-    // tip_max_turn_degrees was found in hull beside the limb (an arm
-    // hanging against the body, fused with it in a visual hull of few
-    // views): the limb's end is its skeleton's end.
-    const Eigen::Vector3d along = from - (hull_->origin() + hull_->voxelSize() * end.back);
-    const Eigen::Vector3d beyond = world - from;
-    const double turn_cos = std::cos(opt_.tip_max_turn_degrees * EIGEN_PI / 180.0);
-    if (along.norm() > 0.0 && beyond.norm() > 0.0 &&
-        along.dot(beyond) < turn_cos * along.norm() * beyond.norm())
-      world = from;
-  }
   if (node.cut) {
     // A cut end is where a limb touched the body: the hull beyond it may
     // be the body, through which the cap is found far away. A free limb
@@ -834,6 +821,20 @@ void Builder::placeTip(const EndInfo& end) {
       world = from + (world - from) * (reach / d);
       capped_[static_cast<std::size_t>(end.node)] = true;
     }
+  }
+  {
+    // A limb ends at or beyond its skeleton's end. A tip that turns back
+    // from the branch's direction (its last k voxels) by more than
+    // tip_max_turn_degrees was found in hull beside the limb (an arm
+    // hanging against the body, fused with it in a visual hull of few
+    // views): the limb's end is its skeleton's end. After the cut end's
+    // reach, so that a cut end whose hull goes on past it is still capped.
+    const Eigen::Vector3d along = from - (hull_->origin() + hull_->voxelSize() * end.back);
+    const Eigen::Vector3d beyond = world - from;
+    const double turn_cos = std::cos(opt_.tip_max_turn_degrees * EIGEN_PI / 180.0);
+    if (along.norm() > 0.0 && beyond.norm() > 0.0 &&
+        along.dot(beyond) < turn_cos * along.norm() * beyond.norm())
+      world = from;
   }
   tips_[static_cast<std::size_t>(end.node)] = world;
 }
