@@ -131,6 +131,51 @@ TEST(TreeMatchingRegistration, CoordinateConstraintPutsTheHeadOnTheTrueHead) {
   EXPECT_EQ(labels(match(builtin("human"), b.tree, params))["head"], spur);
 }
 
+TEST(TreeMatchingRegistration, CoordinateConstraintsHoldWhereThePartsAreReported) {
+  // A split neck: the head and one arm leave a junction v, the other arm
+  // and the torso a junction r 0.1 above it (one model vertex over a
+  // contracted data edge). Measured from v the head is high enough above
+  // the neck and the pelvis not far enough below it; from r, the reverse.
+  // The alignment measures each constraint from the vertex where its path
+  // leaves, so it would keep the neck on v or r and the torso on P, though
+  // wherever the neck is reported one constraint of the up chain fails.
+  TreeBuilder b;
+  const int v = b.vertex({0, 0, 1.40}), r = b.vertex({0, 0, 1.50});
+  const int pelvis = b.vertex({0, 0, 1.30});
+  b.edge(v, b.leaf({0, 0, 1.55}), 0.3);
+  b.edge(v, b.leaf({0.7, 0, 1.3}), 0.95);
+  b.edge(v, r, 0.1);
+  b.edge(r, b.leaf({-0.7, 0, 1.3}), 0.95);
+  b.edge(r, pelvis, 0.5);
+  b.edge(pelvis, b.leaf({0.15, 0, 0.03}), 0.9);
+  b.edge(pelvis, b.leaf({-0.15, 0, 0.03}), 0.9);
+  const ModelTree human = builtin("human");
+  const FrameResult res = match(human, b.tree);
+  // The needs: margin x the edge's share of the model's length x the data
+  // tree's length (4.6); head - neck 0.079, neck - pelvis 0.124.
+  double model_total = 0.0, data_total = 0.0;
+  for (const auto& e : human.edges) model_total += e.length;
+  for (const auto& e : b.tree.edges) data_total += e.weight;
+  std::map<std::string, V> at;
+  for (const auto& p : res.parts)
+    if (p.vertex >= 0) at[p.name] = b.tree.vertices[static_cast<std::size_t>(p.vertex)].position;
+  int checked = 0;
+  for (const auto& cc : human.coordinate_constraints) {
+    const std::string &part = human.parts[static_cast<std::size_t>(cc.part)],
+                      &of = human.parts[static_cast<std::size_t>(cc.of)];
+    if (!at.count(part) || !at.count(of)) continue;
+    double length = 0.0;
+    for (const auto& e : human.edges)
+      if ((e.a == cc.part && e.b == cc.of) || (e.a == cc.of && e.b == cc.part)) length = e.length;
+    EXPECT_GT((at[part] - at[of]).z(), cc.margin * length / model_total * data_total)
+        << part << " above " << of << "; " << res.message;
+    ++checked;
+  }
+  // Whatever the labelling, the neck is reported and measured.
+  ASSERT_TRUE(at.count("neck")) << res.message;
+  EXPECT_GE(checked, 1);
+}
+
 TEST(TreeMatchingRegistration, UnsatisfiableCoordinateConstraint) {
   // A finite tree can always be aligned by deleting everything, so a
   // constraint nothing satisfies shows as distance (then the threshold);

@@ -90,6 +90,18 @@ double finiteTotal(const SkeletonTree& t) {
   return sum;
 }
 
+// The displacement (world units) a coordinate constraint needs: its margin x
+// the share of the model's length of the edge between its two parts x the
+// data tree's length (none when the parts are not adjacent).
+double constraintNeed(const CoordinateConstraint& cc, const EdgeLengths& model_lengths,
+                      double model_total, double data_total) {
+  const auto len = model_lengths.find({cc.part, cc.of});
+  const double share = len != model_lengths.end() && model_total > 0 && std::isfinite(len->second)
+                           ? len->second / model_total
+                           : 0.0;
+  return cc.margin * share * data_total;
+}
+
 }  // namespace
 
 bool dropsRestingEnds(const MatchingParameters& params, const ModelTree& model) {
@@ -158,13 +170,9 @@ HomeomorphicAlignment::PairFilter TreeMatchingRegistration::constraintFilter() c
         const int op = order[static_cast<std::size_t>(cc.part)];
         const int oq = order[static_cast<std::size_t>(cc.of)];
         if (op < 0 || oq < 0) continue;
-        const auto len = mlen.find({cc.part, cc.of});  // not adjacent: no expected length
-        const double share = len != mlen.end() && model_total > 0 && std::isfinite(len->second)
-                                 ? len->second / model_total
-                                 : 0.0;
-        (*at)[static_cast<std::size_t>(a * n + c)].push_back({oq < op ? 1.0 : -1.0,
-                                                              cc.resolve(params_.up).normalized(),
-                                                              cc.margin * share * data_total});
+        (*at)[static_cast<std::size_t>(a * n + c)].push_back(
+            {oq < op ? 1.0 : -1.0, cc.resolve(params_.up).normalized(),
+             constraintNeed(cc, mlen, model_total, data_total)});
       }
     }
   std::vector<Eigen::Vector3d> pos;
@@ -191,8 +199,41 @@ HomeomorphicAlignment::Status TreeMatchingRegistration::run(
   ha.setExtremityRule(params_.extremities_on_endings, params_.extremities_on_endings && keep_all_);
   ha.setThicknessWeight(params_.thickness_weight);
   if (constrained) ha.setPairFilter(constraint_filter_);
-  const auto status = ha.compute(out);
+  auto status = ha.compute(out);
   why = ha.message();
+  if (!constrained || model_.coordinate_constraints.empty()) return status;
+  // The filter measures a constraint from the data vertex where the model
+  // path leaves. Past a contracted data edge (a split junction) that is not
+  // always the vertex the part is reported at, and a labelling could break
+  // a constraint where the user sees its parts. Such a labelling is not
+  // kept: the two parts are forbidden on those vertices and the alignment
+  // is computed again; after kConstraintRetries, there is none.
+  std::vector<std::vector<int>> more = forbidden;
+  more.resize(model_.parts.size());
+  for (int attempt = 0; status == HomeomorphicAlignment::Status::Ok && std::isfinite(out.distance);
+       ++attempt) {
+    bool broken = false;
+    for (std::size_t k = 0; k < model_.coordinate_constraints.size(); ++k) {
+      const CoordinateConstraint& cc = model_.coordinate_constraints[k];
+      const int dp = out.model_to_data[static_cast<std::size_t>(cc.part)];
+      const int dq = out.model_to_data[static_cast<std::size_t>(cc.of)];
+      if (dp < 0 || dq < 0) continue;
+      const Eigen::Vector3d shift = tree_.vertices[static_cast<std::size_t>(dp)].position -
+                                    tree_.vertices[static_cast<std::size_t>(dq)].position;
+      if (shift.dot(cc.resolve(params_.up).normalized()) > constraint_need_[k]) continue;
+      broken = true;
+      more[static_cast<std::size_t>(cc.part)].push_back(dp);
+      more[static_cast<std::size_t>(cc.of)].push_back(dq);
+    }
+    if (!broken) break;
+    if (attempt == kConstraintRetries) {
+      out = Alignment{};
+      break;
+    }
+    ha.setForbidden(more);
+    status = ha.compute(out);
+    why = ha.message();
+  }
   return status;
 }
 
@@ -661,6 +702,11 @@ bool TreeMatchingRegistration::align(FrameResult& result) {
   weighted_model_ = WeightedTree::fromModel(model_);
   weighted_data_ = WeightedTree::fromSkeleton(tree_);
   constraint_filter_ = constraintFilter();
+  constraint_need_.clear();
+  const EdgeLengths model_lengths = edgeLengths(model_);
+  for (const CoordinateConstraint& cc : model_.coordinate_constraints)
+    constraint_need_.push_back(
+        constraintNeed(cc, model_lengths, finiteTotal(model_), finiteTotal(tree_)));
   if (tree_.vertices.empty()) {
     result.abort(AbortReason::EmptyHull, "the data tree is empty");
     return false;

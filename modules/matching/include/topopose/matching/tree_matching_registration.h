@@ -320,6 +320,12 @@ class TreeMatchingRegistration {
   bool keep_all_ = true;  ///< the mode of the current alignment (false: partial)
   WeightedTree weighted_model_, weighted_data_;        ///< of the current align()
   HomeomorphicAlignment::PairFilter constraint_filter_;  ///< of the current align()
+  /** \brief Per coordinate constraint of the model, the displacement it needs
+   * (world units), for the current align(). */
+  std::vector<double> constraint_need_;
+  /** \brief Alignments tried again when the reported parts break a coordinate
+   * constraint (see run()). */
+  static constexpr int kConstraintRetries = 4;
   std::string name_ = "TreeMatchingRegistration";
 };
 
