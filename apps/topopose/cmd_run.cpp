@@ -71,7 +71,7 @@ TOPOPOSE_COMMAND("run", "the whole pipeline over every frame of a capture", [](C
   sub.add_flag("--force", o->batch.force, "recompute frames that already have a result");
   sub.add_option("--shard", o->shard, "K/N: only every N-th frame, starting at the K-th (1-based)");
   sub.add_flag("--quiet", o->batch.quiet, "no progress on stderr");
-  sub.add_flag("--snapshots", o->pipe.snapshots, "draw OUT/snapshots/<frame>.png");
+  sub.add_flag("--snapshots", o->pipe.snapshots, "draw OUT/snapshots/<frame>.png (the frames the sequence pass relabels are drawn again at the end, their hull and skeleton computed again unless --save-stages)");
   sub.add_flag("--save-stages", o->pipe.save_stages,
                "write OUT/stages/<frame>/{hull,skeleton}.pcd");
   addClosingOption(sub, o->pipe.closing);

@@ -84,21 +84,27 @@ BatchReport runJob(const PipelineInput& input, const PipelineOptions& options,
         std::cerr << "topopose run: sequence pass: " << trackLine(t) << " ("
                   << batch.out_dir << "/track.json)\n";
       // Their pictures showed the labels before the pass: drawn again, with
-      // the stages when they were saved (the tree and labels otherwise).
+      // the stages when they were saved, else computed again (the same
+      // hull and skeleton: a frame's stages do not depend on the run).
+      if (render_ok && !t.changed_frames.empty() && !batch.quiet)
+        std::cerr << "topopose run: drawing again the " << t.changed_frames.size()
+                  << " picture(s) the sequence pass relabelled\n";
       for (int frame : t.changed_frames) {
         if (!render_ok) break;
         const fs::path frame_file = fs::path(batch.out_dir) / "frames" / (std::to_string(frame) + ".json");
         const FrameResult r = io::readResult(frame_file.string());
         FrameStages stages;
         const fs::path dir = fs::path(batch.out_dir) / "stages" / std::to_string(frame);
-        if (options.save_stages && fs::exists(dir / "hull.pcd")) {
-          try {
+        try {
+          if (options.save_stages && fs::exists(dir / "hull.pcd")) {
             stages.hull = io::readVolume((dir / "hull.pcd").string());
             if (fs::exists(dir / "skeleton.pcd"))
               stages.skeleton = io::readVolume((dir / "skeleton.pcd").string());
-          } catch (const InputError&) {
-            stages = FrameStages{};  // the tree and labels alone
+          } else {
+            pipeline.process(frame, &stages);
           }
+        } catch (const InputError&) {
+          stages = FrameStages{};  // the tree and labels alone
         }
         snapshot(r, stages);
       }

@@ -128,6 +128,26 @@ TEST_F(RenderCli, RefusesBadOptionsWithOneClearLine) {
   EXPECT_FALSE(std::filesystem::exists(dir + "/p.png"));
 }
 
+TEST_F(RenderCli, RunDrawsRelabelledFramesAgainWithTheirHull) {
+  // The sequence pass renames the sides of these independent poses after
+  // their pictures are drawn; each is drawn again with its hull and
+  // skeleton, computed again unless saved, so the picture is the same with
+  // or without --save-stages (before, it lost the hull without them).
+  const std::string dir = test::scratchDir("cli");
+  ASSERT_EQ(test::runTopopose("synth --model human --poses 2 --quiet --out \"" + dir + "/cap\"", dir), 0);
+  const std::string run = "run --rig \"" + dir + "/cap/rig.yaml\" --model human --snapshots --out \"" + dir;
+  ASSERT_EQ(test::runTopopose(run + "/a\"", dir), 0);
+  const std::string err = stderrOf(dir);
+  ASSERT_NE(err.find("drawing again the 2 picture(s)"), std::string::npos) << err;
+  ASSERT_EQ(test::runTopopose(run + "/b\" --save-stages --quiet", dir), 0);
+  for (const char* frame : {"0", "1"}) {
+    const std::string a = io::readTextFile(dir + "/a/snapshots/" + frame + ".png");
+    const std::string b = io::readTextFile(dir + "/b/snapshots/" + frame + ".png");
+    EXPECT_FALSE(a.empty());
+    EXPECT_TRUE(a == b) << "frame " << frame;
+  }
+}
+
 TEST_F(RenderCli, HelpTeachesWithAnExample) {
   const std::string dir = test::scratchDir("cli");
   EXPECT_EQ(test::runTopopose("render --help", dir), 0);
