@@ -157,8 +157,7 @@ TEST(TreeMatchingRegistration, CoordinateConstraintsHoldWhereThePartsAreReported
   for (const auto& e : human.edges) model_total += e.length;
   for (const auto& e : b.tree.edges) data_total += e.weight;
   std::map<std::string, V> at;
-  for (const auto& p : res.parts)
-    if (p.vertex >= 0) at[p.name] = b.tree.vertices[static_cast<std::size_t>(p.vertex)].position;
+  for (const auto& p : res.parts) at[p.name] = p.skeleton_position;
   int checked = 0;
   for (const auto& cc : human.coordinate_constraints) {
     const std::string &part = human.parts[static_cast<std::size_t>(cc.part)],

@@ -204,22 +204,26 @@ HomeomorphicAlignment::Status TreeMatchingRegistration::run(
   if (!constrained || model_.coordinate_constraints.empty()) return status;
   // The filter measures a constraint from the data vertex where the model
   // path leaves. Past a contracted data edge (a split junction) that is not
-  // always the vertex the part is reported at, and a labelling could break
+  // always where the part is reported (nor, for a part inside a merged
+  // path, the place along it where it is put), and a labelling could break
   // a constraint where the user sees its parts. Such a labelling is not
-  // kept: the two parts are forbidden on those vertices and the alignment
+  // kept: the two parts are forbidden on their vertices and the alignment
   // is computed again; after kConstraintRetries, there is none.
   std::vector<std::vector<int>> more = forbidden;
   more.resize(model_.parts.size());
   for (int attempt = 0; status == HomeomorphicAlignment::Status::Ok && std::isfinite(out.distance);
        ++attempt) {
     bool broken = false;
+    std::vector<const LabelledPart*> at(model_.parts.size(), nullptr);
+    const std::vector<LabelledPart> parts = partsOf(out);
+    for (const LabelledPart& p : parts) at[static_cast<std::size_t>(model_.partIndex(p.name))] = &p;
     for (std::size_t k = 0; k < model_.coordinate_constraints.size(); ++k) {
       const CoordinateConstraint& cc = model_.coordinate_constraints[k];
-      const int dp = out.model_to_data[static_cast<std::size_t>(cc.part)];
-      const int dq = out.model_to_data[static_cast<std::size_t>(cc.of)];
-      if (dp < 0 || dq < 0) continue;
-      const Eigen::Vector3d shift = tree_.vertices[static_cast<std::size_t>(dp)].position -
-                                    tree_.vertices[static_cast<std::size_t>(dq)].position;
+      const LabelledPart* lp = at[static_cast<std::size_t>(cc.part)];
+      const LabelledPart* lq = at[static_cast<std::size_t>(cc.of)];
+      if (!lp || !lq) continue;
+      const int dp = lp->vertex, dq = lq->vertex;
+      const Eigen::Vector3d shift = lp->skeleton_position - lq->skeleton_position;
       if (shift.dot(cc.resolve(params_.up).normalized()) > constraint_need_[k]) continue;
       broken = true;
       more[static_cast<std::size_t>(cc.part)].push_back(dp);
