@@ -84,8 +84,9 @@ BatchReport runJob(const PipelineInput& input, const PipelineOptions& options,
         std::cerr << "topopose run: sequence pass: " << trackLine(t) << " ("
                   << batch.out_dir << "/track.json)\n";
       // Their pictures showed the labels before the pass: drawn again, with
-      // the stages when they were saved, else computed again (the same
-      // hull and skeleton: a frame's stages do not depend on the run).
+      // the stages when they were saved, else with those of the frame
+      // processed again (the same hull and skeleton: a frame's stages do
+      // not depend on the run; it costs one frame per picture).
       if (render_ok && !t.changed_frames.empty() && !batch.quiet)
         std::cerr << "topopose run: drawing again the " << t.changed_frames.size()
                   << " picture(s) the sequence pass relabelled\n";

@@ -145,12 +145,9 @@ HomeomorphicAlignment::PairFilter TreeMatchingRegistration::constraintFilter() c
   if (model_.coordinate_constraints.empty()) return {};
   // For every ordered model pair (a, c): the constraints whose two parts lie
   // on the path a..c, with the sign of their order along it and the
-  // displacement (world units) they need: margin x the edge's share of the
-  // model's length x the data tree's length.
+  // displacement they need (constraint_need_).
   const int n = static_cast<int>(model_.parts.size());
   const auto parent = pathParents(model_);
-  const EdgeLengths mlen = edgeLengths(model_);
-  const double model_total = finiteTotal(model_), data_total = finiteTotal(tree_);
   struct Need {
     double sign;
     Eigen::Vector3d dir;
@@ -166,13 +163,13 @@ HomeomorphicAlignment::PairFilter TreeMatchingRegistration::constraintFilter() c
         order[static_cast<std::size_t>(x)] = k++;
         if (x == c) break;
       }
-      for (const CoordinateConstraint& cc : model_.coordinate_constraints) {
+      for (std::size_t i = 0; i < model_.coordinate_constraints.size(); ++i) {
+        const CoordinateConstraint& cc = model_.coordinate_constraints[i];
         const int op = order[static_cast<std::size_t>(cc.part)];
         const int oq = order[static_cast<std::size_t>(cc.of)];
         if (op < 0 || oq < 0) continue;
         (*at)[static_cast<std::size_t>(a * n + c)].push_back(
-            {oq < op ? 1.0 : -1.0, cc.resolve(params_.up).normalized(),
-             constraintNeed(cc, mlen, model_total, data_total)});
+            {oq < op ? 1.0 : -1.0, cc.resolve(params_.up).normalized(), constraint_need_[i]});
       }
     }
   std::vector<Eigen::Vector3d> pos;
@@ -705,12 +702,12 @@ bool TreeMatchingRegistration::align(FrameResult& result) {
   // What every alignment of this frame shares: both trees and the constraint filter.
   weighted_model_ = WeightedTree::fromModel(model_);
   weighted_data_ = WeightedTree::fromSkeleton(tree_);
-  constraint_filter_ = constraintFilter();
   constraint_need_.clear();
   const EdgeLengths model_lengths = edgeLengths(model_);
   for (const CoordinateConstraint& cc : model_.coordinate_constraints)
     constraint_need_.push_back(
         constraintNeed(cc, model_lengths, finiteTotal(model_), finiteTotal(tree_)));
+  constraint_filter_ = constraintFilter();
   if (tree_.vertices.empty()) {
     result.abort(AbortReason::EmptyHull, "the data tree is empty");
     return false;

@@ -229,7 +229,8 @@ class TreeMatchingRegistration {
   /** \brief Moves the extremities below min_part_confidence, and those on
    * cut ends below min_cut_end_confidence, to `missing`. */
   void dropAmbiguousParts(FrameResult& result) const;
-  /** \brief The coordinate constraints as a filter on (model path, data path) pairs. */
+  /** \brief The coordinate constraints as a filter on (model path, data path)
+   * pairs (needs constraint_need_). */
   HomeomorphicAlignment::PairFilter constraintFilter() const;
   /** \brief Removes the extremities on capped cut ends (see drop_resting_ends); their names. */
   std::vector<std::string> dropRestingEnds(FrameResult& result) const;
